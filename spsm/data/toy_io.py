@@ -1,0 +1,140 @@
+"""The shipped toy dataset: generation of whole categories, the on-disk format, and ``load_toy``.
+
+One file per category, ``toy_data/<category>.npz`` (see ``toy_data/README.md``): every shape
+is a run of primitive rows (8 numbers each, ``spsm.data.primitives``) plus index arrays for
+labels, hierarchy nodes, contacts and symmetry groups.  Meshes are rebuilt on load.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from .. import __version__
+from ..errors import DataFormatError, UnknownNameError
+from .atomic import atomic_path
+from .primitives import primitive_mesh
+from .shape import SYMMETRY_KINDS, GroundTruth, Part, Shape
+from .toy import CATEGORIES, DEFAULT_SEED, HIERARCHY, SPLIT_SIZES, SPLITS, generate_shape_record
+
+FORMAT_VERSION = 1
+TOY_DATA_DIR = Path(__file__).resolve().parents[2] / "toy_data"
+
+
+def check_category(category: str) -> str:
+    if category not in CATEGORIES:
+        raise UnknownNameError(f"unknown category {category!r}; choose one of {', '.join(CATEGORIES)}.")
+    return category
+
+
+def check_split(split: str) -> str:
+    if split not in SPLITS:
+        raise UnknownNameError(f"unknown split {split!r}; choose one of {', '.join(SPLITS)}.")
+    return split
+
+
+def _offsets(counts) -> np.ndarray:
+    return np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+
+
+def generate_category(category: str, seed: int = DEFAULT_SEED, sizes: dict | None = None,
+                      progress: bool = False) -> dict[str, np.ndarray]:
+    """All shapes of one category as the arrays of the file format (deterministic from ``seed``)."""
+    check_category(category)
+    sizes = dict(SPLIT_SIZES if sizes is None else sizes)
+    splits = np.concatenate([np.full(sizes[s], i, np.int8) for i, s in enumerate(SPLITS)])
+    records = [generate_shape_record(category, i, seed)
+               for i in tqdm(range(len(splits)), desc=f"toy {category}", disable=not progress)]
+    labels = sorted({l for r in records for l in r["labels"]})
+    nodes = sorted(HIERARCHY[category])
+    families = sorted({r["family"] for r in records})
+    groups = [g for r in records for g in r["groups"]]
+    meta = {"format": FORMAT_VERSION, "spsm": __version__, "category": category, "seed": seed,
+            "splits": list(SPLITS), "labels": labels, "nodes": nodes, "families": families,
+            "symmetry_kinds": list(SYMMETRY_KINDS), "hierarchy": HIERARCHY[category]}
+    return {
+        "meta": np.array(json.dumps(meta, sort_keys=True)),
+        "split": splits,
+        "family": np.array([families.index(r["family"]) for r in records], np.int16),
+        "part_start": _offsets([len(r["kinds"]) for r in records]),
+        "part_kind": np.concatenate([r["kinds"] for r in records]).astype(np.int8),
+        "part_params": np.concatenate([r["params"] for r in records]).astype(np.float64),
+        "part_label": np.array([labels.index(l) for r in records for l in r["labels"]], np.int16),
+        "part_parent": np.array([nodes.index(p) for r in records for p in r["parents"]], np.int16),
+        "contact_start": _offsets([len(r["contacts"]) for r in records]),
+        "contacts": np.array([c for r in records for c in r["contacts"]], np.int16).reshape(-1, 2),
+        "group_start": _offsets([len(r["groups"]) for r in records]),
+        "group_kind": np.array([SYMMETRY_KINDS.index(k) for k, _ in groups], np.int8),
+        "group_member_start": _offsets([len(m) for _, m in groups]),
+        "group_members": np.array([i for _, m in groups for i in m], np.int16),
+    }
+
+
+def write_category(arrays: dict[str, np.ndarray], path) -> Path:
+    """Write one category file atomically."""
+    path = Path(path)
+    with atomic_path(path, suffix=".npz") as tmp:
+        with open(tmp, "wb") as f:
+            np.savez_compressed(f, **arrays)
+    return path
+
+
+def read_category(path) -> dict[str, np.ndarray]:
+    """The arrays of one category file, with a clear error when it is missing or damaged."""
+    path = Path(path)
+    if not path.exists():
+        raise DataFormatError(f"toy data file {path} does not exist; run `spsm toy-data --write` to make it.")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+        meta = json.loads(str(arrays["meta"]))
+    except Exception as exc:  # zip, npy and json errors all mean one thing here
+        raise DataFormatError(f"toy data file {path} is damaged or not an spsm file ({type(exc).__name__}).") from None
+    if meta.get("format") != FORMAT_VERSION:
+        raise DataFormatError(f"toy data file {path} has format {meta.get('format')}, this spsm reads {FORMAT_VERSION}.")
+    arrays["meta"] = meta
+    return arrays
+
+
+def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
+    """Rebuild the shapes (meshes, labels, hierarchy, ground truth) of one split, or of all."""
+    meta = arrays["meta"]
+    category = meta["category"]
+    labels, nodes, families = meta["labels"], meta["nodes"], meta["families"]
+    hierarchy = meta["hierarchy"]
+    ps, cs, gs, ms = (arrays[k] for k in ("part_start", "contact_start", "group_start", "group_member_start"))
+    wanted = None if split is None else meta["splits"].index(check_split(split))
+    counters = {}
+    shapes = []
+    for s in range(len(arrays["split"])):
+        sp = int(arrays["split"][s])
+        counters[sp] = counters.get(sp, -1) + 1
+        if wanted is not None and sp != wanted:
+            continue
+        parts = [Part(primitive_mesh(int(arrays["part_kind"][p]), arrays["part_params"][p]),
+                      labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
+                 for p in range(ps[s], ps[s + 1])]
+        contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s]:cs[s + 1]]]
+        groups = [(SYMMETRY_KINDS[arrays["group_kind"][g]],
+                   tuple(int(v) for v in arrays["group_members"][ms[g]:ms[g + 1]]))
+                  for g in range(gs[s], gs[s + 1])]
+        used = sorted({p.parent for p in parts})
+        tree = [(category, "")] + [(n, hierarchy[n]) for n in used]
+        name = f"{category}-{meta['splits'][sp]}-{counters[sp]:04d}"
+        truth = GroundTruth(families[arrays["family"][s]], groups, contacts)
+        shapes.append(Shape(parts, name=name, category=category, hierarchy=tree, truth=truth))
+    return shapes
+
+
+def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:
+    """The toy shapes of one category and split (``"train"``, ``"val"``, ``"test"``).
+
+    ``root`` is a folder of category files in the toy_data format; the shipped one by default.
+    """
+    check_category(category)
+    check_split(split)
+    root = TOY_DATA_DIR if root is None else Path(root)
+    return shapes_from_arrays(read_category(root / f"{category}.npz"), split)

@@ -1,0 +1,115 @@
+"""From a segmented shape to its slot graph (Sec. 4.2 and supp. A), one stage after another."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..config import ExtractionConfig
+from ..data.shape import Shape
+from ..geometry import bounding_sphere_radius
+from .adjacency import detect_adjacency, pair_radius
+from .filters import check_connected, check_floating, check_part_count
+from .graph import SlotGraph, part_edges_for
+from .pruning import PartFacts, prune_adjacency
+from .symmetry import PartCloud, detect_symmetry_groups, prune_symmetry_groups
+
+PROBE_POINTS = 400   # query side of the symmetry chamfer tests (the other side uses every point)
+
+
+def part_clouds(shape: Shape, config: ExtractionConfig) -> list[PartCloud]:
+    """Surface samples of every part (supp. A: uniform, ``points_per_part`` each), seeded per part."""
+    clouds = []
+    for i, part in enumerate(shape.parts):
+        pts = part.sample_points(config.points_per_part, seed=config.seed * 100_003 + i)
+        centre = part.centre
+        step = max(1, len(pts) // PROBE_POINTS)
+        clouds.append(PartCloud(pts, cKDTree(pts), centre, part.extent,
+                                bounding_sphere_radius(part.mesh.vertices, centre), pts[::step]))
+    return clouds
+
+
+class _SlotMasks:
+    """Which points of part a lie within tau of part b (computed once per ordered pair)."""
+
+    def __init__(self, clouds, taus):
+        self.clouds, self.taus = clouds, taus
+
+    @lru_cache(maxsize=None)
+    def mask(self, a: int, b: int) -> np.ndarray:
+        tau = self.taus[(min(a, b), max(a, b))]
+        d, _ = self.clouds[b].tree.query(self.clouds[a].points, k=1, distance_upper_bound=tau)
+        return d < tau
+
+    def overlap(self, a: int, b: int, c: int) -> bool:
+        """Three parts overlap at one region when one of them has a point in both its slots."""
+        return any((self.mask(x, y) & self.mask(x, z)).any() for x, y, z in ((a, b, c), (b, a, c), (c, a, b)))
+
+
+def extract_slot_graph(shape: Shape, config: ExtractionConfig | None = None, *, details: dict | None = None) -> SlotGraph:
+    """The slot graph of ``shape`` (Sec. 4.2, supp. A).
+
+    Raises ``ShapeRejected`` (with ``.reason``) when the shape fails a filter of supp. A.
+    Pass a dict as ``details`` to receive the intermediate results (raw symmetry groups, the
+    adjacency before pruning with each pair's theta, the pruning log) for teaching and debugging.
+    """
+    config = config or ExtractionConfig()
+    name = shape.name or "unnamed"
+    n = shape.num_parts
+    check_part_count(name, n, config)
+    clouds = part_clouds(shape, config)
+    areas = np.array([p.mesh.area for p in shape.parts])
+    check_floating(name, clouds, areas, config)
+    bounds = [p.bounds for p in shape.parts]
+
+    raw_groups = detect_symmetry_groups(clouds, config.symmetry_tolerance)
+    groups = prune_symmetry_groups(raw_groups)
+    thetas = detect_adjacency(clouds, bounds, raw_groups, config)
+    check_connected(name, n, thetas)
+    taus = {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
+    masks = _SlotMasks(clouds, taus)
+    facts = PartFacts(parent=[p.parent for p in shape.parts],
+                      centroid=np.stack([c.points.mean(0) for c in clouds]),
+                      area=areas)
+    kept, log = prune_adjacency(n, set(thetas), raw_groups, groups, facts, masks.overlap, config)
+    if details is not None:
+        details.update(raw_symmetry_groups=raw_groups, adjacency=dict(thetas), taus=dict(taus),
+                       pruned=log, clouds=clouds)
+    return _build_graph(shape, clouds, sorted(kept), taus, masks, groups)
+
+
+def _build_graph(shape, clouds, contacts, taus, masks, groups) -> SlotGraph:
+    """Slots: the points of P_i within tau of P_j (one slot per contact pair), features and edges."""
+    slot_part, slot_other, idx = [], [], []
+    contact_edges = []
+    for i, j in contacts:
+        for a, b in ((i, j), (j, i)):
+            slot_part.append(a)
+            slot_other.append(b)
+            idx.append(np.flatnonzero(masks.mask(a, b)))
+        contact_edges.append((len(slot_part) - 2, len(slot_part) - 1))
+    slot_part = np.array(slot_part, np.int64)
+    centres = np.stack([c.centre for c in clouds])
+    extents = np.stack([c.extent for c in clouds])
+    feats, pts, dists = [], [], []
+    for s, (a, b) in enumerate(zip(slot_part, slot_other)):
+        world = clouds[a].points[idx[s]]
+        partner = clouds[b].points[idx[s ^ 1]]           # slots come in pairs (2k, 2k+1)
+        d_o, _ = cKDTree(partner).query(world, k=1)     # Sec. 6: distance to the connected slot
+        local = world - centres[a]
+        lo, hi = local.min(0), local.max(0)
+        ext = np.maximum(extents[a], 1e-9)
+        feats.append(np.concatenate([lo, hi, lo / ext, hi / ext]))
+        pts.append(local.astype(np.float32))
+        dists.append(d_o.astype(np.float32))
+    return SlotGraph(
+        part_centres=centres, part_extents=extents,
+        part_labels=[p.label for p in shape.parts], part_meshes=[p.mesh for p in shape.parts],
+        part_sources=[(shape.name, i) for i in range(shape.num_parts)],
+        slot_part=slot_part, slot_other=np.array(slot_other, np.int64),
+        features=np.array(feats, np.float32).reshape(-1, 12), slot_points=pts, slot_dists=dists,
+        contact_edges=np.array(contact_edges, np.int64).reshape(-1, 2), part_edges=part_edges_for(slot_part),
+        symmetry_groups=groups, taus={p: taus[p] for p in contacts}, name=shape.name,
+    )
