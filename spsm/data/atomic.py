@@ -23,6 +23,9 @@ def atomic_path(path, suffix: str = ""):
     except OSError as exc:
         raise SpsmError(f"cannot write {path}: {exc.strerror or exc}.") from None
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600 files; give the usual permissions
     try:
         yield Path(tmp)
         os.replace(tmp, path)

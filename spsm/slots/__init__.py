@@ -2,3 +2,4 @@
 
 from .extract import extract_slot_graph
 from .graph import SlotGraph
+from .dataset import extract_shapes, extract_split
