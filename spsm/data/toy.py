@@ -417,7 +417,9 @@ def _lamp(b: _Builder):
             bw = b.u(0.16, 0.26)
             base = b.box((-bw / 2, 0, -bw * 0.4), (bw / 2, bh, bw * 0.4), "base", "lamp_base")
         k = int(b.rng.integers(2, 4))
-        angles = [b.u(-0.45, -0.1), b.u(0.7, 1.2), b.u(1.8, 2.3)][:k]   # from vertical, towards +x
+        # from vertical, towards +x; the second and third arm are never mirror images (a2 + a3 != pi)
+        a2 = b.u(0.7, 1.2)
+        angles = [b.u(-0.45, -0.1), a2, _distinct(b, 1.8, 2.3, PI - a2, 0.2)][:k]
         aw = b.u(0.02, 0.03)
         p = np.array([0.0, bh - OVERLAP, 0.0])
         prev = base

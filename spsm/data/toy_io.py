@@ -48,6 +48,12 @@ def generate_category(category: str, seed: int = DEFAULT_SEED, sizes: dict | Non
     splits = np.concatenate([np.full(sizes[s], i, np.int8) for i, s in enumerate(SPLITS)])
     records = [generate_shape_record(category, i, seed)
                for i in tqdm(range(len(splits)), desc=f"toy {category}", disable=not progress)]
+    return _record_arrays(category, records, seed, splits)
+
+
+def _record_arrays(category: str, records: list[dict], seed: int, splits=None) -> dict[str, np.ndarray]:
+    if splits is None:
+        splits = np.zeros(len(records), np.int8)
     labels = sorted({l for r in records for l in r["labels"]})
     nodes = sorted(HIERARCHY[category])
     families = sorted({r["family"] for r in records})
@@ -127,6 +133,16 @@ def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
         truth = GroundTruth(families[arrays["family"][s]], groups, contacts)
         shapes.append(Shape(parts, name=name, category=category, hierarchy=tree, truth=truth))
     return shapes
+
+
+def toy_shape(category: str, index: int, seed: int = DEFAULT_SEED) -> Shape:
+    """One freshly generated toy shape (any index, also beyond the shipped splits)."""
+    check_category(category)
+    arrays = _record_arrays(category, [generate_shape_record(category, index, seed)], seed)
+    arrays["meta"] = json.loads(str(arrays["meta"]))
+    shape = shapes_from_arrays(arrays)[0]
+    shape.name = f"{category}-seed{seed}-{index:05d}"
+    return shape
 
 
 def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:

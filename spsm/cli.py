@@ -1,0 +1,134 @@
+"""The ``spsm`` command line (DESIGN section 4).
+
+Every command takes ``--json`` and then prints one JSON object last.  Bad input raises an
+``SpsmError``; it is printed as one sentence, without a traceback, and the exit code is 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+from . import __version__
+from .data.toy import CATEGORIES, DEFAULT_SEED
+from .errors import SpsmError, UnknownNameError
+
+
+def _categories(name: str) -> list[str]:
+    if name == "all":
+        return list(CATEGORIES)
+    if name not in CATEGORIES:
+        raise UnknownNameError(f"unknown category {name!r}; choose one of {', '.join(CATEGORIES)} or all.")
+    return [name]
+
+
+def _per_category(name: str, run) -> dict:
+    """``run(category)`` for one category, or a map category -> result for ``all``."""
+    cats = _categories(name)
+    results = {c: run(c) for c in cats}
+    return results if name == "all" else results[cats[0]]
+
+
+def _print_table(result: dict, category: str) -> None:
+    rows = result if category == "all" else {category: result}
+    for cat, obj in rows.items():
+        items = ", ".join(f"{k} {v}" for k, v in obj.items())
+        print(f"{cat:8s} {items}")
+
+
+# ------------------------------------------------------------------------------------ data
+def cmd_data(args) -> dict:
+    """Load toy data, extract slot graphs, score extraction against the ground truth."""
+    from .config import ExtractionConfig
+    from .data.toy_io import check_split, load_toy
+    from .metrics.extraction import score_extraction
+
+    check_split(args.split)
+    if args.limit is not None and args.limit <= 0:
+        raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
+
+    def run(category):
+        shapes = load_toy(category, args.split, root=args.data)[: args.limit]
+        return score_extraction(shapes, config, progress=not args.quiet, desc=f"{category}/{args.split}").summary()
+
+    return _per_category(args.category, run)
+
+
+# -------------------------------------------------------------------------------- toy-data
+def cmd_toy_data(args) -> dict:
+    """Regenerate the toy dataset from its seed; check it against the shipped files or write it."""
+    import numpy as np
+
+    from .data.toy_io import TOY_DATA_DIR, generate_category, read_category, write_category
+    from pathlib import Path
+
+    out = Path(args.out) if args.out else TOY_DATA_DIR
+    result = {}
+    for category in _categories(args.category):
+        arrays = generate_category(category, seed=args.seed, progress=not args.quiet)
+        path = out / f"{category}.npz"
+        if args.write:
+            write_category(arrays, path)
+            result[category] = {"written": str(path), "shapes": int(len(arrays["split"]))}
+        else:
+            shipped = read_category(path)
+            same = all(np.array_equal(arrays[k], shipped[k]) for k in arrays if k != "meta")
+            same = same and json.loads(str(arrays["meta"])) == shipped["meta"]
+            result[category] = {"matches_shipped": bool(same), "shapes": int(len(arrays["split"]))}
+    return result
+
+
+# ------------------------------------------------------------------------------------ main
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
+    p.add_argument("--version", action="version", version=f"spsm {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def common(sp):
+        sp.add_argument("--json", action="store_true", help="print one JSON object last")
+        sp.add_argument("--quiet", action="store_true", help="no progress bars")
+
+    sp = sub.add_parser("data", help="extract slot graphs and score them against the toy ground truth")
+    sp.add_argument("--category", default="all", help="chair, table, storage, lamp or all (default)")
+    sp.add_argument("--split", default="test", help="train, val or test (default)")
+    sp.add_argument("--limit", type=int, default=None, help="only the first N shapes of each split")
+    sp.add_argument("--points", type=int, default=None, help="points per part (default: the paper's 3000)")
+    sp.add_argument("--data", default=None, help="folder of category files in the toy_data format")
+    common(sp)
+    sp.set_defaults(run=cmd_data)
+
+    sp = sub.add_parser("toy-data", help="regenerate the toy dataset from its seed (check or --write)")
+    sp.add_argument("--category", default="all")
+    sp.add_argument("--seed", type=int, default=DEFAULT_SEED)
+    sp.add_argument("--write", action="store_true", help="write the files instead of checking them")
+    sp.add_argument("--out", default=None, help="folder to write to or check (default: the shipped toy_data)")
+    common(sp)
+    sp.set_defaults(run=cmd_toy_data)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    start = time.perf_counter()
+    try:
+        result = args.run(args)
+    except SpsmError as exc:
+        print(f"spsm {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"spsm {args.command}: interrupted", file=sys.stderr)
+        return 130
+    if args.json:
+        print(json.dumps(result, sort_keys=False))
+    else:
+        _print_table(result, getattr(args, "category", ""))
+        print(f"({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
