@@ -209,7 +209,7 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
     ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
 
     # Everything of part i sits in a Group placed at its centre, so explode moves the group only.
-    parts, wires, fills, part_lines, groups = [], [], [], [], []
+    parts, wires, fills, part_lines, groups, edge_count = [], [], [], [], [], []
     for i in range(n):
         mesh = meshes[i].copy()
         mesh.apply_translation(-centres[i])
@@ -220,6 +220,7 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
             fills.append((k, box_fill(local_lo[k], local_hi[k], part_colour(i), 0.45)))
             children += [wires[-1][1], fills[-1][1]]
         mine = pe[slot_part[pe[:, 0]] == i]
+        edge_count.append(len(mine))
         part_lines.append(line_segments(edge_segments(slot_mid - centres[i], mine),
                                         (0.3, 0.3, 0.3), 1.5))
         children.append(part_lines[-1])
@@ -259,7 +260,7 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
             wire.material.linewidth = 3.0 if picked >= 0 and mine[k] else 1.5
             fill.visible = bool(show_slots.value and picked >= 0 and mine[k])
         for i, line in enumerate(part_lines):
-            line.visible = bool(len(pe)) and (show_part_edges.value or picked == i)
+            line.visible = bool(edge_count[i]) and (show_part_edges.value or picked == i)
             line.material.color = _hex((0.15, 0.15, 0.15) if picked in (-1, i) else mix((0.3, 0.3, 0.3), WHITE, DIM))
         contact.visible = bool(show_contacts.value and len(ce))
         touching = mine[ce].any(1) if len(ce) else np.zeros(0, bool)
