@@ -51,7 +51,7 @@ def _path(a: int, b: int, edges, allowed: set) -> bool:
         v = stack.pop()
         if v == b:
             return True
-        for w in nbr.get(v, ()) - seen:
+        for w in nbr.get(v, set()) - seen:
             seen.add(w)
             stack.append(w)
     return False

@@ -1,0 +1,41 @@
+"""The project as a user meets it: dependencies listed alike, entry points that run."""
+
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _name(spec: str) -> str:
+    return re.split(r"[<>=!~ \[]", spec.strip(), maxsplit=1)[0].lower()
+
+
+def test_pyproject_and_environment_list_the_same_dependencies():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    wanted = {_name(d) for d in project["dependencies"] + project["optional-dependencies"]["test"]}
+    conda = set()
+    text = (ROOT / "environment.yml").read_text()
+    for line in text[text.index("dependencies:"):].splitlines():
+        m = re.match(r"  - ([A-Za-z][A-Za-z0-9_.-]*)", line)   # top-level conda entries, not pip's
+        if m and m.group(1) not in ("pip", "python"):
+            conda.add(m.group(1).lower())
+    conda = {"torch" if n == "pytorch" else n for n in conda}
+    assert conda == wanted
+
+
+def test_torch_range_admits_the_cpu_wheel_on_disk():
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    torch = next(d for d in deps if _name(d) == "torch")
+    from packaging.specifiers import SpecifierSet
+
+    assert "2.13.0" in SpecifierSet(torch[len("torch"):])
+
+
+def test_python_dash_m_and_console_script_agree():
+    out = subprocess.run([sys.executable, "-m", "spsm", "--version"], capture_output=True, text=True, check=True)
+    import spsm
+
+    assert out.stdout.strip() == f"spsm {spsm.__version__}"
