@@ -81,6 +81,35 @@ def cmd_toy_data(args) -> dict:
     return result
 
 
+# ------------------------------------------------------------------------------------ demo
+def cmd_demo(args) -> dict:
+    """The main job: a few toy shapes per category to slot graphs, written to ``out/demo/``."""
+    from pathlib import Path
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from tqdm.auto import tqdm
+
+    from .data.toy_io import load_toy
+    from .slots.extract import extract_slot_graph
+    from .viz.still import gallery
+
+    if args.per_category <= 0:
+        raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
+    out = Path(args.out)
+    cats = _categories(args.category)
+    jobs = [(c, s) for c in cats for s in load_toy(c, "test")[: args.per_category]]
+    graphs = []
+    for category, shape in tqdm(jobs, desc="demo", disable=args.quiet):
+        graphs.append(extract_slot_graph(shape))
+    titles = [f"{g.name}\n{g.num_parts} parts, {len(g.contacts)} contacts" for g in graphs]
+    png = out / "gallery.png"
+    gallery(graphs, ncols=args.per_category * 2 if len(cats) > 1 else 4, titles=titles, path=png)
+    return {"shapes": len(graphs), "out": str(out), "gallery": str(png),
+            "contacts_mean": round(sum(len(g.contacts) for g in graphs) / len(graphs), 2)}
+
+
 # ------------------------------------------------------------------------------------ main
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
@@ -99,6 +128,13 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--data", default=None, help="folder of category files in the toy_data format")
     common(sp)
     sp.set_defaults(run=cmd_data)
+
+    sp = sub.add_parser("demo", help="the main job: toy shapes to slot graphs and pictures in out/demo/")
+    sp.add_argument("--category", default="all")
+    sp.add_argument("--per-category", type=int, default=2, help="shapes per category (default 2)")
+    sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    common(sp)
+    sp.set_defaults(run=cmd_demo)
 
     sp = sub.add_parser("toy-data", help="regenerate the toy dataset from its seed (check or --write)")
     sp.add_argument("--category", default="all")
@@ -122,6 +158,8 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"spsm {args.command}: interrupted", file=sys.stderr)
         return 130
+    if args.command == "demo":
+        result["seconds"] = round(time.perf_counter() - start, 2)
     if args.json:
         print(json.dumps(result, sort_keys=False))
     else:
