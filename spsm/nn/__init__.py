@@ -1,0 +1,4 @@
+"""Neural networks of Sec. 4.3 and Sec. 5: the slot-graph encoder and the where / what / how modules."""
+
+from .batch import GraphBatch, batch_graphs
+from .encoder import SlotGraphEncoder
