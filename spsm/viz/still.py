@@ -56,14 +56,14 @@ def draw_meshes(ax, meshes, colours=None, alpha=0.35, offsets=None, outline=True
         poly = Poly3DCollection(v[np.asarray(mesh.faces)], facecolors=[(*colours[i], a)],
                                 edgecolors="none", linewidths=0.0, zorder=1)
         poly.set_gid(f"part:{i}")
-        ax.add_collection3d(poly)
+        ax.add_collection3d(poly, autolim=False)
         out.append(poly)
         if outline:
             seg = outline_segments(mesh) + shift
             line = Line3DCollection(seg, colors=[(*mix(colours[i], BLACK, 0.35), min(1.0, 0.4 + a))],
                                     linewidths=0.6, zorder=1.5)
             line.set_gid(f"outline:{i}")
-            ax.add_collection3d(line)
+            ax.add_collection3d(line, autolim=False)
     return out
 
 
@@ -74,7 +74,7 @@ def draw_segments(ax, segments, colour=BLACK, linewidth=1.0, alpha=1.0, gid=None
     line = Line3DCollection(seg, colors=[rgba], linewidths=linewidth, linestyles=linestyle, zorder=zorder)
     if gid:
         line.set_gid(gid)
-    ax.add_collection3d(line)
+    ax.add_collection3d(line, autolim=False)
     return line
 
 
