@@ -237,3 +237,18 @@ def test_slot_graph_widget_explode_moves_groups_and_contact_edges(graph):
     pos = np.array([g.position for g in view.objects["groups"]])
     centres = np.asarray(graph.part_centres)
     assert np.allclose(pos, centres + 0.6 * (centres - 0.5 * (centres.min(0) + centres.max(0))), atol=1e-6)
+
+
+# ------------------------------------------------------------------------------ layering
+def test_nothing_upstream_imports_viz_and_pythreejs_stays_in_widgets():
+    import re
+    from pathlib import Path
+
+    root = Path(spsm.__file__).parent
+    for path in root.rglob("*.py"):
+        text = path.read_text()
+        rel = path.relative_to(root).as_posix()
+        if not rel.startswith("viz/"):
+            assert not re.search(r"^\s*(from|import)\s+(spsm\.viz|\.+viz)\b", text, re.M), rel
+        if rel != "viz/widgets.py":
+            assert not re.search(r"^\s*(from|import)\s+pythreejs\b", text, re.M), rel

@@ -139,7 +139,7 @@ def make_renderer(objects, bounds, width: int = WIDTH, height: int = HEIGHT, bac
     centre = bounds.mean(0)
     radius = max(float(np.linalg.norm(bounds[1] - bounds[0])) / 2, 1e-3)
     direction = np.array([-0.75, 0.55, 1.2])
-    eye = centre + 2.6 * radius * direction / np.linalg.norm(direction)
+    eye = centre + 2.9 * radius * direction / np.linalg.norm(direction)
     light = p3.DirectionalLight(color="white", intensity=0.55, position=(0.3, 1.0, 0.5))
     camera = p3.PerspectiveCamera(position=tuple(map(float, eye)), up=(0.0, 1.0, 0.0), fov=40,
                                   aspect=width / height, near=radius / 50, far=radius * 50, children=[light])
