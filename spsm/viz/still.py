@@ -23,7 +23,7 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
 from ..data.atomic import atomic_path
 from .palette import mix, part_colour
-from .scene import (as_parts, bounds_of, box_segments, edge_segments, explode_offsets, mesh_centres,
+from .scene import (as_parts, box_segments, edge_segments, explode_offsets, mesh_centres,
                     outline_segments, slot_boxes_world, slot_centres)
 
 ELEV, AZIM = 18.0, -55.0     # default view: a little from above, front-left (x right, z towards you)
