@@ -27,14 +27,16 @@ class SlotGraphEncoder(nn.Module):
         if rounds % 2:
             raise ValueError(f"the encoder needs an even number of rounds (Sec. 4.3), got {rounds}.")
         self.rounds, self.highlight = rounds, highlight
-        self.f_init = mlp(SLOT_FEATURES + highlight, node_dim)
-        self.f_msg = nn.ModuleList(mlp(4 * node_dim, node_dim) for _ in range(rounds))
-        self.f_update = nn.ModuleList(mlp(3 * node_dim, node_dim) for _ in range(rounds))
+        # Hidden widths are not in the paper: the node MLPs are node_dim wide, the graph MLPs graph_dim.
+        n, g = node_dim, graph_dim
+        self.f_init = mlp(SLOT_FEATURES + highlight, n, hidden=n)
+        self.f_msg = nn.ModuleList(mlp(4 * n, n, hidden=n) for _ in range(rounds))
+        self.f_update = nn.ModuleList(mlp(3 * n, n, hidden=n) for _ in range(rounds))
         readouts = rounds // 2 + 1          # rounds 0, 2, ..., T
-        self.f_node = mlp(readouts * node_dim, node_dim)
-        self.f_project = nn.ModuleList(mlp(node_dim, graph_dim) for _ in range(readouts))
-        self.f_gate = nn.ModuleList(mlp(node_dim, graph_dim) for _ in range(readouts))
-        self.f_graph = mlp(readouts * graph_dim, graph_dim)
+        self.f_node = mlp(readouts * n, n, hidden=n)
+        self.f_project = nn.ModuleList(mlp(n, g, hidden=g) for _ in range(readouts))
+        self.f_gate = nn.ModuleList(mlp(n, g, hidden=g) for _ in range(readouts))
+        self.f_graph = mlp(readouts * g, g, hidden=g)
 
     # -- message passing, one round -------------------------------------------------------------
     def message(self, t: int, h: torch.Tensor, h0: torch.Tensor, edges: torch.Tensor) -> torch.Tensor:

@@ -1,0 +1,54 @@
+"""Module metrics of Sec. 7 on teacher-forcing steps of held-out shapes (0-100).
+
+- Attach Acc: given the first target slot, the where module selects exactly V_target.
+- Avg Rank: the mean percentile rank of the true clique among all cliques of the bank, by the what
+  module's likelihood (100 = always first).
+- Edge Acc: the how module's one-to-one assignment is exactly E_target.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+
+@torch.no_grad()
+def attach_accuracy(where, steps) -> float:
+    where.eval()
+    hits = 0
+    for s in steps:
+        chosen, _, _ = where.select(s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])
+        hits += set(chosen) == set(int(v) for v in s.target_slots)
+    return 100.0 * hits / max(len(steps), 1)
+
+
+@torch.no_grad()
+def average_rank(what, steps, bank, chunk: int = 64) -> float:
+    """Mean percentile rank: the share of bank cliques scored worse than the true one."""
+    what.eval()
+    names = {c.name: k for k, c in enumerate(bank)}
+    x = torch.cat([what.embed(bank[i:i + 256]) for i in range(0, len(bank), 256)])
+    ranks = []
+    for i in range(0, len(steps), chunk):
+        part = steps[i:i + chunk]
+        mix = what.mixture(part)
+        for b, s in enumerate(part):
+            one = tuple(t[b:b + 1].expand(len(bank), *t.shape[1:]) for t in mix)
+            from ..nn.what import mixture_nll
+
+            nll = mixture_nll(x, *one)
+            true = nll[names[f"{s.graph.name}[{s.target_part}]"]]
+            ranks.append(float((nll > true).float().mean()))
+    return 100.0 * float(np.mean(ranks))
+
+
+@torch.no_grad()
+def edge_accuracy(how, steps) -> float:
+    how.eval()
+    hits = 0
+    for s in steps:
+        clique = s.graph.clique(s.target_part)
+        pairs, _, _ = how.attach(s.graph, s.partial_slots, s.target_slots, clique)
+        got = {(v, int(s.clique_slots[c])) for v, c in pairs}
+        hits += got == {(int(a), int(b)) for a, b in s.target_edges}
+    return 100.0 * hits / max(len(steps), 1)

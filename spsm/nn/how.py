@@ -1,0 +1,76 @@
+"""How to attach? (Sec. 5): which slot of V_target joins which slot of the retrieved clique.
+
+    p(e_ij | G', V_target, C_target) = f_edge(h_u_ij, h'_u_ji)
+
+h from an encoder over G' (V_target highlighted), h' from an encoder over C_target.  In training,
+V_target is augmented with random unattached slots of G' (Sec. 5), whose pairs are all negatives.
+When V_target and C_target both have one slot the module is skipped: they must connect.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from scipy.optimize import linear_sum_assignment
+from torch import nn
+
+from .batch import batch_graphs
+from .encoder import SlotGraphEncoder
+from .mlp import mlp
+
+
+class HowModule(nn.Module):
+    def __init__(self, rounds: int = 10, clique_rounds: int = 4, node_dim: int = 64, graph_dim: int = 128):
+        super().__init__()
+        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
+        self.f_edge = mlp(2 * node_dim, 1)
+
+    def pair_logits(self, graphs, partial_slots, v_slots, cliques):
+        """Per case, a (|V|, |C|) logit matrix for the slots ``v_slots`` of G' and the clique's slots."""
+        hl = [np.isin(p, v).astype(np.float32)[:, None] for p, v in zip(partial_slots, v_slots)]
+        b = batch_graphs(graphs, highlights=hl, nodes=partial_slots)
+        h, _, _ = self.encoder(b)
+        bc = batch_graphs(cliques, use_contacts=False)
+        hc, _, _ = self.clique_encoder(bc)
+        off, offc = b.offsets(), bc.offsets()
+        out = []
+        for k, (p, v) in enumerate(zip(partial_slots, v_slots)):
+            local = torch.from_numpy(np.searchsorted(p, v)) + off[k]
+            hv = h[local]
+            hq = hc[offc[k]:offc[k + 1]]
+            pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
+            out.append(self.f_edge(pairs).squeeze(2))
+        return out
+
+    def loss(self, steps, rng: np.random.Generator, extra: int = 2) -> torch.Tensor:
+        graphs, partial, vs, cliques, labels = [], [], [], [], []
+        for s in steps:
+            free = np.setdiff1d(s.unattached(), s.target_slots)
+            add = rng.choice(free, size=min(extra, len(free)), replace=False) if len(free) else free
+            v = np.sort(np.concatenate([s.target_slots, add]).astype(np.int64))
+            clique = s.clique_slots
+            y = np.zeros((len(v), len(clique)), np.float32)
+            for a, b in s.target_edges:
+                y[np.searchsorted(v, a), np.searchsorted(clique, b)] = 1
+            graphs.append(s.graph)
+            partial.append(s.partial_slots)
+            vs.append(v)
+            cliques.append(s.graph.clique(s.target_part))
+            labels.append(torch.from_numpy(y))
+        logits = self.pair_logits(graphs, partial, vs, cliques)
+        return torch.stack([F.binary_cross_entropy_with_logits(l, y) for l, y in zip(logits, labels)]).mean()
+
+    @torch.no_grad()
+    def attach(self, graph, partial_slots, v_target, clique):
+        """(pairs (v slot id, clique slot index), their probabilities, the full probability matrix).
+
+        One-to-one assignment of V_target to clique slots maximising the summed log probability.
+        """
+        v_target = np.sort(np.asarray(v_target, np.int64))
+        if len(v_target) == 1 and clique.num_slots == 1:
+            return [(int(v_target[0]), 0)], [1.0], np.ones((1, 1))
+        p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique])[0]).numpy()
+        rows, cols = linear_sum_assignment(-np.log(np.clip(p, 1e-9, 1)))
+        return [(int(v_target[r]), int(c)) for r, c in zip(rows, cols)], [float(p[r, c]) for r, c in zip(rows, cols)], p

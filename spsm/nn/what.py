@@ -1,0 +1,83 @@
+"""What to attach? (Sec. 5, supp. B): an embedding of part cliques and a mixture density over it.
+
+    X_C = f_emb(h_C)                                  h_C: graph feature of the clique alone
+    P(X | G', V_target) = MDN(h_G', h_G'_target)      V_target highlighted; h_G'_target = readout over V_target
+    l(X_C) = -log sum_k pi_k N(X_C | mu_k, sigma_k^2) (supp. B)
+    L = max(m + l(X_target) - l(X_negative), 0),  m = 20, semi-hard negatives among 32 random cliques
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from torch import nn
+
+from .batch import batch_graphs
+from .encoder import SlotGraphEncoder
+from .mlp import mlp
+
+
+def mixture_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
+    """l(X) = -log sum_k pi_k N(X | mu_k, diag sigma_k^2) (supp. B), for x (B, D) against (B, K, ...)."""
+    d = x.shape[-1]
+    z = (x.unsqueeze(1) - mu) / log_sigma.exp()
+    log_n = -0.5 * (z ** 2).sum(-1) - log_sigma.sum(-1) - 0.5 * d * math.log(2 * math.pi)
+    return -torch.logsumexp(log_pi + log_n, dim=1)
+
+
+def triplet_loss(nll_pos: torch.Tensor, nll_neg: torch.Tensor, margin: float = 20.0) -> torch.Tensor:
+    """max(m + l(X_target) - l(X_negative), 0) (supp. B)."""
+    return torch.clamp(margin + nll_pos - nll_neg, min=0.0)
+
+
+class WhatModule(nn.Module):
+    def __init__(self, rounds: int = 10, clique_rounds: int = 4, emb_dim: int = 32, components: int = 10,
+                 margin: float = 20.0, node_dim: int = 64, graph_dim: int = 128):
+        super().__init__()
+        self.k, self.d, self.margin = components, emb_dim, margin
+        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
+        self.f_emb = mlp(graph_dim, emb_dim)
+        self.mdn = mlp(2 * graph_dim, components * (1 + 2 * emb_dim))
+
+    def embed(self, cliques) -> torch.Tensor:
+        """X_C for a list of part cliques (one-part slot graphs)."""
+        _, g, _ = self.clique_encoder(batch_graphs(cliques, use_contacts=False))
+        return self.f_emb(g)
+
+    def mixture(self, steps):
+        """(log pi, mu, log sigma) of the MDN for each step's (G', V_target)."""
+        graphs, nodes, hl = [], [], []
+        for s in steps:
+            graphs.append(s.graph)
+            nodes.append(s.partial_slots)
+            hl.append(np.isin(s.partial_slots, s.target_slots).astype(np.float32)[:, None])
+        b = batch_graphs(graphs, highlights=hl, nodes=nodes)
+        _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0))
+        out = self.mdn(torch.cat([g, g_target], 1))
+        log_pi = torch.log_softmax(out[:, : self.k], 1)
+        mu = out[:, self.k: self.k * (1 + self.d)].reshape(-1, self.k, self.d)
+        log_sigma = out[:, self.k * (1 + self.d):].reshape(-1, self.k, self.d).clamp(-5.0, 3.0)
+        return log_pi, mu, log_sigma
+
+    def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
+        return mixture_nll(x, *mixture)
+
+    def loss(self, steps, bank, rng: np.random.Generator, negatives: int = 32) -> torch.Tensor:
+        """Triplet loss with one semi-hard negative per step among ``negatives`` random bank cliques."""
+        mix = self.mixture(steps)
+        pos = self.embed([s.graph.clique(s.target_part) for s in steps])
+        pick = rng.integers(len(bank), size=negatives)
+        neg = self.embed([bank[int(i)] for i in pick])
+        nll_pos = self.nll(mix, pos)                                                       # (B,)
+        nll_neg = mixture_nll(neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
+                              *(t.repeat_interleave(negatives, 0) for t in mix)).reshape(len(steps), negatives)
+        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)                  # (B, negatives)
+        same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
+        usable = (losses.detach() > 0) & ~torch.from_numpy(same)
+        # semi-hard: a random negative with non-zero loss when there is one (supp. B)
+        noise = torch.from_numpy(rng.random(losses.shape)).float()
+        choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)
+        return losses.gather(1, choice[:, None]).mean()

@@ -1,0 +1,99 @@
+"""Where to attach? (Sec. 5): pick the slots V_target of G' that the next part attaches to.
+
+Autoregressive over V_target, already chosen slots highlighted with a one-hot input bit:
+
+    p(V_target | G') = prod_i p_cont^i * p_next^i[V_target,i]
+    p_cont^i = p_continue(h_G' | V^i)  for i < |V_target|,  1 - p_continue  for the last factor
+    p_next^i = softmax over unattached, unchosen slots of f_next(h_u | V^i)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from .batch import batch_graphs
+from .encoder import SlotGraphEncoder
+from .mlp import mlp
+
+
+def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, num_segments: int) -> torch.Tensor:
+    """log sum exp of ``values`` within each segment (the softmax denominator of p_next)."""
+    top = torch.full((num_segments,), -torch.inf).scatter_reduce(0, segment, values.detach(), "amax")
+    top = torch.where(torch.isfinite(top), top, torch.zeros_like(top))
+    total = torch.zeros(num_segments).index_add(0, segment, torch.exp(values - top[segment]))
+    return torch.log(total.clamp_min(1e-30)) + top
+
+
+class WhereModule(nn.Module):
+    def __init__(self, rounds: int = 10, node_dim: int = 64, graph_dim: int = 128):
+        super().__init__()
+        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.f_continue = mlp(graph_dim, 1)
+        self.f_next = mlp(node_dim, 1)
+
+    def score(self, graphs, nodes, chosen):
+        """For each (graph, kept slots, chosen local indices): continue logit and per-slot next logits."""
+        highlights = []
+        for keep, ch in zip(nodes, chosen):
+            h = np.zeros((len(keep), 1), np.float32)
+            h[list(ch), 0] = 1
+            highlights.append(h)
+        b = batch_graphs(graphs, highlights=highlights, nodes=nodes)
+        node_feat, graph_feat, _ = self.encoder(b)
+        return self.f_continue(graph_feat).squeeze(1), self.f_next(node_feat).squeeze(1), b.offsets()
+
+    def loss(self, steps, rng: np.random.Generator) -> torch.Tensor:
+        """Negative log of the factorised likelihood, V_target in a random order, mean over steps."""
+        graphs, nodes, chosen, cands, nexts = [], [], [], [], []
+        owner = []
+        for k, s in enumerate(steps):
+            local = {int(v): i for i, v in enumerate(s.partial_slots)}
+            order = [local[int(v)] for v in rng.permutation(s.target_slots)]
+            free = [local[int(v)] for v in s.unattached()]
+            for i in range(len(order) + 1):
+                graphs.append(s.graph)
+                nodes.append(s.partial_slots)
+                chosen.append(order[:i])
+                cands.append([f for f in free if f not in order[:i]])
+                nexts.append(order[i] if i < len(order) else -1)
+                owner.append(k)
+        cont, nxt, off = self.score(graphs, nodes, chosen)
+        is_last = torch.tensor([n < 0 for n in nexts])
+        # -log(1 - p_continue) for the last factor, -log p_continue - log p_next otherwise
+        terms = torch.where(is_last, F.softplus(cont), F.softplus(-cont))
+        q_of = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0 for _ in cands[q]], dtype=torch.long)
+        node_of = torch.tensor([int(off[q]) + c for q in range(len(graphs)) if nexts[q] >= 0 for c in cands[q]],
+                               dtype=torch.long)
+        target_node = torch.tensor([int(off[q]) + nexts[q] for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long)
+        picked = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long)
+        if len(picked):
+            terms = terms.index_add(0, picked, segment_logsumexp(nxt[node_of], q_of, len(graphs))[picked] - nxt[target_node])
+        per_step = torch.zeros(len(steps)).index_add_(0, torch.tensor(owner), terms)
+        return per_step.mean()
+
+    @torch.no_grad()
+    def select(self, graph, partial_slots, free_slots, first=None, max_slots: int | None = None):
+        """MAP selection: (chosen slot ids, p_continue at each step, p_next of each chosen slot).
+
+        ``first`` starts the selection (Attach Acc of Sec. 7 gives the module the first target slot).
+        """
+        local = {int(v): i for i, v in enumerate(partial_slots)}
+        chosen = [] if first is None else [local[int(first)]]
+        free = [local[int(v)] for v in free_slots]
+        p_conts, p_nexts = [], []
+        limit = max_slots or len(free)
+        while True:
+            cont, nxt, _ = self.score([graph], [partial_slots], [chosen])
+            p_cont = float(torch.sigmoid(cont[0]))
+            p_conts.append(p_cont)
+            cand = [f for f in free if f not in chosen]
+            if p_cont < 0.5 or not cand or len(chosen) >= limit:
+                break
+            probs = torch.softmax(nxt[torch.tensor(cand)], 0)
+            k = int(probs.argmax())
+            chosen.append(cand[k])
+            p_nexts.append(float(probs[k]))
+        return [int(partial_slots[c]) for c in chosen], p_conts, p_nexts

@@ -1,0 +1,51 @@
+"""Checkpoints are data, not code: state dicts + config + version, read with weights_only=True."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+
+from .. import __version__
+from ..data.atomic import atomic_path
+from ..errors import SpsmError
+
+
+class CheckpointError(SpsmError):
+    """A checkpoint is missing, corrupt, unsafe or made for another configuration."""
+
+
+def save_checkpoint(path, states: dict, config: dict, extra: dict | None = None, half: bool = True) -> Path:
+    """Write {module name: state dict} with the config; floats stored as fp16 when ``half``."""
+    def pack(sd):
+        return {k: (v.half() if half and v.is_floating_point() else v).contiguous() for k, v in sd.items()}
+
+    payload = {"spsm": __version__, "format": 1, "config": config, "extra": extra or {},
+               "states": {name: pack(sd) for name, sd in states.items()}}
+    with atomic_path(path, suffix=".pt") as tmp:
+        torch.save(payload, tmp)
+    return Path(path)
+
+
+def load_checkpoint(path) -> dict:
+    """The checkpoint's payload, with one clear sentence for every way it can be unusable."""
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"checkpoint {path} does not exist.")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:   # unpickling errors, truncated zips, unsafe globals
+        kind = "holds code or objects that are not plain tensors" if "weights_only" in str(exc) or "global" in str(exc) \
+            else "is corrupt or not a torch file"
+        raise CheckpointError(f"checkpoint {path} {kind}; refusing to load it.") from None
+    if not isinstance(payload, dict) or payload.get("format") != 1 or "states" not in payload:
+        raise CheckpointError(f"checkpoint {path} is not an spsm checkpoint.")
+    return payload
+
+
+def restore(module: torch.nn.Module, state: dict, path, name: str) -> None:
+    """Load a state dict (stored in fp16 or fp32) into ``module``, naming the mismatch if any."""
+    try:
+        module.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in state.items()})
+    except RuntimeError:
+        raise CheckpointError(f"checkpoint {path}: the {name} weights do not fit this model's configuration.") from None

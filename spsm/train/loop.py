@@ -1,0 +1,102 @@
+"""Training of the where / what / how modules with teacher forcing (Sec. 5), Adam, batch 32 (supp. D).
+
+Each module trains on its own stream of teacher-forcing steps, is scored on fixed validation steps
+after every epoch with its Sec. 7 metric, and the best epoch's weights are kept.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from tqdm.auto import tqdm
+
+from ..metrics.modules import attach_accuracy, average_rank, edge_accuracy
+from ..nn.how import HowModule
+from ..nn.what import WhatModule
+from ..nn.where import WhereModule
+from .config import ModelConfig, TrainConfig
+from .samples import TeacherForcingSamples
+
+MODULES = ("where", "what", "how")
+METRIC = {"where": "attach_acc", "what": "avg_rank", "how": "edge_acc"}
+
+
+def build_module(name: str, mc: ModelConfig) -> torch.nn.Module:
+    if name == "where":
+        return WhereModule(mc.rounds, mc.node_dim, mc.graph_dim)
+    if name == "what":
+        return WhatModule(mc.rounds, mc.clique_rounds, mc.emb_dim, mc.components, mc.margin, mc.node_dim, mc.graph_dim)
+    if name == "how":
+        return HowModule(mc.rounds, mc.clique_rounds, mc.node_dim, mc.graph_dim)
+    raise ValueError(f"unknown module {name!r}; choose one of {', '.join(MODULES)}.")
+
+
+def bank_of(graphs) -> list:
+    """The retrieval bank: every part clique of every graph (Sec. 5)."""
+    return [g.clique(i) for g in graphs for i in range(g.num_parts)]
+
+
+def score_module(name: str, module, steps, bank=None) -> float:
+    if name == "where":
+        return attach_accuracy(module, steps)
+    if name == "what":
+        return average_rank(module, steps, bank)
+    return edge_accuracy(module, steps)
+
+
+def _loss(name, module, steps, bank, rng, tc: TrainConfig):
+    if name == "where":
+        return module.loss(steps, rng)
+    if name == "what":
+        return module.loss(steps, bank, rng, tc.negatives)
+    return module.loss(steps, rng, tc.how_extra_slots)
+
+
+@dataclass
+class History:
+    losses: list = field(default_factory=list)         # one per optimisation step
+    val: list = field(default_factory=list)            # one per epoch
+    best_epoch: int = -1
+    seconds: float = 0.0
+
+
+def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelConfig(), tc: TrainConfig = TrainConfig(),
+                 progress: bool = True, device: str = "cpu"):
+    """(trained module with its best epoch's weights, History)."""
+    torch.manual_seed(tc.seed)
+    rng = np.random.default_rng(tc.seed)
+    module = build_module(name, mc).to(device)
+    opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
+    samples = TeacherForcingSamples(train_graphs, seed=tc.seed, length=10**9)
+    val_steps = [TeacherForcingSamples(val_graphs, seed=tc.seed + 1, length=tc.val_steps)[i] for i in range(tc.val_steps)]
+    bank = bank_of(train_graphs) if name == "what" else None
+    val_bank = bank_of(val_graphs) if name == "what" else None
+    hist, best, best_state = History(), -1.0, None
+    start = time.perf_counter()
+    bar = tqdm(total=tc.epochs * tc.steps_per_epoch, desc=f"train {name}", disable=not progress)
+    k = 0
+    for epoch in range(tc.epochs):
+        module.train()
+        for _ in range(tc.steps_per_epoch):
+            steps = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
+            k += 1
+            loss = _loss(name, module, steps, bank, rng, tc)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            hist.losses.append(float(loss))
+            bar.update(1)
+            bar.set_postfix(loss=f"{float(loss):.3f}")
+        score = score_module(name, module, val_steps, val_bank)
+        hist.val.append(score)
+        if score > best:
+            best, best_state, hist.best_epoch = score, copy.deepcopy(module.state_dict()), epoch
+    bar.close()
+    module.load_state_dict(best_state)
+    module.eval()
+    hist.seconds = time.perf_counter() - start
+    return module, hist
