@@ -6,3 +6,6 @@ from .errors import DataFormatError, MeshError, ShapeRejected, SpsmError, Unknow
 from .data import CATEGORIES, SPLITS, Part, Shape, load_toy  # noqa: E402
 from .config import ExtractionConfig  # noqa: E402
 from .slots import SlotGraph, extract_slot_graph  # noqa: E402
+from .config import AssemblyConfig  # noqa: E402
+from .errors import GraphError  # noqa: E402
+from .assembly import AssembledShape, assemble, assemble_many  # noqa: E402

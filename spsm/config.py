@@ -52,3 +52,57 @@ class ExtractionConfig:
 
 
 PAPER = ExtractionConfig()
+
+
+@dataclass(frozen=True)
+class AssemblyConfig:
+    """Parameters of the assembly optimizer (Sec. 6, "Optimization Process").
+
+    The schedule numbers are the paper's.  The rest are ours or the official code's; each comment
+    says why (the measurements are in the project's assembly-findings note).
+    """
+
+    # Sec. 6: "we optimize for translation only for the first 1000 iterations, and then alternate
+    # between translation and scaling every 50 iterations for the next 500 iterations."
+    translation_iterations: int = 1000
+    alternating_iterations: int = 500
+    alternate_every: int = 50
+    # Sec. 6 says "gradient descent"; Adam at this rate is what the official code and our prototype use.
+    learning_rate: float = 0.005
+    # Not in the paper: "slots" is a least-squares start from the slot centroids (forgets the world
+    # pose but is not blind); the paper's random start ("random") falls into local minima at 1-2 %.
+    init: str = "slots"
+    # Not in the paper: the slot start matches the centroids of each slot's contact core, the points
+    # whose d_o lies in the lowest 30 % of the slot's range.  Whole-slot centroids are biased by
+    # the margin band (a leg's slot reaches down its side): 4-5 % off on the toy data, the core ~1 %.
+    start_core_share: float = 0.3
+    # The official code's random start: part offsets drawn from N(0, 0.2^2) per axis.
+    random_offset_std: float = 0.2
+    # The official code computes 100 * sum (1 - s)^4 but never adds it to the loss; without it,
+    # parts with a free end change length by 27-100 % at no cost, so we add it.
+    scale_prior_weight: float = 100.0
+    # The official code retries five times; we retry only runs whose loss stays up.
+    restarts: int = 4
+    # Not in the paper: a run counts as stuck when its RMS residual per slot point is above this
+    # (shapes are about unit size; sampling noise of a true fit is far below it).
+    restart_rms: float = 1e-3
+    # Not in the paper: restarts of the slot start jitter it by N(0, this^2) per axis.
+    restart_jitter: float = 0.02
+    # Not in the paper: the nearest neighbours q of the min are searched again when some part has
+    # moved by more than ``rematch_shift`` (a sixth of the slot point spacing at 3000 points per
+    # part) since the last search, and at least every ``rematch_every`` iterations.  In between,
+    # the matched pairs are kept (as in ICP).  rematch_every = 1 is the objective exactly as
+    # written, at every iteration; benchmarks/assembly.py measures both.
+    rematch_every: int = 50
+    rematch_shift: float = 0.002
+    # Not in the paper, off by default: stop a phase early when the loss fell by less than this
+    # share over the last ``alternate_every`` iterations (a faster option).
+    early_stop_tol: float | None = None
+    # Not in the paper: scales are kept above this so that no part collapses or flips.
+    min_scale: float = 0.05
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def replace(self, **changes) -> "AssemblyConfig":
+        return replace(self, **changes)

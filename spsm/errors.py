@@ -31,3 +31,7 @@ class UnknownNameError(SpsmError):
 
 class DataFormatError(SpsmError):
     """A data file is missing, truncated or not in the expected format."""
+
+
+class GraphError(SpsmError):
+    """A slot graph cannot be used as given (e.g. a slot with no contact edge, for assembly)."""

@@ -1,0 +1,54 @@
+"""``spsm.assemble``: poses for the parts of a slot graph (Sec. 6), with restarts."""
+
+from __future__ import annotations
+
+import torch
+
+from ..config import AssemblyConfig
+from .optimize import optimize
+from .result import AssembledShape, placement_shift
+from .starts import start
+
+
+def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *, init: str | None = None,
+                  trajectory: bool = False, record_every: int = 10, dtype=torch.float32,
+                  device="cpu") -> list[AssembledShape]:
+    """Assemble several slot graphs in one vectorised batch; results do not depend on the batch.
+
+    Each graph gets attempt 0 from ``init`` ("slots": the least-squares slot start, the default;
+    "random": the paper's random start).  A graph whose RMS residual stays above
+    ``config.restart_rms`` gets up to ``config.restarts`` more attempts (jittered or new random
+    starts, seeded by ``(seed, attempt)``); the attempt with the lowest objective is kept.
+    """
+    config = config or AssemblyConfig()
+    init = init or config.init
+    graphs = list(graphs)
+    record = record_every if trajectory else None
+    best = optimize(graphs, [start(g, init, 0, seed, config) for g in graphs], config,
+                    dtype=dtype, device=device, record_every=record)
+    attempts = [1] * len(graphs)
+    for attempt in range(1, config.restarts + 1):
+        stuck = [i for i, run in enumerate(best) if run.rms > config.restart_rms]
+        if not stuck:
+            break
+        runs = optimize([graphs[i] for i in stuck], [start(graphs[i], init, attempt, seed, config) for i in stuck],
+                        config, dtype=dtype, device=device, record_every=record)
+        for i, run in zip(stuck, runs):
+            attempts[i] += 1
+            if run.objective < best[i].objective:
+                best[i] = run
+    out = []
+    for g, run, n in zip(graphs, best, attempts):
+        shift = placement_shift(g, run.translations, run.scales)
+        frames = [(it, t + shift, s) for it, t, s in run.frames]
+        out.append(AssembledShape(g, run.translations + shift, run.scales, run.objective, run.curve,
+                                  init, n, frames))
+    return out
+
+
+def assemble(graph, seed: int = 0, config: AssemblyConfig | None = None, **options) -> AssembledShape:
+    """Poses (translation and anisotropic scale per part) that make ``graph``'s slots touch as in
+    their source shapes (Sec. 6).  Parts start centred at the origin of their own frames, so the
+    world pose of the source shape is forgotten.  Options as for ``assemble_many``; pass
+    ``trajectory=True`` to keep snapshots every ``record_every`` iterations for animation."""
+    return assemble_many([graph], seed, config, **options)[0]

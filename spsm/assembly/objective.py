@@ -1,0 +1,94 @@
+"""The assembly objective of Sec. 6, vectorised, and the per-contact reference loop.
+
+Part i is posed by T_i p = s_i * p + t_i (translation and anisotropic scale about the part's box
+centre, Sec. 6 "Optimization Process").  The objective (Sec. 6, "Objective Function") is
+
+    f(T_1 .. T_N) = sum over slots u_ij, sum over p in S_ij of ( min_{q in S_ji} |T_i p - T_j q| - d_o(p) )^2
+
+to which we add the scale prior  w * sum_i sum_axes (1 - s_i)^4  (the official code's term, which it
+computes but never adds; without it free-ended parts drift in length).
+"""
+
+from __future__ import annotations
+
+import torch
+
+from ..slots.graph import SlotGraph
+from .matching import NearestMatcher
+from .problem import Problem, check_graph
+
+
+def pose_points(problem: Problem, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
+    """T_i p for every slot point: (N, 3)."""
+    return problem.points * s[problem.point_part] + t[problem.point_part]
+
+
+def safe_norm(v: torch.Tensor) -> torch.Tensor:
+    """|v| along the last axis with gradient 0 (not NaN) where v = 0 (coincident points)."""
+    sq = (v * v).sum(-1)
+    positive = sq > 0
+    return torch.where(positive, torch.where(positive, sq, torch.ones_like(sq)).sqrt(), torch.zeros_like(sq))
+
+
+def scale_prior(s: torch.Tensor, weight: float) -> torch.Tensor:
+    """(P,) prior per part: weight * sum over axes of (1 - s)^4 (not in the paper, see module docstring)."""
+    return weight * ((1 - s) ** 4).sum(-1)
+
+
+def residuals(problem: Problem, t, s, match) -> tuple[torch.Tensor, torch.Tensor]:
+    """Per point: the offset T_i p - T_j q* to its matched point q*, and the residual |.| - d_o(p) (Sec. 6)."""
+    world = pose_points(problem, t, s)
+    offset = world - world[match]
+    return offset, safe_norm(offset) - problem.d_o
+
+
+def per_shape(problem: Problem, point_values: torch.Tensor) -> torch.Tensor:
+    """Sum a per-point quantity over the points of each graph: (B,)."""
+    out = torch.zeros(problem.num_shapes, dtype=point_values.dtype, device=point_values.device)
+    return out.index_add(0, problem.point_shape, point_values)
+
+
+def objective(problem: Problem, t, s, match=None) -> torch.Tensor:
+    """Sec. 6 objective of every graph in the batch, (B,); exact nearest neighbours unless ``match`` is given."""
+    if match is None:
+        match = NearestMatcher(problem)(pose_points(problem, t, s))
+    _, r = residuals(problem, t, s, match)
+    return per_shape(problem, r * r)
+
+
+def loss_and_grad(problem: Problem, t, s, match, prior_weight: float):
+    """Per-graph loss (objective + scale prior) and its analytic gradients for fixed matches.
+
+    With q* fixed at the current nearest point, d/dT of min_q |T_i p - T_j q| is the derivative of
+    |T_i p - T_j q*| (the min is attained there), so these are the gradients of the Sec. 6 objective.
+    """
+    offset, r = residuals(problem, t, s, match)
+    dist = r + problem.d_o
+    weight = torch.where(dist > 0, 2 * r / torch.where(dist > 0, dist, torch.ones_like(dist)), torch.zeros_like(r))
+    g = weight[:, None] * offset                               # d loss / d (T_i p), per point
+    g = g.index_add(0, match, -g)                              # ... and the matched q* pulls back
+    part_t = torch.zeros_like(t).index_add(0, problem.point_part, g)
+    part_s = torch.zeros_like(s).index_add(0, problem.point_part, g * problem.points)
+    prior = scale_prior(s, prior_weight)
+    part_s = part_s - 4 * prior_weight * (1 - s) ** 3
+    loss = per_shape(problem, r * r)
+    loss = loss.index_add(0, problem.part_shape, prior)
+    return loss, part_t, part_s
+
+
+def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
+    """The Sec. 6 objective written as the plain loop over contacts (for tests and the benchmark).
+
+    ``t`` and ``s`` are (N, 3) tensors (they may require grad); returns a scalar tensor.
+    """
+    check_graph(graph)
+    total = t.new_zeros(())
+    for a, b in graph.contact_edges:
+        for u, v in ((a, b), (b, a)):                         # both slots u_ij and u_ji of the contact
+            i, j = int(graph.slot_part[u]), int(graph.slot_part[v])
+            p = torch.as_tensor(graph.slot_points[u], dtype=t.dtype) * s[i] + t[i]
+            q = torch.as_tensor(graph.slot_points[v], dtype=t.dtype) * s[j] + t[j]
+            d_o = torch.as_tensor(graph.slot_dists[u], dtype=t.dtype)
+            nearest = safe_norm(p[:, None, :] - q[None, :, :]).min(1).values
+            total = total + ((nearest - d_o) ** 2).sum()
+    return total

@@ -1,0 +1,158 @@
+"""One attempt of the Sec. 6 optimisation for a batch of slot graphs, vectorised.
+
+Every shape of the batch runs the paper's schedule (``schedule.py``) on its own iteration count,
+so that with early stopping a converged shape can skip ahead or finish while the others go on;
+finished shapes leave the batch once they are a third of it (the tensors are re-packed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import warnings
+
+import numpy as np
+import torch
+
+from .adam import MaskedAdam
+from .matching import NearestMatcher
+from .objective import loss_and_grad, objective, pose_points
+from .problem import pack
+
+warnings.filterwarnings("ignore", message="index_reduce", category=UserWarning)
+from .schedule import SCALE, TRANSLATION, phase, total_iterations
+
+REPACK_SHARE = 1 / 3
+
+
+@dataclass
+class Run:
+    """The outcome of one attempt for one graph."""
+
+    translations: np.ndarray            # (N, 3)
+    scales: np.ndarray                  # (N, 3)
+    objective: float                    # Sec. 6 objective at the end, exact nearest neighbours
+    points: int                         # slot points (for the RMS residual)
+    curve: np.ndarray                   # loss (objective + prior) before each iteration run
+    frames: list = field(default_factory=list)   # (iteration, translations, scales) snapshots
+
+    @property
+    def rms(self) -> float:
+        return float(np.sqrt(self.objective / max(self.points, 1)))
+
+
+class _Batch:
+    """Tensors and optimizer state of the shapes still running."""
+
+    def __init__(self, graphs, ids, t, s, adam_t, adam_s, dtype, device):
+        self.graphs, self.ids = graphs, ids
+        self.problem = pack([graphs[i] for i in ids], dtype, device)
+        self.matcher = NearestMatcher(self.problem)
+        self.t, self.s, self.adam_t, self.adam_s = t, s, adam_t, adam_s
+        self.match = None
+        # the largest |p| per axis over each part's slot points: scale changes move points by at most this
+        self.reach = torch.zeros_like(t).index_reduce_(0, self.problem.point_part, self.problem.points.abs(), "amax")
+
+    def rematch(self) -> None:
+        """Search the nearest partner point of every slot point again (the min of Sec. 6)."""
+        self.match = self.matcher(pose_points(self.problem, self.t, self.s))
+        self.matched_at = (self.t.clone(), self.s.clone())
+
+    def moved(self) -> float:
+        """The largest displacement of any part's slot points since the last search (a bound)."""
+        t0, s0 = self.matched_at
+        shift = (self.t - t0).norm(dim=1) + ((self.s - s0) * self.reach).norm(dim=1)
+        return float(shift.max()) if len(shift) else 0.0
+
+    def keep(self, local: list[int], dtype, device) -> "_Batch":
+        off = self.problem.part_offset
+        parts = torch.as_tensor(np.concatenate([np.arange(off[b], off[b + 1]) for b in local]))
+        at, as_ = self.adam_t.take(parts), self.adam_s.take(parts)
+        return _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device)
+
+
+def optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", record_every: int | None = None):
+    """Run the schedule from the given start translations (list of (N, 3)); scales start at 1."""
+    total = total_iterations(config)
+    t = torch.as_tensor(np.concatenate(starts), dtype=dtype, device=device).reshape(-1, 3).clone()
+    s = torch.ones_like(t)
+    adam_t, adam_s = MaskedAdam(t, config.learning_rate), MaskedAdam(s, config.learning_rate)
+    batch = _Batch(graphs, list(range(len(graphs))), t, s, adam_t, adam_s, dtype, device)
+    its = np.zeros(len(graphs), np.int64)
+    curves = np.full((len(graphs), total), np.nan)
+    frames = [[] for _ in graphs]
+    results: dict[int, tuple] = {}
+    step = 0
+    while batch.ids:
+        p = batch.problem
+        ids = np.array(batch.ids)
+        alive = np.array([i not in results for i in ids])
+        if batch.match is None or step % config.rematch_every == 0 or batch.moved() > config.rematch_shift:
+            batch.rematch()
+        loss, g_t, g_s = loss_and_grad(p, batch.t, batch.s, batch.match, config.scale_prior_weight)
+        loss = loss.detach().cpu().numpy()
+        running = ids[alive]
+        phases = np.array([phase(int(its[i]), config) if a else "" for i, a in zip(ids, alive)])
+        if record_every:
+            for b in np.flatnonzero(alive):
+                if its[ids[b]] % record_every == 0:
+                    frames[ids[b]].append(_frame(batch, b, int(its[ids[b]])))
+        curves[running, its[running]] = loss[alive]
+        move_t = torch.as_tensor(phases == TRANSLATION, device=device)[p.part_shape]
+        move_s = torch.as_tensor(phases == SCALE, device=device)[p.part_shape]
+        batch.adam_t.step(g_t, move_t)
+        batch.adam_s.step(g_s, move_s)
+        batch.s.clamp_(min=config.min_scale)
+        its[running] += 1
+        step += 1
+        for b in np.flatnonzero(alive):
+            if _finished(ids[b], its, curves, config, total):
+                results[int(ids[b])] = _final(batch, b)
+        keep = [b for b, i in enumerate(ids) if i not in results]
+        if len(keep) < len(ids) and (not keep or len(keep) <= (1 - REPACK_SHARE) * len(ids)):
+            if not keep:
+                break
+            batch = batch.keep(keep, dtype, device)
+    out = []
+    for i, g in enumerate(graphs):
+        tr, sc = results[i]
+        obj = _exact_objective(g, tr, sc, dtype, device)
+        if record_every:
+            frames[i].append((int(its[i]), tr, sc))
+        out.append(Run(tr, sc, obj, int(sum(len(x) for x in g.slot_points)), curves[i, :its[i]], frames[i]))
+    return out
+
+
+def _finished(i, its, curves, config, total) -> bool:
+    """A shape is done at the end of the schedule, or (early stopping) when a phase stops improving."""
+    it = int(its[i])
+    if it >= total:
+        return True
+    tol, every = config.early_stop_tol, config.alternate_every
+    if tol is None or it % every or it < 2 * every:
+        return False
+    old, new = curves[i, it - every - 1], curves[i, it - 1]
+    if old - new >= tol * max(old, 1e-12):
+        return False
+    if it < config.translation_iterations:
+        its[i] = config.translation_iterations        # translation has converged: go on to the turns
+        return False
+    return True
+
+
+def _frame(batch, b, iteration):
+    off = batch.problem.part_offset
+    sl = slice(int(off[b]), int(off[b + 1]))
+    return iteration, batch.t[sl].detach().cpu().numpy().copy(), batch.s[sl].detach().cpu().numpy().copy()
+
+
+def _final(batch, b):
+    _, t, s = _frame(batch, b, 0)
+    return t.astype(np.float64), s.astype(np.float64)
+
+
+def _exact_objective(graph, t, s, dtype, device) -> float:
+    p = pack([graph], dtype, device)
+    tt = torch.as_tensor(t, dtype=dtype, device=device)
+    ss = torch.as_tensor(s, dtype=dtype, device=device)
+    return float(objective(p, tt, ss)[0])

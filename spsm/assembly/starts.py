@@ -1,0 +1,60 @@
+"""Where the parts start: the paper's random start, or a least-squares start from the slots.
+
+Both forget the world pose: every part starts centred at the origin of its own frame, plus an
+offset.  The paper (following its official code) offsets parts at random; that start falls into
+local minima where the margin band of a slot pushes back as hard as the off-patch points pull
+(1-2 % errors on benches, chairs, ladders).  The slot start instead solves, in least squares over
+all contacts (i, j),  core(S_ij) + t_i = core(S_ji) + t_j,  using only part-frame slot data,
+where core(S) is the centroid of the slot's points that actually touch (lowest d_o).  It lands
+within about 1 % of the truth, and the Sec. 6 objective finishes the job.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..slots.graph import SlotGraph
+
+
+def contact_core(points: np.ndarray, d_o: np.ndarray, share: float) -> np.ndarray:
+    """Centroid of the slot points whose d_o is in the lowest ``share`` of the slot's d_o range."""
+    d_o = np.asarray(d_o, np.float64)
+    core = d_o <= d_o.min() + share * (d_o.max() - d_o.min())
+    return np.asarray(points, np.float64)[core].mean(0)
+
+
+def slot_centroid_start(graph: SlotGraph, core_share: float = 0.3) -> np.ndarray:
+    """(N, 3) translations that best make every pair of touching slots share a contact-core centroid."""
+    n = graph.num_parts
+    rows, rhs = [], []
+    for a, b in graph.contact_edges:
+        i, j = int(graph.slot_part[a]), int(graph.slot_part[b])
+        row = np.zeros(n)
+        row[i], row[j] = 1.0, -1.0
+        rows.append(row)
+        core_a = contact_core(graph.slot_points[a], graph.slot_dists[a], core_share)
+        core_b = contact_core(graph.slot_points[b], graph.slot_dists[b], core_share)
+        rhs.append(core_b - core_a)
+    if not rows:
+        return np.zeros((n, 3))
+    # lstsq returns the minimum-norm solution: the free global translation comes out as "centred".
+    t, *_ = np.linalg.lstsq(np.array(rows), np.array(rhs, np.float64), rcond=None)
+    return t
+
+
+def random_start(num_parts: int, std: float, rng: np.random.Generator) -> np.ndarray:
+    """(N, 3) offsets drawn from N(0, std^2), the official code's random start."""
+    return rng.normal(0.0, std, size=(num_parts, 3))
+
+
+def start(graph: SlotGraph, init: str, attempt: int, seed: int, config) -> np.ndarray:
+    """The translations of one attempt; attempt 0 of the slot start is not jittered."""
+    rng = np.random.default_rng([seed, attempt])
+    if init == "random":
+        return random_start(graph.num_parts, config.random_offset_std, rng)
+    if init == "slots":
+        t = slot_centroid_start(graph, config.start_core_share)
+        if attempt > 0:
+            t = t + rng.normal(0.0, config.restart_jitter, size=t.shape)
+        return t
+    raise ValueError(f"unknown assembly start {init!r}; use 'slots' or 'random'.")
