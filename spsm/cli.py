@@ -110,6 +110,15 @@ def cmd_demo(args) -> dict:
             "contacts_mean": round(sum(len(g.contacts) for g in graphs) / len(graphs), 2)}
 
 
+# ---------------------------------------------------------------------------------- graphs
+def cmd_graphs(args) -> dict:
+    """Extract every toy shape and write the slot-graph files the networks train on."""
+    from .slots.cache import write_toy_graphs
+
+    return {c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
+            for c in _categories(args.category)}
+
+
 # ------------------------------------------------------------------------------------ main
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
@@ -135,6 +144,13 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     common(sp)
     sp.set_defaults(run=cmd_demo)
+
+    sp = sub.add_parser("graphs", help="extract all toy shapes and write toy_data/graphs/ (what training reads)")
+    sp.add_argument("--category", default="all")
+    sp.add_argument("--data", default=None, help="folder of category files (default: the shipped toy_data)")
+    sp.add_argument("--write", action="store_true", help="accepted for clarity; the command always writes")
+    common(sp)
+    sp.set_defaults(run=cmd_graphs)
 
     sp = sub.add_parser("toy-data", help="regenerate the toy dataset from its seed (check or --write)")
     sp.add_argument("--category", default="all")

@@ -1,0 +1,30 @@
+"""The shipped slot graphs (toy_data/graphs) are what extraction gives today."""
+
+import numpy as np
+import pytest
+
+import spsm
+from spsm.data.toy import CATEGORIES
+from spsm.slots.cache import load_graphs, save_graphs, toy_graphs
+
+
+@pytest.mark.parametrize("category", CATEGORIES)
+def test_shipped_graphs_match_a_fresh_extraction(category):
+    cached = toy_graphs(category, "test")
+    shapes = spsm.load_toy(category, "test")
+    assert [g.name for g in cached] == [s.name for s in shapes]
+    for k in (0, 37, 99):
+        fresh = spsm.extract_slot_graph(shapes[k])
+        g = cached[k]
+        assert g.contacts == fresh.contacts and g.symmetry_groups == fresh.symmetry_groups
+        assert np.allclose(g.features, fresh.features, atol=1e-6)
+        assert np.array_equal(g.contact_edges, fresh.contact_edges) and np.array_equal(g.part_edges, fresh.part_edges)
+
+
+def test_save_and_load_round_trip(tmp_path):
+    graphs = toy_graphs("lamp", "val")[:5]
+    path = save_graphs(graphs, ["val"] * 5, tmp_path / "g.npz")
+    back = load_graphs(path)
+    for a, b in zip(graphs, back):
+        assert a.name == b.name and a.contacts == b.contacts and np.array_equal(a.features, b.features)
+        assert a.part_labels == b.part_labels and a.symmetry_groups == b.symmetry_groups
