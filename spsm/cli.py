@@ -119,6 +119,19 @@ def cmd_graphs(args) -> dict:
             for c in _categories(args.category)}
 
 
+# --------------------------------------------------------------------------------- partnet
+def cmd_partnet(args) -> dict:
+    """Convert PartNet shape folders to the toy_data format (supp. A filters), for ``--data DIR``."""
+    from .config import ExtractionConfig
+    from .data.partnet import convert_partnet
+
+    if args.limit is not None and args.limit <= 0:
+        raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
+    return convert_partnet(args.root, args.category, args.out, splits=args.splits, config=config,
+                           limit=args.limit, progress=not args.quiet)
+
+
 # ------------------------------------------------------------------------------------ main
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
@@ -159,6 +172,17 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--out", default=None, help="folder to write to or check (default: the shipped toy_data)")
     common(sp)
     sp.set_defaults(run=cmd_toy_data)
+
+    sp = sub.add_parser("partnet", help="convert PartNet shape folders to the toy_data format (supp. A filters)")
+    sp.add_argument("--root", required=True, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)")
+    sp.add_argument("--category", required=True, help="Chair, Table, StorageFurniture or Lamp")
+    sp.add_argument("--out", required=True, help="folder to write <category>.npz to (then --data DIR reads it)")
+    sp.add_argument("--splits", default=None, help="folder of PartNet split lists <Category>.<split>.json "
+                    "(default: every shape goes to train)")
+    sp.add_argument("--limit", type=int, default=None, help="only the first N shape folders")
+    sp.add_argument("--points", type=int, default=None, help="points per part for the filters (default: 3000)")
+    common(sp)
+    sp.set_defaults(run=cmd_partnet)
     return p
 
 

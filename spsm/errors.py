@@ -35,3 +35,15 @@ class DataFormatError(SpsmError):
 
 class GraphError(SpsmError):
     """A slot graph cannot be used as given (e.g. a slot with no contact edge, for assembly)."""
+
+
+class PartNetError(DataFormatError):
+    """A PartNet shape folder is unreadable: malformed JSON, a missing .obj, an unusable mesh.
+
+    ``reason`` is a short key ("malformed-json", "missing-json", "missing-obj", "bad-mesh",
+    "other-category") so that a whole conversion can count the shapes it skipped by reason.
+    """
+
+    def __init__(self, reason: str, message: str):
+        super().__init__(message)
+        self.reason = reason

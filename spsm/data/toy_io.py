@@ -3,6 +3,8 @@
 One file per category, ``toy_data/<category>.npz`` (see ``toy_data/README.md``): every shape
 is a run of primitive rows (8 numbers each, ``spsm.data.primitives``) plus index arrays for
 labels, hierarchy nodes, contacts and symmetry groups.  Meshes are rebuilt on load.
+Real shapes (``spsm.data.partnet``) use the same file with an optional mesh block: their parts
+have ``part_kind == MESH`` and keep their triangles in ``mesh_*`` arrays (format 2, see the README).
 """
 
 from __future__ import annotations
@@ -16,11 +18,15 @@ from tqdm.auto import tqdm
 from .. import __version__
 from ..errors import DataFormatError, UnknownNameError
 from .atomic import atomic_path
+import trimesh
+
 from .primitives import primitive_mesh
 from .shape import SYMMETRY_KINDS, GroundTruth, Part, Shape
 from .toy import CATEGORIES, DEFAULT_SEED, HIERARCHY, SPLIT_SIZES, SPLITS, generate_shape_record
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 1          # primitives only: the toy files
+MESH_FORMAT_VERSION = 2     # format 1 plus the mesh block; written only when some part is a mesh
+MESH = 2                    # part_kind of a part stored as its own triangle mesh (real data)
 TOY_DATA_DIR = Path(__file__).resolve().parents[2] / "toy_data"
 
 
@@ -51,17 +57,31 @@ def generate_category(category: str, seed: int = DEFAULT_SEED, sizes: dict | Non
     return _record_arrays(category, records, seed, splits)
 
 
-def _record_arrays(category: str, records: list[dict], seed: int, splits=None) -> dict[str, np.ndarray]:
+def _record_arrays(category: str, records: list[dict], seed, splits=None, hierarchy: dict | None = None,
+                   names: list[str] | None = None) -> dict[str, np.ndarray]:
+    """The arrays of the file format for shape records (a record may carry ``meshes``, see below).
+
+    ``hierarchy`` maps node -> parent node (the toy hierarchy by default); ``names`` and records
+    without ground truth (``"truth": False``) are stored for real data only, so toy files keep
+    their exact bytes.
+    """
     if splits is None:
         splits = np.zeros(len(records), np.int8)
+    hierarchy = HIERARCHY[category] if hierarchy is None else hierarchy
     labels = sorted({l for r in records for l in r["labels"]})
-    nodes = sorted(HIERARCHY[category])
+    nodes = sorted(set(hierarchy) | {p for r in records for p in r["parents"]})
     families = sorted({r["family"] for r in records})
     groups = [g for r in records for g in r["groups"]]
-    meta = {"format": FORMAT_VERSION, "spsm": __version__, "category": category, "seed": seed,
+    has_mesh = any(MESH in r["kinds"] for r in records)
+    meta = {"format": MESH_FORMAT_VERSION if has_mesh else FORMAT_VERSION, "spsm": __version__,
+            "category": category, "seed": seed,
             "splits": list(SPLITS), "labels": labels, "nodes": nodes, "families": families,
-            "symmetry_kinds": list(SYMMETRY_KINDS), "hierarchy": HIERARCHY[category]}
-    return {
+            "symmetry_kinds": list(SYMMETRY_KINDS), "hierarchy": hierarchy}
+    if names is not None:
+        meta["names"] = list(names)
+    if not all(r.get("truth", True) for r in records):
+        meta["ground_truth"] = False
+    arrays = {
         "meta": np.array(json.dumps(meta, sort_keys=True)),
         "split": splits,
         "family": np.array([families.index(r["family"]) for r in records], np.int16),
@@ -77,6 +97,35 @@ def _record_arrays(category: str, records: list[dict], seed: int, splits=None) -
         "group_member_start": _offsets([len(m) for _, m in groups]),
         "group_members": np.array([i for _, m in groups for i in m], np.int16),
     }
+    if has_mesh:
+        arrays.update(_mesh_block(records))
+    return arrays
+
+
+def _mesh_block(records: list[dict]) -> dict[str, np.ndarray]:
+    """The mesh block: part p's vertices are rows ``mesh_vertex_start[p]:mesh_vertex_start[p+1]``
+    of ``mesh_vertices``, its faces rows of ``mesh_faces`` indexing those rows from 0.  Primitive
+    parts own empty runs.  ``record["meshes"]`` holds one (vertices, faces) pair or None per part."""
+    meshes = [m for r in records for m in r.get("meshes", [None] * len(r["kinds"]))]
+    verts = [np.zeros((0, 3)) if m is None else np.asarray(m[0]) for m in meshes]
+    faces = [np.zeros((0, 3), int) if m is None else np.asarray(m[1]) for m in meshes]
+    return {
+        "mesh_vertex_start": np.concatenate([[0], np.cumsum([len(v) for v in verts])]).astype(np.int64),
+        "mesh_vertices": np.concatenate(verts).astype(np.float32).reshape(-1, 3),
+        "mesh_face_start": np.concatenate([[0], np.cumsum([len(f) for f in faces])]).astype(np.int64),
+        "mesh_faces": np.concatenate(faces).astype(np.int32).reshape(-1, 3),
+    }
+
+
+def hierarchy_tree(used: list[str], hierarchy: dict) -> list[tuple[str, str]]:
+    """(node, parent) pairs of the nodes ``used`` and all their ancestors, roots (parent "") first."""
+    found = {}
+    for node in used:
+        while node in hierarchy and node not in found:
+            found[node] = hierarchy[node]
+            node = hierarchy[node]
+    roots = {n for n in used if n not in hierarchy} | {p for p in found.values() if p not in hierarchy}
+    return [(r, "") for r in sorted(roots)] + sorted(found.items())
 
 
 def write_category(arrays: dict[str, np.ndarray], path) -> Path:
@@ -99,20 +148,28 @@ def read_category(path) -> dict[str, np.ndarray]:
         meta = json.loads(str(arrays["meta"]))
     except Exception as exc:  # zip, npy and json errors all mean one thing here
         raise DataFormatError(f"toy data file {path} is damaged or not an spsm file ({type(exc).__name__}).") from None
-    if meta.get("format") != FORMAT_VERSION:
-        raise DataFormatError(f"toy data file {path} has format {meta.get('format')}, this spsm reads {FORMAT_VERSION}.")
+    if meta.get("format") not in (FORMAT_VERSION, MESH_FORMAT_VERSION):
+        raise DataFormatError(f"toy data file {path} has format {meta.get('format')}, this spsm reads "
+                              f"{FORMAT_VERSION} and {MESH_FORMAT_VERSION}.")
     arrays["meta"] = meta
     return arrays
 
 
 def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
-    """Rebuild the shapes (meshes, labels, hierarchy, ground truth) of one split, or of all."""
+    """Rebuild the shapes (meshes, labels, hierarchy, ground truth) of one split, or of all.
+
+    Mesh parts (``part_kind == MESH``) come back from the mesh block; files of real data carry
+    shape names and no ground truth (``truth=None``).
+    """
     meta = arrays["meta"]
     category = meta["category"]
     labels, nodes, families = meta["labels"], meta["nodes"], meta["families"]
     hierarchy = meta["hierarchy"]
     ps, cs, gs, ms = (arrays[k] for k in ("part_start", "contact_start", "group_start", "group_member_start"))
     wanted = None if split is None else meta["splits"].index(check_split(split))
+    if (arrays["part_kind"] == MESH).any() and "mesh_vertices" not in arrays:
+        raise DataFormatError(f"{category} data: parts are stored as meshes but the file has no mesh block.")
+    with_truth = meta.get("ground_truth", True)
     counters = {}
     shapes = []
     for s in range(len(arrays["split"])):
@@ -120,19 +177,27 @@ def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
         counters[sp] = counters.get(sp, -1) + 1
         if wanted is not None and sp != wanted:
             continue
-        parts = [Part(primitive_mesh(int(arrays["part_kind"][p]), arrays["part_params"][p]),
-                      labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
+        parts = [Part(_part_mesh(arrays, p), labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
                  for p in range(ps[s], ps[s + 1])]
         contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s]:cs[s + 1]]]
         groups = [(SYMMETRY_KINDS[arrays["group_kind"][g]],
                    tuple(int(v) for v in arrays["group_members"][ms[g]:ms[g + 1]]))
                   for g in range(gs[s], gs[s + 1])]
-        used = sorted({p.parent for p in parts})
-        tree = [(category, "")] + [(n, hierarchy[n]) for n in used]
-        name = f"{category}-{meta['splits'][sp]}-{counters[sp]:04d}"
-        truth = GroundTruth(families[arrays["family"][s]], groups, contacts)
+        tree = hierarchy_tree(sorted({p.parent for p in parts}), hierarchy)
+        name = meta["names"][s] if "names" in meta else f"{category}-{meta['splits'][sp]}-{counters[sp]:04d}"
+        truth = GroundTruth(families[arrays["family"][s]], groups, contacts) if with_truth else None
         shapes.append(Shape(parts, name=name, category=category, hierarchy=tree, truth=truth))
     return shapes
+
+
+def _part_mesh(arrays: dict, p: int) -> trimesh.Trimesh:
+    kind = int(arrays["part_kind"][p])
+    if kind != MESH:
+        return primitive_mesh(kind, arrays["part_params"][p])
+    v0, v1 = arrays["mesh_vertex_start"][p:p + 2]
+    f0, f1 = arrays["mesh_face_start"][p:p + 2]
+    return trimesh.Trimesh(vertices=arrays["mesh_vertices"][v0:v1].astype(np.float64),
+                           faces=arrays["mesh_faces"][f0:f1], process=False)
 
 
 def toy_shape(category: str, index: int, seed: int = DEFAULT_SEED) -> Shape:

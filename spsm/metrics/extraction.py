@@ -2,7 +2,9 @@
 
 Pooled over a split: a detected symmetry group counts as correct only when a true group has the
 same kind and exactly the same parts; a contact pair is compared after adjacency pruning.  A
-rejected shape contributes nothing detected and all of its truth as missed.
+rejected shape contributes nothing detected and all of its truth as missed.  Shapes without
+ground truth (real data) count as shapes and rejections only; with none scored, the four ratios
+are None.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ def _ratio(hit: int, total: int) -> float:
 @dataclass
 class ExtractionScore:
     shapes: int = 0
+    scored: int = 0          # shapes with ground truth
     parts: int = 0
     sym_true: int = 0
     sym_found: int = 0
@@ -40,6 +43,9 @@ class ExtractionScore:
         truth = shape.truth
         self.shapes += 1
         self.parts += shape.num_parts
+        if truth is None:
+            return
+        self.scored += 1
         true_groups = set(truth.symmetry_groups)
         true_contacts = set(truth.contacts)
         found_groups = set(graph.symmetry_groups) if graph else set()
@@ -59,13 +65,16 @@ class ExtractionScore:
 
     def summary(self) -> dict:
         """The JSON object of ``spsm data`` (DESIGN section 4)."""
+        def score(hit, total):
+            return round(_ratio(hit, total), 4) if self.scored else None
+
         return {
             "shapes": self.shapes,
             "parts_mean": round(self.parts / max(self.shapes, 1), 3),
-            "symmetry_precision": round(_ratio(self.sym_hit, self.sym_found), 4),
-            "symmetry_recall": round(_ratio(self.sym_hit, self.sym_true), 4),
-            "adjacency_precision": round(_ratio(self.adj_hit, self.adj_found), 4),
-            "adjacency_recall": round(_ratio(self.adj_hit, self.adj_true), 4),
+            "symmetry_precision": score(self.sym_hit, self.sym_found),
+            "symmetry_recall": score(self.sym_hit, self.sym_true),
+            "adjacency_precision": score(self.adj_hit, self.adj_found),
+            "adjacency_recall": score(self.adj_hit, self.adj_true),
             "rejected": dict(sorted(self.rejected.items())),
             "seconds": round(self.seconds, 2),
         }
@@ -73,12 +82,10 @@ class ExtractionScore:
 
 def score_extraction(shapes, config: ExtractionConfig | None = None, progress: bool = True,
                      desc: str = "extracting") -> ExtractionScore:
-    """Extract every shape's slot graph and compare it with the shape's ground truth."""
+    """Extract every shape's slot graph and compare it with the shape's ground truth (if it has one)."""
     score = ExtractionScore()
     start = time.perf_counter()
     for shape in tqdm(shapes, desc=desc, disable=not progress, leave=False):
-        if shape.truth is None:
-            continue
         try:
             graph = extract_slot_graph(shape, config)
         except ShapeRejected as exc:
