@@ -31,7 +31,9 @@ class WhereModule(nn.Module):
     def __init__(self, rounds: int = 10, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
         self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
-        self.f_continue = mlp(graph_dim, 1)
+        # p_continue(h_G' | V^i): the graph feature and the readout over the chosen slots V^i
+        # (Sec. 4.3's subset readout; empty when nothing is chosen yet)
+        self.f_continue = mlp(2 * graph_dim, 1)
         self.f_next = mlp(node_dim, 1)
 
     def score(self, graphs, nodes, chosen):
@@ -42,8 +44,12 @@ class WhereModule(nn.Module):
             h[list(ch), 0] = 1
             highlights.append(h)
         b = batch_graphs(graphs, highlights=highlights, nodes=nodes)
-        node_feat, graph_feat, _ = self.encoder(b)
-        return self.f_continue(graph_feat).squeeze(1), self.f_next(node_feat).squeeze(1), b.offsets()
+        chosen_mask = b.x[:, -1] > 0
+        node_feat, graph_feat, chosen_feat = self.encoder(b, subset=chosen_mask)
+        empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
+        chosen_feat = torch.where(empty[:, None], torch.zeros_like(chosen_feat), chosen_feat)
+        cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
+        return cont, self.f_next(node_feat).squeeze(1), b.offsets()
 
     def loss(self, steps, rng: np.random.Generator) -> torch.Tensor:
         """Negative log of the factorised likelihood, V_target in a random order, mean over steps."""
