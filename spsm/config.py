@@ -95,6 +95,12 @@ class AssemblyConfig:
     # written, at every iteration; benchmarks/assembly.py measures both.
     rematch_every: int = 50
     rematch_shift: float = 0.002
+    # ... but not more often than every ``rematch_gap`` iterations: a part that cannot settle (a
+    # mixed-source graph) would otherwise force a full search at every step.
+    rematch_gap: int = 5
+    # Not in the paper: how the min over q is searched, "tree" (scipy k-d trees, fastest on CPU) or
+    # "blocks" (padded batched torch products, runs on any torch device); both are exact.
+    matcher: str = "tree"
     # Not in the paper, off by default: stop a phase early when the loss fell by less than this
     # share over the last ``alternate_every`` iterations (a faster option).
     early_stop_tol: float | None = None

@@ -6,6 +6,7 @@ import torch
 
 from ..config import AssemblyConfig
 from .optimize import optimize
+from .problem import check_graph
 from .result import AssembledShape, placement_shift
 from .starts import start
 
@@ -23,6 +24,8 @@ def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *
     config = config or AssemblyConfig()
     init = init or config.init
     graphs = list(graphs)
+    for g in graphs:
+        check_graph(g)          # refuse bad graphs before any work, with the graph's name
     record = record_every if trajectory else None
     best = optimize(graphs, [start(g, init, 0, seed, config) for g in graphs], config,
                     dtype=dtype, device=device, record_every=record)

@@ -71,3 +71,36 @@ class NearestMatcher:
             match[rows_a[mask_a]] = rows_b.gather(1, near_b)[mask_a]
             match[rows_b[mask_b]] = rows_a.gather(1, near_a)[mask_b]
         return match
+
+
+class TreeMatcher:
+    """The same search with one k-d tree per slot and contact (scipy), exact in float64.
+
+    It visits contacts in a Python loop, but a tree query costs O(k log k) instead of the k_a * k_b
+    of a dense block, which on this CPU makes it the faster search for slots of hundreds of points.
+    """
+
+    def __init__(self, problem: Problem):
+        self.problem = problem
+        self.pairs = [(problem.slot_rows(a), problem.slot_rows(int(problem.slot_partner[a])))
+                      for a in np.flatnonzero(np.arange(len(problem.slot_partner)) < problem.slot_partner)]
+
+    @torch.no_grad()
+    def __call__(self, world: torch.Tensor) -> torch.Tensor:
+        from scipy.spatial import cKDTree
+        posed = world.detach().cpu().numpy().astype(np.float64)
+        match = np.empty(len(posed), np.int64)
+        for ra, rb in self.pairs:
+            a, b = posed[ra], posed[rb]
+            match[ra] = cKDTree(b).query(a)[1] + rb.start
+            match[rb] = cKDTree(a).query(b)[1] + ra.start
+        return torch.as_tensor(match, device=world.device)
+
+
+def make_matcher(problem: Problem, kind: str = "tree"):
+    """``"tree"`` (scipy k-d trees, the CPU default) or ``"blocks"`` (padded torch blocks, any device)."""
+    if kind == "tree":
+        return TreeMatcher(problem)
+    if kind == "blocks":
+        return NearestMatcher(problem)
+    raise ValueError(f"unknown nearest-neighbour search {kind!r}; use 'tree' or 'blocks'.")

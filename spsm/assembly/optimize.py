@@ -7,19 +7,16 @@ finished shapes leave the batch once they are a third of it (the tensors are re-
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-
-import warnings
 
 import numpy as np
 import torch
 
 from .adam import MaskedAdam
-from .matching import NearestMatcher
+from .matching import make_matcher
 from .objective import loss_and_grad, objective, pose_points
 from .problem import pack
-
-warnings.filterwarnings("ignore", message="index_reduce", category=UserWarning)
 from .schedule import SCALE, TRANSLATION, phase, total_iterations
 
 REPACK_SHARE = 1 / 3
@@ -44,19 +41,21 @@ class Run:
 class _Batch:
     """Tensors and optimizer state of the shapes still running."""
 
-    def __init__(self, graphs, ids, t, s, adam_t, adam_s, dtype, device):
-        self.graphs, self.ids = graphs, ids
+    def __init__(self, graphs, ids, t, s, adam_t, adam_s, dtype, device, matcher):
+        self.graphs, self.ids, self.matcher_kind = graphs, ids, matcher
         self.problem = pack([graphs[i] for i in ids], dtype, device)
-        self.matcher = NearestMatcher(self.problem)
+        self.matcher = make_matcher(self.problem, matcher)
         self.t, self.s, self.adam_t, self.adam_s = t, s, adam_t, adam_s
         self.match = None
         # the largest |p| per axis over each part's slot points: scale changes move points by at most this
-        self.reach = torch.zeros_like(t).index_reduce_(0, self.problem.point_part, self.problem.points.abs(), "amax")
+        rows = self.problem.point_part[:, None].expand(-1, 3)
+        self.reach = torch.zeros_like(t).scatter_reduce(0, rows, self.problem.points.abs().to(t.dtype), "amax")
 
     def rematch(self) -> None:
         """Search the nearest partner point of every slot point again (the min of Sec. 6)."""
         self.match = self.matcher(pose_points(self.problem, self.t, self.s))
         self.matched_at = (self.t.clone(), self.s.clone())
+        self.since_search = 0
 
     def moved(self) -> float:
         """The largest displacement of any part's slot points since the last search (a bound)."""
@@ -68,16 +67,34 @@ class _Batch:
         off = self.problem.part_offset
         parts = torch.as_tensor(np.concatenate([np.arange(off[b], off[b + 1]) for b in local]))
         at, as_ = self.adam_t.take(parts), self.adam_s.take(parts)
-        return _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device)
+        return _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device,
+                      self.matcher_kind)
 
 
-def optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", record_every: int | None = None):
+@contextmanager
+def one_thread():
+    """Run torch on one thread: the tensors here are small (thousands of rows), and on a shared
+    2-core machine a second thread made a run 5x slower (waiting for a busy core), not faster."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+def optimize(graphs, starts, config, **options):
     """Run the schedule from the given start translations (list of (N, 3)); scales start at 1."""
+    with one_thread():
+        return _optimize(graphs, starts, config, **options)
+
+
+def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", record_every: int | None = None):
     total = total_iterations(config)
     t = torch.as_tensor(np.concatenate(starts), dtype=dtype, device=device).reshape(-1, 3).clone()
     s = torch.ones_like(t)
     adam_t, adam_s = MaskedAdam(t, config.learning_rate), MaskedAdam(s, config.learning_rate)
-    batch = _Batch(graphs, list(range(len(graphs))), t, s, adam_t, adam_s, dtype, device)
+    batch = _Batch(graphs, list(range(len(graphs))), t, s, adam_t, adam_s, dtype, device, config.matcher)
     its = np.zeros(len(graphs), np.int64)
     curves = np.full((len(graphs), total), np.nan)
     frames = [[] for _ in graphs]
@@ -87,7 +104,7 @@ def optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", recor
         p = batch.problem
         ids = np.array(batch.ids)
         alive = np.array([i not in results for i in ids])
-        if batch.match is None or step % config.rematch_every == 0 or batch.moved() > config.rematch_shift:
+        if batch.match is None or _search_due(batch, config):
             batch.rematch()
         loss, g_t, g_s = loss_and_grad(p, batch.t, batch.s, batch.match, config.scale_prior_weight)
         loss = loss.detach().cpu().numpy()
@@ -105,6 +122,7 @@ def optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", recor
         batch.s.clamp_(min=config.min_scale)
         its[running] += 1
         step += 1
+        batch.since_search += 1
         for b in np.flatnonzero(alive):
             if _finished(ids[b], its, curves, config, total):
                 results[int(ids[b])] = _final(batch, b)
@@ -121,6 +139,13 @@ def optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", recor
             frames[i].append((int(its[i]), tr, sc))
         out.append(Run(tr, sc, obj, int(sum(len(x) for x in g.slot_points)), curves[i, :its[i]], frames[i]))
     return out
+
+
+def _search_due(batch, config) -> bool:
+    """Search nearest neighbours again every ``rematch_every`` steps, or sooner once parts have moved."""
+    if config.rematch_every <= 1 or batch.since_search >= config.rematch_every:
+        return True
+    return batch.since_search >= config.rematch_gap and batch.moved() > config.rematch_shift
 
 
 def _finished(i, its, curves, config, total) -> bool:

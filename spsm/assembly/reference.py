@@ -23,7 +23,7 @@ def reference_optimize(graph, start_translations, config, dtype=torch.float64):
     curve = []
     for it in range(total_iterations(config)):
         loss = reference_objective(graph, t, s) + scale_prior(s, config.scale_prior_weight).sum()
-        curve.append(float(loss))
+        curve.append(float(loss.detach()))
         opt = opt_t if phase(it, config) == TRANSLATION else opt_s
         opt.zero_grad()
         loss.backward()

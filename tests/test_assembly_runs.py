@@ -1,0 +1,149 @@
+"""Whole runs of the assembly optimizer: schedule, reference agreement, batching, ground truth, export."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+import trimesh
+
+import spsm
+from spsm.assembly.matching import NearestMatcher, TreeMatcher
+from spsm.assembly.mixed import swap_part
+from spsm.assembly.objective import pose_points
+from spsm.assembly.optimize import optimize
+from spsm.assembly.problem import pack
+from spsm.assembly.reference import reference_optimize
+from spsm.assembly.schedule import SCALE, TRANSLATION, phase, total_iterations
+from spsm.assembly.starts import slot_centroid_start, start
+from spsm.assembly.truth import centre_errors, in_place, worst_error
+
+SHORT = spsm.AssemblyConfig(translation_iterations=30, alternating_iterations=40, alternate_every=10,
+                            rematch_every=1, restarts=0)
+
+
+def thin(graph, step: int):
+    """The same graph with every ``step``-th slot point (still a valid graph; keeps slow loops short)."""
+    import copy
+    out = copy.copy(graph)
+    out.slot_points = [p[::step] for p in graph.slot_points]
+    out.slot_dists = [d[::step] for d in graph.slot_dists]
+    return out
+
+
+@pytest.fixture(scope="module")
+def graphs():
+    """A few real toy shapes of every category (kept small: the whole file runs in well under a minute)."""
+    picks = {"lamp": [0, 1], "table": [0, 1], "chair": [0, 1], "storage": [0, 2]}
+    return {f"{c}-{i}": spsm.extract_slot_graph(spsm.load_toy(c, "test")[i]) for c, ids in picks.items() for i in ids}
+
+
+def test_schedule_is_the_papers():
+    config = spsm.AssemblyConfig()
+    assert total_iterations(config) == 1500
+    assert {phase(i, config) for i in range(1000)} == {TRANSLATION}
+    assert phase(1000, config) == SCALE and phase(1049, config) == SCALE
+    assert phase(1050, config) == TRANSLATION and phase(1100, config) == SCALE and phase(1499, config) == TRANSLATION
+
+
+def test_vectorised_run_follows_the_reference_loop(graphs):
+    g = thin(graphs["lamp-0"], 8)       # the reference loop is slow: fewer points, same structure
+    t0 = start(g, "random", 0, seed=1, config=SHORT)
+    run = optimize([g], [t0], SHORT, dtype=torch.float64)[0]
+    t_ref, s_ref, curve = reference_optimize(g, t0, SHORT)
+    np.testing.assert_allclose(run.curve, curve, rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(run.translations, t_ref, atol=1e-7)
+    np.testing.assert_allclose(run.scales, s_ref, atol=1e-7)
+
+
+def test_tree_and_block_searches_agree(graphs):
+    p = pack(list(graphs.values()), torch.float64)
+    t = torch.as_tensor(np.concatenate([g.part_centres for g in graphs.values()]))
+    t = t + torch.as_tensor(np.random.default_rng(0).normal(0, 0.01, t.shape))
+    world = pose_points(p, t, torch.ones_like(t))
+    a, b = NearestMatcher(p)(world), TreeMatcher(p)(world)
+    da = (world - world[a]).norm(dim=1)
+    db = (world - world[b]).norm(dim=1)
+    np.testing.assert_allclose(da.numpy(), db.numpy(), atol=1e-6)     # ties may pick different points
+
+
+def test_batch_and_seed_determinism(graphs):
+    config = SHORT.replace(rematch_every=50)
+    a, b = graphs["lamp-1"], graphs["table-0"]
+    alone = spsm.assemble(b, seed=3, config=config)
+    together = spsm.assemble_many([a, b], seed=3, config=config)[1]
+    again = spsm.assemble(b, seed=3, config=config)
+    np.testing.assert_array_equal(alone.translations, again.translations)
+    np.testing.assert_allclose(alone.translations, together.translations, atol=1e-5)
+
+
+def test_slot_start_is_close_without_the_world_pose(graphs):
+    for name, g in graphs.items():
+        t = slot_centroid_start(g)
+        off = t - g.part_centres
+        off -= off.mean(0)
+        diag = np.linalg.norm(g.part_meshes[0].bounds[1] - g.part_meshes[0].bounds[0])
+        assert np.isfinite(t).all() and np.linalg.norm(off, axis=1).max() < 0.2 * max(diag, 1), name
+
+
+def test_ground_truth_reassembly(graphs):
+    results = spsm.assemble_many(list(graphs.values()), seed=0)     # the paper's full schedule
+    for name, a in zip(graphs, results):
+        assert in_place(a), f"{name}: worst part-centre error {worst_error(a):.2%} of the diagonal"
+        assert np.abs(a.scales - 1).max() < 0.05, name           # the scale prior keeps true parts true
+        assert a.loss < 1e-2 and np.isfinite(a.loss_curve).all()
+        assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)   # placed on the ground
+
+
+def test_random_start_is_the_papers_and_worse(graphs):
+    g = thin(graphs["chair-0"], 3)
+    config = spsm.AssemblyConfig(restarts=0, translation_iterations=300, alternating_iterations=0)
+    slots = spsm.assemble(g, config=config)
+    rand = spsm.assemble(g, config=config, init="random")
+    assert rand.init == "random" and slots.init == "slots"
+    assert worst_error(slots) < worst_error(rand)
+
+
+def test_mixed_source_graph_needs_scale():
+    g, s, _ = spsm.slots.extract_split("storage", "test", limit=2, progress=False)
+    mixed = thin(swap_part(g[0], 5, g[1], 5), 3)           # a narrower shelf from another cabinet
+    assert mixed.part_sources[5] == ("storage-test-0001", 5)
+    config = spsm.AssemblyConfig(restarts=0, translation_iterations=300, alternating_iterations=200)
+    moved = spsm.assemble(mixed, config=config.replace(alternating_iterations=0))
+    scaled = spsm.assemble(mixed, config=config)
+    assert np.all(moved.scales == 1)
+    assert scaled.loss < 0.5 * moved.loss
+    assert scaled.scales[5, 0] > 1.03                      # the shelf is stretched along its width
+
+
+def test_trajectory_for_animation(graphs):
+    a = spsm.assemble(graphs["lamp-1"], config=SHORT, trajectory=True, record_every=10)
+    iterations = [f[0] for f in a.trajectory]
+    assert iterations[0] == 0 and iterations[-1] == total_iterations(SHORT)
+    np.testing.assert_allclose(a.trajectory[-1][1], a.translations)
+    assert len(a.loss_curve) == total_iterations(SHORT)
+
+
+def test_early_stopping_option(graphs):
+    g = graphs["table-1"]
+    a = spsm.assemble(g, config=spsm.AssemblyConfig(early_stop_tol=0.01))
+    assert in_place(a) and len(a.loss_curve) < 1500
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".obj", ".ply"])
+def test_export_round_trip(graphs, tmp_path, suffix):
+    a = spsm.assemble(graphs["lamp-1"], config=SHORT)
+    path = a.export(tmp_path / f"lamp{suffix}")
+    back = trimesh.load(path, force="mesh")
+    assert len(back.vertices) == len(a.mesh.vertices)
+    np.testing.assert_allclose(back.bounds, a.mesh.bounds, atol=1e-5)
+    colours = {tuple(c) for c in np.asarray(back.visual.face_colors)[:, :3]}
+    assert (31, 119, 180) in colours and (255, 127, 14) in colours   # part 0 blue, part 1 orange
+    with pytest.raises(spsm.SpsmError, match="format must be one of"):
+        a.export(tmp_path / "lamp.stl")
+
+
+def test_centre_errors_remove_one_global_translation(graphs):
+    g = graphs["table-0"]
+    shifted = spsm.AssembledShape(g, g.part_centres + [0.3, -0.2, 1.0], np.ones((g.num_parts, 3)), 0.0, np.zeros(0))
+    assert centre_errors(shifted).max() < 1e-12
