@@ -89,6 +89,6 @@ def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor) -> t
             p = torch.as_tensor(graph.slot_points[u], dtype=t.dtype) * s[i] + t[i]
             q = torch.as_tensor(graph.slot_points[v], dtype=t.dtype) * s[j] + t[j]
             d_o = torch.as_tensor(graph.slot_dists[u], dtype=t.dtype)
-            nearest = safe_norm(p[:, None, :] - q[None, :, :]).min(1).values
+            nearest = torch.cdist(p, q).min(1).values            # cdist's gradient is 0 at distance 0
             total = total + ((nearest - d_o) ** 2).sum()
     return total
