@@ -35,6 +35,8 @@ from tqdm.auto import tqdm
 
 from ..config import ExtractionConfig
 from ..errors import MeshError, PartNetError, ShapeRejected, SpsmError, UnknownNameError
+from ..slots.extract import extract_slot_graph
+from ..slots.filters import check_part_count
 from .shape import Shape
 from .toy import SPLITS
 from .toy_io import MESH, _record_arrays, hierarchy_tree, write_category
@@ -176,8 +178,6 @@ def load_partnet_shape(folder, category: str, name: str | None = None,
     part-count filters; the geometric filters run in ``extract_slot_graph``.  Pass a dict as
     ``details`` to receive ``inconsistent_kept``, the inconsistent nodes kept as parts.
     """
-    from ..slots.filters import check_part_count
-
     pn, ours, root_text = partnet_category(category)
     config = config or ExtractionConfig()
     folder = Path(folder)
@@ -255,8 +255,6 @@ def convert_partnet(root, category: str, out, splits=None, config: ExtractionCon
     shape of the category goes to train.  Returns the counts: shapes per split, rejections by
     reason (supp. A filters and unreadable folders) and skipped folders (other categories).
     """
-    from ..slots.extract import extract_slot_graph
-
     pn, ours, _ = partnet_category(category)
     root, out = Path(root), Path(out)
     config = config or ExtractionConfig()
