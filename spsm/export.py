@@ -1,7 +1,9 @@
 """Writing assembled shapes to .glb, .obj or .ply (through trimesh), parts coloured in insertion order.
 
 Colours are the paper's (Tableau 10, then the rest of Tableau 20; part 0 blue), one per part, as
-vertex/face colours so that every format keeps them.  Files are written atomically.
+face colours so that every format keeps them.  They are read from matplotlib's ``tab10`` and the
+light half of ``tab20`` -- the same colours as ``spsm.viz.palette`` (a test checks it) -- because
+nothing upstream of the pictures imports ``spsm.viz``.  Files are written atomically.
 """
 
 from __future__ import annotations
@@ -13,7 +15,14 @@ import trimesh
 
 from .data.atomic import atomic_path
 from .errors import SpsmError
-from .viz.palette import part_colour
+
+
+def part_colour(i: int) -> tuple[float, float, float]:
+    """The i-th part colour in insertion order: Tableau 10, then Tableau 20's light shades, then again."""
+    from matplotlib import colormaps
+    k = i % 20
+    rgb = colormaps["tab10"](k) if k < 10 else colormaps["tab20"](2 * (k - 10) + 1)
+    return tuple(float(c) for c in rgb[:3])
 
 FORMATS = (".glb", ".obj", ".ply")
 

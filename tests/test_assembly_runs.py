@@ -147,3 +147,10 @@ def test_centre_errors_remove_one_global_translation(graphs):
     g = graphs["table-0"]
     shifted = spsm.AssembledShape(g, g.part_centres + [0.3, -0.2, 1.0], np.ones((g.num_parts, 3)), 0.0, np.zeros(0))
     assert centre_errors(shifted).max() < 1e-12
+
+
+def test_export_colours_are_the_viz_palette():
+    from spsm.export import part_colour
+    from spsm.viz.palette import PALETTE_RGB
+    for i in range(25):
+        np.testing.assert_allclose(part_colour(i), PALETTE_RGB[i % 20], atol=1e-6)
