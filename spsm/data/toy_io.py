@@ -17,8 +17,9 @@ from tqdm.auto import tqdm
 
 from .. import __version__
 from ..errors import DataFormatError, UnknownNameError
-from .atomic import atomic_path
 import trimesh
+
+from .npz import offsets, read_npz, write_npz
 
 from .primitives import primitive_mesh
 from .shape import SYMMETRY_KINDS, GroundTruth, Part, Shape
@@ -42,8 +43,8 @@ def check_split(split: str) -> str:
     return split
 
 
-def _offsets(counts) -> np.ndarray:
-    return np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+def _offsets32(counts) -> np.ndarray:
+    return offsets(counts).astype(np.int32)   # the toy format stores int32 offsets
 
 
 def generate_category(category: str, seed: int = DEFAULT_SEED, sizes: dict | None = None,
@@ -85,16 +86,16 @@ def _record_arrays(category: str, records: list[dict], seed, splits=None, hierar
         "meta": np.array(json.dumps(meta, sort_keys=True)),
         "split": splits,
         "family": np.array([families.index(r["family"]) for r in records], np.int16),
-        "part_start": _offsets([len(r["kinds"]) for r in records]),
+        "part_start": _offsets32([len(r["kinds"]) for r in records]),
         "part_kind": np.concatenate([r["kinds"] for r in records]).astype(np.int8),
         "part_params": np.concatenate([r["params"] for r in records]).astype(np.float64),
         "part_label": np.array([labels.index(l) for r in records for l in r["labels"]], np.int16),
         "part_parent": np.array([nodes.index(p) for r in records for p in r["parents"]], np.int16),
-        "contact_start": _offsets([len(r["contacts"]) for r in records]),
+        "contact_start": _offsets32([len(r["contacts"]) for r in records]),
         "contacts": np.array([c for r in records for c in r["contacts"]], np.int16).reshape(-1, 2),
-        "group_start": _offsets([len(r["groups"]) for r in records]),
+        "group_start": _offsets32([len(r["groups"]) for r in records]),
         "group_kind": np.array([SYMMETRY_KINDS.index(k) for k, _ in groups], np.int8),
-        "group_member_start": _offsets([len(m) for _, m in groups]),
+        "group_member_start": _offsets32([len(m) for _, m in groups]),
         "group_members": np.array([i for _, m in groups for i in m], np.int16),
     }
     if has_mesh:
@@ -130,28 +131,16 @@ def hierarchy_tree(used: list[str], hierarchy: dict) -> list[tuple[str, str]]:
 
 def write_category(arrays: dict[str, np.ndarray], path) -> Path:
     """Write one category file atomically."""
-    path = Path(path)
-    with atomic_path(path, suffix=".npz") as tmp:
-        with open(tmp, "wb") as f:
-            np.savez_compressed(f, **arrays)
-    return path
+    return write_npz(arrays, path)
 
 
 def read_category(path) -> dict[str, np.ndarray]:
     """The arrays of one category file, with a clear error when it is missing or damaged."""
-    path = Path(path)
-    if not path.exists():
-        raise DataFormatError(f"toy data file {path} does not exist; run `spsm toy-data --write` to make it.")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-        meta = json.loads(str(arrays["meta"]))
-    except Exception as exc:  # zip, npy and json errors all mean one thing here
-        raise DataFormatError(f"toy data file {path} is damaged or not an spsm file ({type(exc).__name__}).") from None
+    arrays = read_npz(path, "data file", "write it with `spsm toy-data --write` or `spsm partnet`")
+    meta = arrays["meta"]
     if meta.get("format") not in (FORMAT_VERSION, MESH_FORMAT_VERSION):
-        raise DataFormatError(f"toy data file {path} has format {meta.get('format')}, this spsm reads "
+        raise DataFormatError(f"data file {path} has format {meta.get('format')}, this spsm reads "
                               f"{FORMAT_VERSION} and {MESH_FORMAT_VERSION}.")
-    arrays["meta"] = meta
     return arrays
 
 

@@ -15,18 +15,14 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from .. import __version__
-from ..data.atomic import atomic_path
+from ..data.npz import offsets, read_npz, write_npz
 from ..data.toy import SPLITS
 from ..data.toy_io import TOY_DATA_DIR, check_category, check_split, load_toy
-from ..errors import DataFormatError, ShapeRejected
+from ..errors import ShapeRejected
 from .extract import extract_slot_graph
 from .graph import SlotGraph
 
 CACHE_FORMAT = 1
-
-
-def _offsets(counts):
-    return np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
 
 
 def save_graphs(graphs: list[SlotGraph], splits: list[str], path) -> Path:
@@ -38,37 +34,27 @@ def save_graphs(graphs: list[SlotGraph], splits: list[str], path) -> Path:
             "labels": labels, "kinds": kinds}
     arrays = {
         "meta": np.array(json.dumps(meta)),
-        "part_start": _offsets([g.num_parts for g in graphs]),
+        "part_start": offsets([g.num_parts for g in graphs]),
         "part_centres": np.concatenate([g.part_centres for g in graphs]),
         "part_extents": np.concatenate([g.part_extents for g in graphs]),
         "part_label": np.array([labels.index(l) for g in graphs for l in g.part_labels], np.int16),
-        "slot_start": _offsets([g.num_slots for g in graphs]),
+        "slot_start": offsets([g.num_slots for g in graphs]),
         "slot_part": np.concatenate([g.slot_part for g in graphs]).astype(np.int16),
         "slot_other": np.concatenate([g.slot_other for g in graphs]).astype(np.int16),
         "features": np.concatenate([g.features for g in graphs]).astype(np.float32),
-        "contact_start": _offsets([len(g.contact_edges) for g in graphs]),
+        "contact_start": offsets([len(g.contact_edges) for g in graphs]),
         "contact_edges": np.concatenate([g.contact_edges for g in graphs]).astype(np.int16),
-        "group_start": _offsets([len(g.symmetry_groups) for g in graphs]),
+        "group_start": offsets([len(g.symmetry_groups) for g in graphs]),
         "group_kind": np.array([kinds.index(k) for k, _ in groups], np.int8),
-        "group_member_start": _offsets([len(m) for _, m in groups]),
+        "group_member_start": offsets([len(m) for _, m in groups]),
         "group_members": np.array([p for _, m in groups for p in m], np.int16),
     }
-    with atomic_path(path, suffix=".npz") as tmp:
-        with open(tmp, "wb") as f:
-            np.savez_compressed(f, **arrays)
-    return Path(path)
+    return write_npz(arrays, path)
 
 
 def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
-    path = Path(path)
-    if not path.exists():
-        raise DataFormatError(f"slot-graph file {path} does not exist; run `spsm graphs --write` to make it.")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            a = {k: z[k] for k in z.files}
-        meta = json.loads(str(a["meta"]))
-    except Exception as exc:
-        raise DataFormatError(f"slot-graph file {path} is damaged ({type(exc).__name__}).") from None
+    a = read_npz(path, "slot-graph file", "write it with `spsm graphs`")
+    meta = a["meta"]
     from ..slots.graph import part_edges_for
 
     out = []
