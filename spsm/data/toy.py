@@ -289,7 +289,7 @@ def _table(b: _Builder):
             st = b.u(0.02, 0.03)
             k = b.box((-xs - s / 2 + 0.3 * s, sy, -zs - s / 2 + 0.3 * s), (xs + s / 2 - 0.3 * s, sy + st, zs + s / 2 - 0.3 * s),
                       "shelf", "table_base")
-            # the shelf's corners sit inside the legs; trim it so it stays clear of nothing else
+            # the shelf's corners reach into the four legs, its only contacts
             b.touch(*[(k, i) for i in legs])
     elif base == "pedestal":
         rc = b.u(0.04, 0.07)
