@@ -127,7 +127,7 @@ def test_trajectory_for_animation(graphs):
 def test_early_stopping_option(graphs):
     g = graphs["table-1"]
     a = spsm.assemble(g, config=spsm.AssemblyConfig(early_stop_tol=0.01))
-    assert in_place(a) and len(a.loss_curve) < 1500
+    assert in_place(a) and np.count_nonzero(~np.isnan(a.loss_curve)) < 1500     # iterations actually run
 
 
 @pytest.mark.parametrize("suffix", [".glb", ".obj", ".ply"])

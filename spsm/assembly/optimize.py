@@ -156,7 +156,11 @@ def _finished(i, its, curves, config, total) -> bool:
     tol, every = config.early_stop_tol, config.alternate_every
     if tol is None or it % every or it < 2 * every:
         return False
-    old, new = curves[i, it - every - 1], curves[i, it - 1]
+    earlier = curves[i, :it - every]
+    earlier = earlier[~np.isnan(earlier)]            # iterations skipped by an early jump hold NaN
+    if not len(earlier):
+        return False
+    old, new = earlier[-1], curves[i, it - 1]
     if old - new >= tol * max(old, 1e-12):
         return False
     if it < config.translation_iterations:
