@@ -99,7 +99,6 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
     curves = np.full((len(graphs), total), np.nan)
     frames = [[] for _ in graphs]
     results: dict[int, tuple] = {}
-    step = 0
     while batch.ids:
         p = batch.problem
         ids = np.array(batch.ids)
@@ -121,7 +120,6 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
         batch.adam_s.step(g_s, move_s)
         batch.s.clamp_(min=config.min_scale)
         its[running] += 1
-        step += 1
         batch.since_search += 1
         for b in np.flatnonzero(alive):
             if _finished(ids[b], its, curves, config, total):
