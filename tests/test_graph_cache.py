@@ -28,3 +28,9 @@ def test_save_and_load_round_trip(tmp_path):
     for a, b in zip(graphs, back):
         assert a.name == b.name and a.contacts == b.contacts and np.array_equal(a.features, b.features)
         assert a.part_labels == b.part_labels and a.symmetry_groups == b.symmetry_groups
+
+
+def test_cliques_of_shipped_graphs_keep_features_without_points():
+    g = toy_graphs("chair", "val")[0]
+    for i, c in enumerate(g.cliques()):
+        assert c.num_slots == len(g.slots_of(i)) and c.slot_points == [] and c.name == f"{g.name}[{i}]"

@@ -69,8 +69,10 @@ class SlotGraph:
             part_labels=[self.part_labels[part]], part_meshes=[self.part_meshes[part]],
             part_sources=[self.part_sources[part]],
             slot_part=np.zeros(len(slots), np.int64), slot_other=self.slot_other[slots],
-            features=self.features[slots], slot_points=[self.slot_points[s] for s in slots],
-            slot_dists=[self.slot_dists[s] for s in slots],
+            features=self.features[slots],
+            # graphs read from toy_data/graphs carry no points: their cliques carry none either
+            slot_points=[self.slot_points[s] for s in slots] if self.slot_points else [],
+            slot_dists=[self.slot_dists[s] for s in slots] if self.slot_dists else [],
             contact_edges=np.zeros((0, 2), np.int64), part_edges=np.array(pe, np.int64).reshape(-1, 2),
             name=f"{self.name}[{part}]",
         )
