@@ -83,7 +83,12 @@ def cmd_toy_data(args) -> dict:
 
 # ------------------------------------------------------------------------------------ demo
 def cmd_demo(args) -> dict:
-    """The main job: a few toy shapes per category to slot graphs, written to ``out/demo/``."""
+    """The main job: toy shapes -> slot graphs -> shapes reassembled from their slot graphs alone.
+
+    Until generation lands, the shapes are the toy test shapes themselves: each one's world pose is
+    forgotten and the Sec. 6 optimizer puts its parts back from the slots.  ``out/demo/`` gets a
+    .glb per shape (parts in insertion-order colours), ``slot_graphs.png`` and ``gallery.png``.
+    """
     from pathlib import Path
 
     import matplotlib
@@ -91,6 +96,8 @@ def cmd_demo(args) -> dict:
     matplotlib.use("Agg")
     from tqdm.auto import tqdm
 
+    from .assembly import assemble_many
+    from .assembly.truth import worst_error
     from .data.toy_io import load_toy
     from .slots.extract import extract_slot_graph
     from .viz.still import gallery
@@ -99,15 +106,20 @@ def cmd_demo(args) -> dict:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     out = Path(args.out)
     cats = _categories(args.category)
-    jobs = [(c, s) for c in cats for s in load_toy(c, "test")[: args.per_category]]
-    graphs = []
-    for category, shape in tqdm(jobs, desc="demo", disable=args.quiet):
-        graphs.append(extract_slot_graph(shape))
-    titles = [f"{g.name}\n{g.num_parts} parts, {len(g.contacts)} contacts" for g in graphs]
-    png = out / "gallery.png"
-    gallery(graphs, ncols=args.per_category * 2 if len(cats) > 1 else 4, titles=titles, path=png)
-    return {"shapes": len(graphs), "out": str(out), "gallery": str(png),
-            "contacts_mean": round(sum(len(g.contacts) for g in graphs) / len(graphs), 2)}
+    jobs = [s for c in cats for s in load_toy(c, "test")[: args.per_category]]
+    graphs = [extract_slot_graph(s) for s in tqdm(jobs, desc="slot graphs", disable=args.quiet)]
+    assembled = []
+    for k in tqdm(range(0, len(graphs), args.per_category), desc="assembling", disable=args.quiet):
+        assembled += assemble_many(graphs[k:k + args.per_category], seed=args.seed)
+    files = [str(a.export(out / f"{g.name}.glb")) for g, a in zip(graphs, assembled)]
+    ncols = args.per_category * 2 if len(cats) > 1 else 4
+    gallery(graphs, ncols=ncols, path=out / "slot_graphs.png",
+            titles=[f"{g.name}\n{g.num_parts} parts, {len(g.contacts)} contacts" for g in graphs])
+    errors = [worst_error(a) for a in assembled]
+    gallery(assembled, ncols=ncols, path=out / "gallery.png",
+            titles=[f"{g.name}\nreassembled, worst part {100 * e:.2f}% off" for g, e in zip(graphs, errors)])
+    return {"shapes": len(graphs), "out": str(out), "gallery": str(out / "gallery.png"), "meshes": files,
+            "worst_error_percent": round(100 * max(errors), 3)}
 
 
 # ---------------------------------------------------------------------------------- graphs
@@ -155,6 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--category", default="all")
     sp.add_argument("--per-category", type=int, default=2, help="shapes per category (default 2)")
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    sp.add_argument("--seed", type=int, default=0)
     common(sp)
     sp.set_defaults(run=cmd_demo)
 

@@ -198,7 +198,10 @@ def gallery(items, ncols=4, titles=None, draw=None, path=None, size=2.6, dpi=110
         fn(item, ax=ax, title=title, **kwargs)
     if suptitle:
         fig.suptitle(suptitle)
-    fig.subplots_adjust(left=0, right=1, bottom=0, top=0.92 if suptitle else 0.95, wspace=0, hspace=0.08)
+    # leave room above the first row for its (possibly multi-line) titles: ~0.2 inch a line
+    lines = max([str(t).count("\n") + 1 for t in titles] if titles else [1]) + (1 if suptitle else 0)
+    top = 1 - min(0.3, (0.2 * lines + 0.05) / (size * nrows))
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=top, wspace=0, hspace=0.08 * lines)
     if path is not None:
         save_png(fig, path, dpi=dpi)
     return fig
