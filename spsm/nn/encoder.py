@@ -32,6 +32,9 @@ class SlotGraphEncoder(nn.Module):
         self.f_init = mlp(SLOT_FEATURES + highlight, n, hidden=n)
         self.f_msg = nn.ModuleList(mlp(4 * n, n, hidden=n) for _ in range(rounds))
         self.f_update = nn.ModuleList(mlp(3 * n, n, hidden=n) for _ in range(rounds))
+        # Not in the paper: a LayerNorm after each update keeps ten rounds of summed messages at
+        # one scale (without it, node states grow by orders of magnitude and training stalls).
+        self.norm = nn.ModuleList(nn.LayerNorm(n) for _ in range(rounds))
         readouts = rounds // 2 + 1          # rounds 0, 2, ..., T
         self.f_node = mlp(readouts * n, n, hidden=n)
         self.f_project = nn.ModuleList(mlp(n, g, hidden=g) for _ in range(readouts))
@@ -51,7 +54,7 @@ class SlotGraphEncoder(nn.Module):
         return out.index_add_(0, edges[0], messages)
 
     def update(self, t: int, h: torch.Tensor, m: torch.Tensor, h0: torch.Tensor) -> torch.Tensor:
-        return self.f_update[t](torch.cat([h, m, h0], 1))
+        return self.norm[t](self.f_update[t](torch.cat([h, m, h0], 1)))
 
     # -- readouts -------------------------------------------------------------------------------
     def readout(self, k: int, h: torch.Tensor, graph: torch.Tensor, num_graphs: int, mask=None) -> torch.Tensor:

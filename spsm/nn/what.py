@@ -59,7 +59,7 @@ class WhatModule(nn.Module):
         out = self.mdn(torch.cat([g, g_target], 1))
         log_pi = torch.log_softmax(out[:, : self.k], 1)
         mu = out[:, self.k: self.k * (1 + self.d)].reshape(-1, self.k, self.d)
-        log_sigma = out[:, self.k * (1 + self.d):].reshape(-1, self.k, self.d).clamp(-5.0, 3.0)
+        log_sigma = out[:, self.k * (1 + self.d):].reshape(-1, self.k, self.d).clamp(-3.0, 3.0)
         return log_pi, mu, log_sigma
 
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
