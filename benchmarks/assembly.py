@@ -53,13 +53,21 @@ def summarise(rows, worst=3):
             "worst": [{"shape": rows[i][0], "error_pct": round(100 * float(err[i]), 3)} for i in order]}
 
 
+def time_to(curve, target, seconds):
+    """Seconds a run took to first reach ``target`` (iterations skipped by early stopping hold NaN)."""
+    curve = np.asarray(curve, float)
+    reached = np.flatnonzero(curve <= target)
+    k = (reached[0] + 1) if len(reached) else len(curve)
+    return seconds * k / len(curve)
+
+
 def reference_comparison(graphs, config):
     """Reference loop against the vectorised optimizer from the same start (no restarts)."""
     exact = config.replace(rematch_every=1)
     out = []
     for g in graphs:
         t0 = start(g, config.init, 0, 0, config)
-        (t_ref, s_ref, _), ref_s = timed(reference_optimize, g, t0, config)
+        (t_ref, s_ref, ref_curve), ref_s = timed(reference_optimize, g, t0, config)
         ref_loss = float(spsm.assembly.objective.objective(
             spsm.assembly.problem.pack([g], torch.float64), torch.as_tensor(t_ref), torch.as_tensor(s_ref))[0])
         row = {"shape": g.name, "points": int(sum(len(p) for p in g.slot_points)),
@@ -70,6 +78,12 @@ def reference_comparison(graphs, config):
             row[f"{name}_loss"] = float(f"{run.objective:.4g}")
             row[f"{name}_speedup"] = round(ref_s / sec, 1)
             row[f"{name}_loss_within_5pct"] = bool(run.objective <= 1.05 * ref_loss + 1e-9)
+            # Speedup at equal loss: the time each needs to first reach one common level, 5% above
+            # the worse of the two final losses (both curves: objective + prior, per iteration; the
+            # time of k iterations taken as k / total of the run's time).
+            target = 1.05 * max(ref_curve[-1], run.curve[~np.isnan(run.curve)][-1])
+            row[f"{name}_speedup_at_equal_loss"] = round(
+                time_to(ref_curve, target, ref_s) / max(time_to(run.curve, target, sec), 1e-9), 1)
         out.append(row)
     return out
 
@@ -108,6 +122,9 @@ def main() -> None:
     if report["reference"]:
         report["median_speedup"] = {k: round(float(np.median([r[f"{k}_speedup"] for r in report["reference"]])), 1)
                                     for k in ("default", "exact_rematch")}
+        report["median_speedup_at_equal_loss"] = {
+            k: round(float(np.median([r[f"{k}_speedup_at_equal_loss"] for r in report["reference"]])), 1)
+            for k in ("default", "exact_rematch")}
     print(json.dumps(report, indent=1))
 
 
