@@ -31,11 +31,14 @@ def _per_category(name: str, run) -> dict:
     return results if name == "all" else results[cats[0]]
 
 
-def _print_table(result: dict, category: str) -> None:
-    rows = result if category == "all" else {category: result}
-    for cat, obj in rows.items():
-        items = ", ".join(f"{k} {v}" for k, v in obj.items())
-        print(f"{cat:8s} {items}")
+def _print_table(result: dict) -> None:
+    """Human-readable output: one line per category when the result maps categories to objects."""
+    if result and all(isinstance(v, dict) for v in result.values()):
+        for cat, obj in result.items():
+            print(f"{cat:8s} " + ", ".join(f"{k} {v}" for k, v in obj.items()))
+    else:
+        for k, v in result.items():
+            print(f"{k}: {v}")
 
 
 # ------------------------------------------------------------------------------------ data
@@ -216,7 +219,7 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(result, sort_keys=False))
     else:
-        _print_table(result, getattr(args, "category", ""))
+        _print_table(result)
         print(f"({time.perf_counter() - start:.1f} s)")
     return 0
 
