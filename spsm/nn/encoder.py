@@ -16,6 +16,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
+from ..errors import SpsmError
 from .batch import GraphBatch
 from .mlp import mlp
 
@@ -26,7 +27,7 @@ class SlotGraphEncoder(nn.Module):
     def __init__(self, rounds: int = 10, highlight: int = 0, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
         if rounds % 2:
-            raise ValueError(f"the encoder needs an even number of rounds (Sec. 4.3), got {rounds}.")
+            raise SpsmError(f"the encoder needs an even number of rounds (Sec. 4.3), got {rounds}.")
         self.rounds, self.highlight = rounds, highlight
         # Hidden widths are not in the paper: the node MLPs are node_dim wide, the graph MLPs graph_dim.
         n, g = node_dim, graph_dim
