@@ -125,6 +125,80 @@ def cmd_demo(args) -> dict:
             "worst_error_percent": round(100 * max(errors), 3)}
 
 
+# ----------------------------------------------------------------------- train / eval-modules
+def _module_steps(graphs, n: int, seed: int):
+    from .train.samples import TeacherForcingSamples
+
+    samples = TeacherForcingSamples(graphs, seed=seed, length=n)
+    return [samples[i] for i in range(n)]
+
+
+def _module_metrics(modules: dict, graphs, n: int, seed: int) -> dict:
+    """Sec. 7 module metrics (0-100) of the given modules on ``n`` fixed teacher-forcing steps."""
+    from .train.loop import METRIC, bank_of, score_module
+
+    steps = _module_steps(graphs, n, seed)
+    bank = bank_of(graphs) if "what" in modules else None
+    return {METRIC[name]: round(score_module(name, m, steps, bank), 2) for name, m in modules.items()}
+
+
+def _check_positive(**counts):
+    for name, value in counts.items():
+        if value is not None and value <= 0:
+            raise SpsmError(f"--{name.replace('_', '-')} must be a positive number, got {value}.")
+
+
+def cmd_train(args) -> dict:
+    """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
+    from pathlib import Path
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .slots.cache import toy_graphs
+    from .train.config import ModelConfig, TrainConfig
+    from .train.loop import MODULES, train_module
+    from .train.modules_io import save_modules
+    from .viz.still import plot_training_curves
+
+    _check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
+    names = list(MODULES) if args.module == "all" else [args.module]
+    if args.module != "all" and args.module not in MODULES:
+        raise UnknownNameError(f"unknown module {args.module!r}; choose one of {', '.join(MODULES)} or all.")
+    mc = ModelConfig()
+    tc = TrainConfig(epochs=args.epochs, steps_per_epoch=args.steps, val_steps=args.val_steps, seed=args.seed)
+
+    def run(category):
+        train, val, test = (toy_graphs(category, s, root=args.data) for s in ("train", "val", "test"))
+        modules, histories = {}, {}
+        for name in names:
+            modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet)
+        metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
+        out = Path(args.out) / category
+        path = save_modules(out / "modules.pt", modules, mc, metrics)
+        plot_training_curves(histories, path=out / "loss_curves.png")
+        return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
+                "checkpoint": str(path), "curves": str(out / "loss_curves.png")}
+
+    return _per_category(args.category, run)
+
+
+def cmd_eval_modules(args) -> dict:
+    """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
+    from pathlib import Path
+
+    from .slots.cache import toy_graphs
+    from .train.modules_io import load_modules
+
+    _check_positive(eval_steps=args.eval_steps)
+
+    def run(category):
+        modules, _, _ = load_modules(Path(args.checkpoints) / category / "modules.pt")
+        return _module_metrics(modules, toy_graphs(category, "test", root=args.data), args.eval_steps, args.seed + 2)
+
+    return _per_category(args.category, run)
+
+
 # ---------------------------------------------------------------------------------- graphs
 def cmd_graphs(args) -> dict:
     """Extract every toy shape and write the slot-graph files the networks train on."""
@@ -149,6 +223,9 @@ def cmd_partnet(args) -> dict:
 
 # ------------------------------------------------------------------------------------ main
 def build_parser() -> argparse.ArgumentParser:
+    from .train.config import TrainConfig
+
+    TRAIN_DEFAULTS = TrainConfig()
     p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
     p.add_argument("--version", action="version", version=f"spsm {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -173,6 +250,28 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--seed", type=int, default=0)
     common(sp)
     sp.set_defaults(run=cmd_demo)
+
+    sp = sub.add_parser("train", help="train the where / what / how modules (teacher forcing) and write a checkpoint")
+    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
+    sp.add_argument("--module", default="all", help="where, what, how or all (default)")
+    sp.add_argument("--epochs", type=int, default=TRAIN_DEFAULTS.epochs)
+    sp.add_argument("--steps", type=int, default=TRAIN_DEFAULTS.steps_per_epoch, help="optimisation steps per epoch")
+    sp.add_argument("--val-steps", type=int, default=TRAIN_DEFAULTS.val_steps, help="validation steps after each epoch")
+    sp.add_argument("--eval-steps", type=int, default=200, help="test steps for the final metrics")
+    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and loss_curves.png")
+    sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
+    common(sp)
+    sp.set_defaults(run=cmd_train)
+
+    sp = sub.add_parser("eval-modules", help="module metrics (Attach Acc, Avg Rank, Edge Acc) of a checkpoint")
+    sp.add_argument("--category", default="chair")
+    sp.add_argument("--checkpoints", default="out/checkpoints", help="folder with <category>/modules.pt")
+    sp.add_argument("--eval-steps", type=int, default=200)
+    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--data", default=None)
+    common(sp)
+    sp.set_defaults(run=cmd_eval_modules)
 
     sp = sub.add_parser("graphs", help="extract all toy shapes and write toy_data/graphs/ (what training reads)")
     sp.add_argument("--category", default="all")

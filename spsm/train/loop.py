@@ -88,9 +88,9 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
             opt.zero_grad()
             loss.backward()
             opt.step()
-            hist.losses.append(float(loss))
+            hist.losses.append(float(loss.detach()))
             bar.update(1)
-            bar.set_postfix(loss=f"{float(loss):.3f}")
+            bar.set_postfix(loss=f"{hist.losses[-1]:.3f}")
         score = score_module(name, module, val_steps, val_bank)
         hist.val.append(score)
         if score > best:

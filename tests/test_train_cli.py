@@ -1,0 +1,35 @@
+"""`spsm train` / `spsm eval-modules` end to end on a tiny run (the accuracy targets are issue 3's)."""
+
+import json
+import subprocess
+import sys
+
+import torch
+
+from spsm.train.modules_io import load_modules
+
+
+def run(*argv):
+    out = subprocess.run([sys.executable, "-m", "spsm", *argv, "--json", "--quiet"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
+    trained = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
+                  "--eval-steps", "6", "--out", str(tmp_path))
+    for key in ("attach_acc", "avg_rank", "edge_acc"):
+        assert 0 <= trained[key] <= 100
+    payload = torch.load(trained["checkpoint"], weights_only=True)      # data, not code
+    assert set(payload["states"]) == {"where", "what", "how"} and payload["config"]["model"]["rounds"] == 10
+    evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
+    assert evaluated == {k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
+    modules, config, metrics = load_modules(trained["checkpoint"])
+    assert metrics["edge_acc"] == trained["edge_acc"] and not any(m.training for m in modules.values())
+
+
+def test_train_refuses_unknown_modules_and_zero_steps():
+    for argv, text in ((["--module", "when"], "unknown module 'when'"), (["--steps", "0"], "--steps must be a positive")):
+        out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", *argv],
+                             capture_output=True, text=True)
+        assert out.returncode == 2 and text in out.stderr and "Traceback" not in out.stderr
