@@ -126,18 +126,12 @@ def cmd_demo(args) -> dict:
 
 
 # ----------------------------------------------------------------------- train / eval-modules
-def _module_steps(graphs, n: int, seed: int):
-    from .train.samples import TeacherForcingSamples
-
-    samples = TeacherForcingSamples(graphs, seed=seed, length=n)
-    return [samples[i] for i in range(n)]
-
-
 def _module_metrics(modules: dict, graphs, n: int, seed: int) -> dict:
     """Sec. 7 module metrics (0-100) of the given modules on ``n`` fixed teacher-forcing steps."""
     from .train.loop import METRIC, bank_of, score_module
+    from .train.samples import fixed_steps
 
-    steps = _module_steps(graphs, n, seed)
+    steps = fixed_steps(graphs, n, seed)
     bank = bank_of(graphs) if "what" in modules else None
     return {METRIC[name]: round(score_module(name, m, steps, bank), 2) for name, m in modules.items()}
 

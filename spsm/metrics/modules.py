@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from ..nn.what import mixture_nll
+
 
 @torch.no_grad()
 def attach_accuracy(where, steps) -> float:
@@ -34,8 +36,6 @@ def average_rank(what, steps, bank, chunk: int = 64) -> float:
         mix = what.mixture(part)
         for b, s in enumerate(part):
             one = tuple(t[b:b + 1].expand(len(bank), *t.shape[1:]) for t in mix)
-            from ..nn.what import mixture_nll
-
             nll = mixture_nll(x, *one)
             true = nll[names[f"{s.graph.name}[{s.target_part}]"]]
             ranks.append(float((nll > true).float().mean()))

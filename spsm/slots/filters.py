@@ -13,6 +13,7 @@ from sklearn.cluster import DBSCAN
 
 from ..config import ExtractionConfig
 from ..errors import ShapeRejected
+from .pruning import is_connected
 
 
 def check_part_count(name: str, n: int, config: ExtractionConfig) -> None:
@@ -43,8 +44,6 @@ def check_floating(name: str, clouds, areas, config: ExtractionConfig) -> None:
 
 
 def check_connected(name: str, n: int, edges) -> None:
-    from .pruning import is_connected
-
     if not is_connected(n, edges):
         touched = {p for e in edges for p in e}
         alone = sorted(set(range(n)) - touched)

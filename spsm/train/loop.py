@@ -19,7 +19,7 @@ from ..nn.how import HowModule
 from ..nn.what import WhatModule
 from ..nn.where import WhereModule
 from .config import ModelConfig, TrainConfig
-from .samples import TeacherForcingSamples
+from .samples import TeacherForcingSamples, fixed_steps
 
 MODULES = ("where", "what", "how")
 METRIC = {"where": "attach_acc", "what": "avg_rank", "how": "edge_acc"}
@@ -72,7 +72,7 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     module = build_module(name, mc).to(device)
     opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
     samples = TeacherForcingSamples(train_graphs, seed=tc.seed, length=10**9)
-    val_steps = [TeacherForcingSamples(val_graphs, seed=tc.seed + 1, length=tc.val_steps)[i] for i in range(tc.val_steps)]
+    val_steps = fixed_steps(val_graphs, tc.val_steps, tc.seed + 1)
     bank = bank_of(train_graphs) if name == "what" else None
     val_bank = bank_of(val_graphs) if name == "what" else None
     hist, best, best_state = History(), -1.0, None

@@ -23,14 +23,12 @@ class Step:
     target_slots: np.ndarray      # V_target: slots of G' whose partner is on the target part
     clique_slots: np.ndarray      # slots of the target part (indices into graph)
     target_edges: np.ndarray      # E_target as (slot in V_target, slot of C_target) pairs
+    partners: np.ndarray          # (S,) the slot each slot of the graph touches (partner_of)
 
     def unattached(self) -> np.ndarray:
         """Slots of G' with no contact edge inside G' (their partner is not in G')."""
-        inside = np.isin(self.graph.slot_part[self.partner(self.partial_slots)], self.partial_parts)
+        inside = np.isin(self.graph.slot_part[self.partners[self.partial_slots]], self.partial_parts)
         return self.partial_slots[~inside]
-
-    def partner(self, slots) -> np.ndarray:
-        return partner_of(self.graph)[np.asarray(slots, np.int64)]
 
 
 def partner_of(graph: SlotGraph) -> np.ndarray:
@@ -73,7 +71,13 @@ def make_step(graph: SlotGraph, partial_parts, target: int) -> Step:
     v_target = partial_slots[graph.slot_part[partner[partial_slots]] == target]
     clique = graph.slots_of(target)
     return Step(graph, partial_parts, partial_slots, target, v_target, clique,
-                np.stack([v_target, partner[v_target]], 1))
+                np.stack([v_target, partner[v_target]], 1), partner)
+
+
+def fixed_steps(graphs, n: int, seed: int) -> list[Step]:
+    """``n`` reproducible steps (validation and test scoring use the same ones every time)."""
+    samples = TeacherForcingSamples(graphs, seed=seed, length=n)
+    return [samples[i] for i in range(n)]
 
 
 class TeacherForcingSamples:
