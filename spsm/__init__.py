@@ -9,3 +9,4 @@ from .slots import SlotGraph, extract_slot_graph  # noqa: E402
 from .config import AssemblyConfig  # noqa: E402
 from .errors import GraphError  # noqa: E402
 from .assembly import AssembledShape, assemble, assemble_many  # noqa: E402
+from .generate import GeneratedShape, GenerationModel, PretrainedMissing, load_pretrained  # noqa: E402

@@ -193,6 +193,36 @@ def cmd_eval_modules(args) -> dict:
     return _per_category(args.category, run)
 
 
+# -------------------------------------------------------------------------------- generate
+def cmd_generate(args) -> dict:
+    """Generate slot graphs (Sec. 5, supp. B), assemble them (Sec. 6), write graphs, meshes, a gallery."""
+    from pathlib import Path
+
+    from .generate.model import load_pretrained
+    from .generate.output import write_generated
+
+    if args.n <= 0:
+        raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
+    _check_positive(max_attempts=args.max_attempts)
+
+    def checkpoint(category):
+        if args.checkpoints is None:
+            return category                                  # the shipped toy_data/checkpoints/<category>.pt
+        flat, nested = Path(args.checkpoints) / f"{category}.pt", Path(args.checkpoints) / category / "modules.pt"
+        return nested if nested.exists() and not flat.exists() else flat
+
+    def run(category):
+        model = load_pretrained(checkpoint(category), category=category, data=args.data)
+        report = model.run(args.n, args.seed, sample=args.sample, symmetry=not args.no_symmetry,
+                           duplicates=not args.no_duplicate, assemble=not args.no_assemble,
+                           max_attempts=args.max_attempts, progress=not args.quiet)
+        out = Path(args.out) / category
+        files = write_generated(report.shapes, out, category)
+        return {**report.summary(), "out": str(out), "gallery": files["gallery"], "shapes": len(report.shapes)}
+
+    return _per_category(args.category, run)
+
+
 # ---------------------------------------------------------------------------------- graphs
 def cmd_graphs(args) -> dict:
     """Extract every toy shape and write the slot-graph files the networks train on."""
@@ -266,6 +296,22 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--data", default=None)
     common(sp)
     sp.set_defaults(run=cmd_eval_modules)
+
+    sp = sub.add_parser("generate", help="generate new shapes: where / what / how with supp. B's rejection rules, assembled")
+    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
+    sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")
+    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png")
+    sp.add_argument("--sample", action="store_true", help="sample the modules instead of MAP inference")
+    sp.add_argument("--no-symmetry", action="store_true", help="no symmetry-aware re-ranking (Sec. 5)")
+    sp.add_argument("--no-duplicate", action="store_true", help="never two parts from one source shape")
+    sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
+    sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
+    sp.add_argument("--checkpoints", default=None,
+                    help="folder with <category>.pt or <category>/modules.pt (default: toy_data/checkpoints)")
+    sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)")
+    common(sp)
+    sp.set_defaults(run=cmd_generate)
 
     sp = sub.add_parser("graphs", help="extract all toy shapes and write toy_data/graphs/ (what training reads)")
     sp.add_argument("--category", default="all")

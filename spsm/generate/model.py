@@ -1,0 +1,233 @@
+"""``spsm.load_pretrained``: trained where / what / how modules + bank + outlier models, ready to generate.
+
+    model = spsm.load_pretrained("chair")          # toy_data/checkpoints/chair.pt, or a path
+    shapes = model.generate(n=8, seed=0)           # accepted shapes: .graph, .assembled, .trace
+    report = model.run(n=8, seed=0)                # the same, with attempts and rejections by reason
+
+Loading builds, from the category's training graphs, the retrieval bank (supp. B: parts of shapes
+with < 20 parts), encodes it once (``scoring.py``) and fits the OCSVMs (``outliers.py``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm.auto import tqdm
+
+from ..config import AssemblyConfig
+from ..data.toy import CATEGORIES
+from ..data.toy_io import TOY_DATA_DIR, check_category
+from ..errors import SpsmError
+from ..slots.cache import toy_graphs
+from ..train.checkpoint import CheckpointError
+from .bank import RetrievalBank
+from .driver import run_lockstep
+from .loop import Attempt, GenerationOptions
+from .outliers import OutlierModel
+from .scoring import BankScorer
+from .sources import SourceStore
+
+CHECKPOINT_DIR = TOY_DATA_DIR / "checkpoints"
+
+WAVE = 8
+"""Not in the paper: attempts run in lockstep per wave (``driver.py``); part of what a seed means."""
+
+MAX_ATTEMPTS_PER_SHAPE = 25
+"""Not in the paper: ``generate(n)`` gives up after 25 n attempts (and returns what it has)."""
+
+ASSEMBLY = AssemblyConfig(restarts=0)
+"""Generated graphs mix parts of several shapes, so no pose makes every slot touch exactly and the
+restart test of the assembly optimizer (RMS residual) would always fire: one attempt each."""
+
+
+@contextmanager
+def single_thread():
+    """One torch thread while the modules answer generation queries (restored afterwards).
+
+    The tensors of a step are small (a few hundred slots); on a shared 2-core machine intra-op
+    threads only add synchronisation: measured about 10x slower with 2 threads than with 1.
+    """
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+class PretrainedMissing(CheckpointError):
+    """No trained checkpoint exists (yet) where ``load_pretrained`` looked."""
+
+
+@dataclass
+class GeneratedShape:
+    """One accepted generation: its slot graph (with points and meshes), assembled pose, trace."""
+
+    name: str
+    graph: object                    # SlotGraph, hydrated (slot points, meshes)
+    assembled: object | None         # AssembledShape, or None with assemble=False
+    trace: object                    # Trace
+    part_bank: list                  # bank entry of each part
+    slot_bank: list                  # bank entry and index inside its clique of each slot
+    slot_local: list
+
+    @property
+    def part_meshes(self) -> list:
+        """Parts in the assembled pose (source pose if not assembled)."""
+        return self.assembled.part_meshes if self.assembled is not None else list(self.graph.part_meshes)
+
+    def __repr__(self) -> str:
+        return f"GeneratedShape({self.name!r}: {self.graph.num_parts} parts, {len(self.graph.contacts)} contacts)"
+
+
+@dataclass
+class GenerationReport:
+    shapes: list                                    # the first n accepted GeneratedShape, attempt order
+    attempts: int
+    accepted: int                                   # all accepted attempts (may exceed n in the last wave)
+    rejected: dict = field(default_factory=dict)    # reason -> count
+    rejected_traces: list = field(default_factory=list)
+    seconds_generation: float = 0.0                 # the Sec. 5 loop, rejected attempts included
+    seconds_assembly: float = 0.0                   # re-attaching points + Sec. 6 optimisation
+
+    @property
+    def shapes_per_s(self) -> float:
+        """Accepted slot graphs per second of graph generation (assembly not counted)."""
+        return self.accepted / self.seconds_generation if self.seconds_generation > 0 else float("nan")
+
+    def summary(self) -> dict:
+        return {"attempts": self.attempts, "accepted": self.accepted, "rejected": dict(self.rejected),
+                "shapes_per_s": round(self.shapes_per_s, 2), "generation_s": round(self.seconds_generation, 2),
+                "assembly_s": round(self.seconds_assembly, 2)}
+
+
+class GenerationModel:
+    """The trained modules of one category with the bank, its encodings and the OCSVMs."""
+
+    def __init__(self, modules: dict, category: str, train_graphs=None, data=None, checkpoint=None, metrics=None):
+        self.category = check_category(category)
+        self.modules = {k: m.eval() for k, m in modules.items()}
+        missing = {"where", "what", "how"} - set(self.modules)
+        if missing:
+            raise CheckpointError(f"checkpoint {checkpoint or ''} lacks the {', '.join(sorted(missing))} module(s).")
+        self.checkpoint, self.metrics, self.data = checkpoint, metrics or {}, data
+        graphs = toy_graphs(category, "train", root=data) if train_graphs is None else list(train_graphs)
+        self.bank = RetrievalBank(graphs)
+        with single_thread():
+            self.scorer = BankScorer(self.modules, self.bank)
+        self.outliers = OutlierModel(graphs)
+        self.sources = SourceStore(self.bank, category, "train", data)
+
+    def __repr__(self) -> str:
+        return f"GenerationModel({self.category!r}: {len(self.bank)} bank cliques, OCSVMs for {self.outliers.sizes})"
+
+    # -- generation ------------------------------------------------------------------------------
+    def attempts(self, indices, seed: int, options: GenerationOptions, start=None) -> list:
+        """The ``AttemptResult`` of each attempt index (one lockstep batch)."""
+        runner = Attempt(self.bank, self.outliers, self.sources.points_of, options)
+        start = self._start(start)
+        gens = [runner.run(np.random.default_rng([seed, int(i)]), start, int(i), seed,
+                           f"{self.category}-gen-s{seed}-{int(i):04d}") for i in indices]
+        with torch.inference_mode(), single_thread():
+            return run_lockstep(gens, self.scorer)
+
+    def _start(self, start):
+        if start is None or isinstance(start, (int, np.integer)):
+            if start is not None and not 0 <= int(start) < len(self.bank):
+                raise SpsmError(f"start part: bank entry {start} is out of range (0 to {len(self.bank) - 1}).")
+            return start
+        name, part = start
+        return self.bank.entry_of(name, int(part))
+
+    def run(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True,
+            start=None, assemble: bool = True, max_attempts: int | None = None, progress: bool = False,
+            wave: int = WAVE) -> GenerationReport:
+        """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
+
+        ``start``: a bank entry or (training shape name, part index) to start every attempt from
+        (default: a random part per attempt).  ``wave``: attempts per lockstep batch.
+        """
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
+            raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
+        max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
+        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates)
+        accepted, rejected_traces, reasons = [], [], Counter()
+        done = 0
+        t0 = time.perf_counter()
+        bar = tqdm(total=int(n), desc=f"generate {self.category}", disable=not progress)
+        while len(accepted) < n and done < max_attempts:
+            indices = range(done, min(done + wave, max_attempts))
+            for result in self.attempts(indices, seed, options, start):
+                if result.accepted:
+                    accepted.append(result)
+                    bar.update(1 if len(accepted) <= n else 0)
+                else:
+                    rejected_traces.append(result.trace)
+                    reasons[result.trace.end] += 1
+            done = indices.stop
+            bar.set_postfix(attempts=done)
+        bar.close()
+        t1 = time.perf_counter()
+        shapes = self._finish(accepted[:n], seed, assemble)
+        return GenerationReport(shapes, done, len(accepted), dict(sorted(reasons.items())), rejected_traces,
+                                t1 - t0, time.perf_counter() - t1)
+
+    def generate(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True,
+                 duplicates: bool = True, **options) -> list[GeneratedShape]:
+        """``n`` accepted generated shapes (fewer if ``max_attempts`` ran out); see ``run``."""
+        return self.run(n, seed, sample, symmetry, duplicates, **options).shapes
+
+    def _finish(self, results, seed: int, assemble: bool) -> list[GeneratedShape]:
+        graphs = [self.sources.hydrate(r.graph, r.builder) for r in results]
+        assembled = [None] * len(graphs)
+        if assemble and graphs:
+            from ..assembly import assemble_many
+            assembled = assemble_many(graphs, seed=seed, config=ASSEMBLY)
+        return [GeneratedShape(g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank),
+                               list(r.builder.slot_local)) for g, a, r in zip(graphs, assembled, results)]
+
+
+# ------------------------------------------------------------------------------------ loading
+def checkpoint_path(category: str) -> Path:
+    """Where the shipped checkpoint of a category lives: ``toy_data/checkpoints/<category>.pt``."""
+    return CHECKPOINT_DIR / f"{check_category(category)}.pt"
+
+
+def _category_of(path: Path, category: str | None) -> str:
+    if category is not None:
+        return check_category(category)
+    for guess in (path.stem, path.parent.name):
+        if guess in CATEGORIES:
+            return guess
+    raise SpsmError(f"cannot tell the category of checkpoint {path} from its name; pass category=... "
+                    f"(one of {', '.join(CATEGORIES)}).")
+
+
+def load_pretrained(category_or_path, category: str | None = None, data=None) -> GenerationModel:
+    """A ``GenerationModel`` from a shipped category checkpoint ("chair") or a checkpoint file.
+
+    ``data``: a folder in the toy_data format whose ``graphs/<category>.npz`` train split is the
+    bank (default: the shipped toy data).  A missing checkpoint raises ``PretrainedMissing``.
+    """
+    from ..train.modules_io import load_modules
+
+    if str(category_or_path) in CATEGORIES:
+        category = str(category_or_path)
+        path = checkpoint_path(category)
+        if not path.exists():
+            raise PretrainedMissing(f"no trained checkpoint for {category!r} at {path} yet; train one with "
+                                    f"`spsm train --category {category}` and pass its path.")
+    else:
+        path = Path(category_or_path)
+        if not path.exists():
+            hint = f" (categories: {', '.join(CATEGORIES)})" if path.suffix == "" else ""
+            raise PretrainedMissing(f"checkpoint {path} does not exist{hint}.")
+        category = _category_of(path, category)
+    modules, _, metrics = load_modules(path)
+    return GenerationModel(modules, category, data=data, checkpoint=path, metrics=metrics)

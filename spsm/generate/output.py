@@ -1,0 +1,102 @@
+"""Files of a generation run: one JSON per accepted slot graph, one .glb per assembled shape, a gallery.
+
+``<name>.json`` holds the generated slot graph as data (parts with their source, slots with their
+12 features and provenance, contact edges), its trace, and the assembled pose when there is one.
+It is plain JSON -- nothing to unpickle -- and ``read_generated`` turns it back into a (point-free)
+``SlotGraph`` with identical features and edges.  Every file is written atomically.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..data.atomic import atomic_path
+from ..errors import DataFormatError
+from ..slots.graph import SlotGraph, part_edges_for
+
+FORMAT = 1
+
+
+def graph_dict(shape, category: str = "") -> dict:
+    """A GeneratedShape as JSON-ready data."""
+    g = shape.graph
+    out = {
+        "format": FORMAT, "name": shape.name, "category": category,
+        "parts": [{"label": g.part_labels[i], "source": list(g.part_sources[i]), "bank_entry": int(shape.part_bank[i]),
+                   "centre": [float(x) for x in g.part_centres[i]], "extent": [float(x) for x in g.part_extents[i]]}
+                  for i in range(g.num_parts)],
+        "slots": [{"part": int(g.slot_part[s]), "other_in_source": int(g.slot_other[s]),
+                   "bank_entry": int(shape.slot_bank[s]), "clique_slot": int(shape.slot_local[s]),
+                   "features": [float(x) for x in g.features[s]]} for s in range(g.num_slots)],
+        "contact_edges": [[int(a), int(b)] for a, b in g.contact_edges],
+        "trace": shape.trace.to_dict(),
+    }
+    if shape.assembled is not None:
+        a = shape.assembled
+        out["assembled"] = {"translations": np.asarray(a.translations, float).tolist(),
+                            "scales": np.asarray(a.scales, float).tolist(), "loss": float(a.loss)}
+    return out
+
+
+def graph_from_dict(d: dict, where: str = "generated graph") -> SlotGraph:
+    """The point-free SlotGraph of a ``graph_dict``."""
+    try:
+        parts, slots = d["parts"], d["slots"]
+        slot_part = np.array([s["part"] for s in slots], np.int64)
+        return SlotGraph(
+            part_centres=np.array([p["centre"] for p in parts], float).reshape(-1, 3),
+            part_extents=np.array([p["extent"] for p in parts], float).reshape(-1, 3),
+            part_labels=[p["label"] for p in parts], part_meshes=[None] * len(parts),
+            part_sources=[(p["source"][0], int(p["source"][1])) for p in parts],
+            slot_part=slot_part, slot_other=np.array([s["other_in_source"] for s in slots], np.int64),
+            features=np.array([s["features"] for s in slots], np.float32).reshape(-1, 12),
+            slot_points=[], slot_dists=[],
+            contact_edges=np.array(d["contact_edges"], np.int64).reshape(-1, 2),
+            part_edges=part_edges_for(slot_part), name=d.get("name", ""))
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        raise DataFormatError(f"{where} is not a generated slot graph ({type(exc).__name__}: {exc}).") from None
+
+
+def write_json(data: dict, path) -> Path:
+    with atomic_path(path, suffix=".json") as tmp:
+        Path(tmp).write_text(json.dumps(data))
+    return Path(path)
+
+
+def read_generated(path) -> SlotGraph:
+    """A generated slot graph written by ``write_generated`` (point-free)."""
+    path = Path(path)
+    try:
+        d = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise DataFormatError(f"generated graph {path} does not exist.") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DataFormatError(f"generated graph {path} is not valid JSON ({exc}).") from None
+    return graph_from_dict(d, str(path))
+
+
+def write_generated(shapes, out, category: str = "", gallery_title: str | None = None) -> dict:
+    """Write each shape's JSON and (if assembled) .glb, and one gallery PNG; returns the paths."""
+    out = Path(out)
+    files = {"graphs": [], "meshes": [], "gallery": None}
+    for s in shapes:
+        files["graphs"].append(str(write_json(graph_dict(s, category), out / f"{s.name}.json")))
+        if s.assembled is not None:
+            files["meshes"].append(str(s.assembled.export(out / f"{s.name}.glb")))
+    if shapes:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from ..viz.still import gallery
+
+        items = [s.assembled if s.assembled is not None else s.graph for s in shapes]
+        titles = [f"{s.name}\n{s.graph.num_parts} parts" for s in shapes]
+        fig = gallery(items, ncols=4, titles=titles, path=out / "gallery.png", suptitle=gallery_title)
+        plt.close(fig)
+        files["gallery"] = str(out / "gallery.png")
+    return files

@@ -1,0 +1,110 @@
+"""The three modules answering generation queries in batches, with the bank encoded once.
+
+At load time every bank clique goes through the what module's clique encoder and f_emb (its
+embedding X_C, Sec. 5) and through the how module's clique encoder (its slots' features h').
+A step then costs one encoder pass over G' per module; the what module scores the whole bank in
+one vectorised NLL call, and the how module scores every pair of V_target x candidate slots with
+one f_edge call.  Queries of several generation attempts are answered together (``driver.py``).
+
+The maths is the modules' own (``spsm.nn``); this file only re-groups the calls:
+- ``where``: ``WhereModule.score`` -> p_continue and f_next logits;
+- ``what``:  ``WhatModule.mixture``, then the NLL of supp. B against all bank embeddings (``bank_nll``,
+  equal to ``mixture_nll`` up to rounding; a test compares them);
+- ``how``:   ``HowModule``'s encoder over G' (V_target highlighted) and f_edge on the pairs, the
+  same numbers as ``HowModule.pair_logits`` (a test compares them).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import math
+
+import numpy as np
+import torch
+
+from ..nn.batch import batch_graphs
+from .bank import RetrievalBank
+
+BANK_CHUNK = 512          # cliques per encoder pass while the bank is encoded (memory only)
+
+
+def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
+    """l(X_C) = -log sum_k pi_k N(X_C | mu_k, diag sigma_k^2) (supp. B) of every row of ``x`` (M, D)
+    under one mixture ((K,), (K, D), (K, D)), in float64.
+
+    The same value as ``spsm.nn.what.mixture_nll``, with the square expanded so that the (M, K, D)
+    differences are never formed: sum_d (x_d - mu_kd)^2 / s_kd^2 = x^2 . (1/s^2) - 2 x . (mu/s^2) + c_k.
+    """
+    x = x.double()
+    inv = torch.exp(-2 * log_sigma.double())                                  # (K, D) 1 / sigma^2
+    mu = mu.double()
+    sq = (x * x) @ inv.T - 2 * x @ (mu * inv).T + (mu * mu * inv).sum(1)      # (M, K)
+    log_n = -0.5 * sq - log_sigma.double().sum(1) - 0.5 * x.shape[1] * math.log(2 * math.pi)
+    return -torch.logsumexp(log_pi.double() + log_n, dim=1)
+
+
+@dataclass
+class View:
+    """What ``WhatModule.mixture`` reads of a step: G', its slots, V_target."""
+
+    graph: object
+    partial_slots: np.ndarray
+    target_slots: np.ndarray
+
+
+class BankScorer:
+    def __init__(self, modules: dict, bank: RetrievalBank):
+        self.where, self.what, self.how = modules["where"], modules["what"], modules["how"]
+        self.bank = bank
+        emb, hq = [], []
+        with torch.inference_mode():
+            for k in range(0, len(bank), BANK_CHUNK):
+                chunk = bank.cliques[k:k + BANK_CHUNK]
+                emb.append(self.what.embed(chunk))
+                hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False))[0])
+        self.embeddings = torch.cat(emb).double()  # (M, D): X_C of every bank entry
+        self.clique_slots = torch.cat(hq)         # (sum of slots, node_dim): h' of every bank slot
+
+    # -- where: p_continue and f_next ------------------------------------------------------------
+    @torch.inference_mode()
+    def where_scores(self, queries):
+        """``queries``: (graph, chosen slots).  Returns (p_continue, f_next logits of every slot) each."""
+        graphs = [g for g, _ in queries]
+        nodes = [np.arange(g.num_slots) for g in graphs]
+        cont, nxt, off = self.where.score(graphs, nodes, [list(c) for _, c in queries])
+        p = torch.sigmoid(cont).double().numpy()
+        nxt = nxt.double().numpy()
+        return [(float(p[k]), nxt[int(off[k]):int(off[k + 1])]) for k in range(len(queries))]
+
+    # -- what: NLL of every bank clique ----------------------------------------------------------
+    @torch.inference_mode()
+    def what_nll(self, queries):
+        """``queries``: (graph, V_target).  Returns the (M,) NLL l(X_C) of every bank entry, each."""
+        views = [View(g, np.arange(g.num_slots), np.asarray(v, np.int64)) for g, v in queries]
+        log_pi, mu, log_sigma = self.what.mixture(views)
+        return [bank_nll(self.embeddings, log_pi[k], mu[k], log_sigma[k]).numpy() for k in range(len(queries))]
+
+    # -- how: edge probabilities for candidate cliques -------------------------------------------
+    @torch.inference_mode()
+    def how_probs(self, queries):
+        """``queries``: (graph, sorted V_target, candidate entries).  Returns, per query, one
+        (|V_target|, |C|) matrix of p(e_ij) per candidate."""
+        graphs = [g for g, _, _ in queries]
+        hl = [np.isin(np.arange(g.num_slots), v).astype(np.float32)[:, None] for g, v, _ in queries]
+        b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs])
+        h, _, _ = self.how.encoder(b)
+        off = b.offsets()
+        out = []
+        for k, (_, v, cands) in enumerate(queries):
+            hv = h[torch.from_numpy(np.asarray(v, np.int64)) + off[k]]
+            counts = self.bank.num_slots[cands]
+            rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])
+            hq = self.clique_slots[torch.from_numpy(rows)]
+            pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
+            p = torch.sigmoid(self.how.f_edge(pairs).squeeze(2)).double().numpy()
+            out.append(np.split(p, np.cumsum(counts)[:-1], axis=1))
+        return out
+
+    def answer(self, kind: str, queries):
+        return {"where": self.where_scores, "what": self.what_nll, "how": self.how_probs}[kind](queries)
