@@ -15,6 +15,7 @@ dependencies:
   - pythreejs>=2.4
   - scikit-learn>=1.4
   - tqdm>=4.66
+  - pybullet>=3.2
   # test extra
   - pytest>=8
   - hypothesis>=6

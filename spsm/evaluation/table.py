@@ -1,0 +1,112 @@
+"""One row of Table 1 (Sec. 7): Root, Stab, Fool, FD, Parts and novelty for a set of shapes.
+
+``evaluate_shapes`` is what ``spsm evaluate`` will call on generated shapes; ``ground_truth_row``
+is the reference row, the toy test split itself.  Shares are percentages (0-100).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+import numpy as np
+
+from ..data.toy_io import check_category, load_toy
+from .classifiers import Classifier, load_category_classifier
+from .frechet import frechet_distance
+from .novelty import multi_source, novelty
+from .root import RootConfig, root_check
+from .shapes import as_eval_shapes
+from .stability import StabilityConfig, stability_checks
+
+KEYS = ("root", "stab", "fool", "fd", "parts", "novel")
+
+
+def _training_graphs(category: str):
+    from ..slots.cache import toy_graphs
+
+    return toy_graphs(category, "train")
+
+
+def _test_split(category: str):
+    """The toy test shapes with their shipped slot graphs (re-extracted where none is shipped)."""
+    from ..slots.cache import toy_graphs
+
+    shapes = load_toy(category, "test")
+    by_name = {g.name: g for g in toy_graphs(category, "test")}
+    return as_eval_shapes(shapes, [by_name.get(s.name) for s in shapes])
+
+
+def evaluate_shapes(category: str, shapes, *, reference=None, training=None, classifier: Classifier | None = None,
+                    realism: Classifier | None = None, fool_shapes=None, root: RootConfig = RootConfig(),
+                    stability: StabilityConfig = StabilityConfig(), seed: int = 0, progress: bool = False) -> dict:
+    """The Table 1 row of ``shapes`` (generated or dataset shapes of ``category``).
+
+    - ``reference``: the dataset shapes FD compares against (default: the category's toy test split);
+    - ``training``: the structures novelty compares against (default: the shipped train-split graphs);
+    - ``classifier``: the category PointNet whose features FD reads (default: the shipped one);
+    - ``realism``: a real-vs-generated classifier of this category (``train_realism_classifier``),
+      trained on other generated shapes than these; without one ``fool`` is None;
+    - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``).
+
+    Returns ``root, stab, fool, fd, parts, novel`` plus ``multi_source`` (% using parts of two or more
+    source shapes), ``shapes``, ``stab_failures`` (reason -> count) and ``seconds``.
+    """
+    check_category(category)
+    start = time.perf_counter()
+    items = as_eval_shapes(shapes)
+    ref = _test_split(category) if reference is None else as_eval_shapes(reference)
+    roots = [root_check(s.meshes, root) for s in items]
+    stabs = stability_checks(items, stability, root, rooted=[r.rooted for r in roots], progress=progress)
+    classifier = load_category_classifier() if classifier is None else classifier
+    fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed)) if len(items) > 1 else None
+    fool = None
+    if realism is not None:
+        fool = realism.fool(ref if fool_shapes is None else fool_shapes, seed)
+    failures = Counter(s.reason for s in stabs if not s.stable)
+    return {
+        "root": 100.0 * float(np.mean([r.rooted for r in roots])),
+        "stab": 100.0 * float(np.mean([s.stable for s in stabs])),
+        "fool": fool,
+        "fd": fd,
+        "parts": float(np.mean([s.num_parts for s in items])),
+        "novel": novelty(items, _training_graphs(category) if training is None else training),
+        "multi_source": multi_source(items),
+        "shapes": len(items),
+        "stab_failures": dict(sorted(failures.items())),
+        "seconds": round(time.perf_counter() - start, 1),
+    }
+
+
+def ground_truth_row(category: str, *, classifier: Classifier | None = None, seed: int = 0,
+                     progress: bool = False) -> dict:
+    """The reference row: the toy test split scored like generated shapes.
+
+    Differences from ``evaluate_shapes`` on the same shapes: ``fd`` is FD(val split, test split), the
+    floor that sampling alone gives (FD of the test split against itself is 0); ``fool`` is None
+    (as in the paper); ``root_floor_y0`` adds Root with the floor fixed at the toy data's y = 0
+    instead of each shape's lowest point (hanging lamps float above it).
+    """
+    check_category(category)
+    classifier = load_category_classifier() if classifier is None else classifier
+    test = _test_split(category)
+    row = evaluate_shapes(category, test, reference=test, classifier=classifier, seed=seed, progress=progress)
+    val = as_eval_shapes(load_toy(category, "val"))
+    row["fd"] = frechet_distance(classifier.features(val, seed), classifier.features(test, seed))
+    row["root_floor_y0"] = 100.0 * float(np.mean([root_check(s.meshes, ground=0.0).rooted for s in test]))
+    return row
+
+
+def rounded(row: dict, digits: int = 1) -> dict:
+    """The row with its floats rounded, for printing and JSON."""
+    return {k: (round(v, digits) if isinstance(v, float) else v) for k, v in row.items()}
+
+
+def markdown_table(rows: dict) -> str:
+    """{(category, method): row} as a Markdown table in the paper's column order."""
+    lines = ["| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for (category, method), row in rows.items():
+        cells = ["-" if row.get(k) is None else f"{row[k]:.1f}" for k in KEYS]
+        lines.append(f"| {category} | {method} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
