@@ -69,3 +69,10 @@ def test_a_non_convex_part_stands_on_its_hull():
                                   box([0, 0.5, 0], [1.0, 0.6, 0.5])])
     assert is_stable([u])
     assert np.isfinite(u.convex_hull.volume)
+
+
+def test_an_unknown_push_direction_is_refused():
+    from spsm.errors import SpsmError
+
+    with pytest.raises(SpsmError, match="push direction"):
+        StabilityConfig(directions=("up",))

@@ -40,11 +40,12 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
+from ..errors import SpsmError
 from .root import RootConfig, is_rooted
 
 # y-up (x, y, z) -> pybullet z-up (x, -z, y): a proper rotation, so handedness is kept
 _TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-# the push directions +x, -x, +z, -z of the y-up shape, in pybullet's frame
+# the push directions: the axes and diagonals of the y-up shape's ground plane, in pybullet's frame
 _DIRECTIONS = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+z": (0.0, -1.0, 0.0), "-z": (0.0, 1.0, 0.0)}
 _DIRECTIONS.update({a + b: tuple(np.add(_DIRECTIONS[a], _DIRECTIONS[b]) / np.sqrt(2))
                     for a in ("+x", "-x") for b in ("+z", "-z")})
@@ -63,6 +64,11 @@ class StabilityConfig:
     time_step: float = 1.0 / 240.0
     directions: tuple[str, ...] = ("+x", "-x", "+z", "-z", "+x+z", "+x-z", "-x+z", "-x-z")
     require_root: bool = True
+
+    def __post_init__(self):
+        unknown = [d for d in self.directions if d not in _DIRECTIONS]
+        if unknown:
+            raise SpsmError(f"unknown push direction(s) {', '.join(unknown)}; choose from {', '.join(_DIRECTIONS)}.")
 
 
 @dataclass
