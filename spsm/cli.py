@@ -152,6 +152,7 @@ def cmd_train(args) -> dict:
     from .slots.cache import toy_graphs
     from .train.config import ModelConfig, TrainConfig
     from .train.loop import MODULES, train_module
+    from .train.checkpoint import round_to_stored
     from .train.modules_io import save_modules
     from .viz.still import plot_training_curves
 
@@ -167,6 +168,7 @@ def cmd_train(args) -> dict:
         modules, histories = {}, {}
         for name in names:
             modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet)
+            round_to_stored(modules[name])        # the metrics below then describe the fp16 file
         metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
         out = Path(args.out) / category
         path = save_modules(out / "modules.pt", modules, mc, metrics)

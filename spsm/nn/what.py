@@ -40,7 +40,14 @@ class WhatModule(nn.Module):
         self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
         self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
         self.f_emb = mlp(graph_dim, emb_dim)
-        self.mdn = mlp(2 * graph_dim, components * (1 + 2 * emb_dim))
+        # Ours, not the paper's: the MDN reads layer-normalised graph features (sum readouts grow with
+        # the graph's size) and its output layer starts at zero, so training starts from mu = 0,
+        # sigma = 1, pi uniform.  With the default start, |mu| was ~20 against embeddings of size ~1:
+        # every NLL was ~1e4 and the triplet loss collapsed to the margin (measured on toy chairs).
+        self.mdn = nn.Sequential(nn.LayerNorm(2 * graph_dim, elementwise_affine=False),
+                                 *mlp(2 * graph_dim, components * (1 + 2 * emb_dim), hidden=graph_dim))
+        nn.init.zeros_(self.mdn[-1].weight)
+        nn.init.zeros_(self.mdn[-1].bias)
 
     def embed(self, cliques) -> torch.Tensor:
         """X_C for a list of part cliques (one-part slot graphs)."""
@@ -65,8 +72,16 @@ class WhatModule(nn.Module):
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
         return mixture_nll(x, *mixture)
 
-    def loss(self, steps, bank, rng: np.random.Generator, negatives: int = 32) -> torch.Tensor:
-        """Triplet loss with one semi-hard negative per step among ``negatives`` random bank cliques."""
+    def loss(self, steps, bank, rng: np.random.Generator, negatives: int = 32, use: str = "one") -> torch.Tensor:
+        """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
+
+        ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
+        (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
+        step, which a CPU budget of a few hundred steps needs (measured: Avg Rank 81 vs 59 after
+        300 steps on toy chairs).
+        """
+        if use not in ("one", "all"):
+            raise ValueError(f"use must be 'one' or 'all', got {use!r}.")
         mix = self.mixture(steps)
         pos = self.embed([s.graph.clique(s.target_part) for s in steps])
         pick = rng.integers(len(bank), size=negatives)
@@ -77,6 +92,9 @@ class WhatModule(nn.Module):
         losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)                  # (B, negatives)
         same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
         usable = (losses.detach() > 0) & ~torch.from_numpy(same)
+        if use == "all":
+            w = usable.float()
+            return (losses * w).sum() / w.sum().clamp_min(1.0)
         # semi-hard: a random negative with non-zero loss when there is one (supp. B)
         noise = torch.from_numpy(rng.random(losses.shape)).float()
         choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)

@@ -27,6 +27,16 @@ def save_checkpoint(path, states: dict, config: dict, extra: dict | None = None,
     return Path(path)
 
 
+@torch.no_grad()
+def round_to_stored(module: torch.nn.Module, half: bool = True) -> torch.nn.Module:
+    """Round the weights as ``save_checkpoint`` stores them, so metrics describe the shipped file."""
+    if half:
+        for t in list(module.parameters()) + list(module.buffers()):
+            if t.is_floating_point():
+                t.copy_(t.half().float())
+    return module
+
+
 def load_checkpoint(path) -> dict:
     """The checkpoint's payload, with one clear sentence for every way it can be unusable."""
     path = Path(path)

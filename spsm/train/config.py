@@ -38,9 +38,11 @@ class TrainConfig:
     batch_size: int = 32             # supp. D
     negatives: int = 32              # supp. D: negatives among 32 random cliques per step
     lr: float = 1e-3                 # not in the paper (Adam's usual rate)
-    epochs: int = 8                  # toy scale: ours
+    epochs: int = 6                  # toy scale: ours
     steps_per_epoch: int = 100       # toy scale: ours
     val_steps: int = 100             # teacher-forcing steps scored after each epoch
+    semi_hard: str = "all"           # ours: average over every semi-hard negative; supp. B takes "one" per step
+    grad_clip: float = 5.0           # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
     how_extra_slots: int = 2         # Sec. 5 augments V_target with random unattached slots: how many is ours
     seed: int = 0
 

@@ -52,7 +52,7 @@ def _loss(name, module, steps, bank, rng, tc: TrainConfig):
     if name == "where":
         return module.loss(steps, rng)
     if name == "what":
-        return module.loss(steps, bank, rng, tc.negatives)
+        return module.loss(steps, bank, rng, tc.negatives, tc.semi_hard)
     return module.loss(steps, rng, tc.how_extra_slots)
 
 
@@ -87,6 +87,7 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
             loss = _loss(name, module, steps, bank, rng, tc)
             opt.zero_grad()
             loss.backward()
+            torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
             opt.step()
             hist.losses.append(float(loss.detach()))
             bar.update(1)
