@@ -125,6 +125,14 @@ def test_same_seed_gives_bit_identical_graphs(trained):
     assert c.shapes[0].part_bank == a.shapes[0].part_bank
 
 
+def test_same_seed_gives_bit_identical_assembled_poses(trained):
+    model, _ = trained
+    a, b = (model.run(n=1, seed=3, max_attempts=16).shapes[0] for _ in range(2))
+    assert a.assembled.translations.tobytes() == b.assembled.translations.tobytes()
+    assert a.assembled.scales.tobytes() == b.assembled.scales.tobytes()
+    assert len(a.part_meshes) == a.graph.num_parts
+
+
 def test_sampling_with_different_seeds_gives_different_graphs(trained):
     model, _ = trained
     start = ("table-train-0000", 0)

@@ -30,10 +30,12 @@ from scipy.optimize import linear_sum_assignment
 from . import rules
 from .build import GraphBuilder
 from .symmetry import TIER_OTHER, chamfer_tiers, group_tiers, targets_and_siblings
-from .trace import TRACE_TOP, CandidateTrace, StepTrace, Trace, WherePick
+from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
 
 HOW_CHUNK = 16
-"""Not in the paper: candidates the how module scores per query (MAP usually keeps the first)."""
+"""Not in the paper: candidates the how module scores in its first query of a step (MAP usually keeps
+the first); each further query of the same step scores twice as many, up to ``HOW_CHUNK_MAX``."""
+HOW_CHUNK_MAX = 512
 
 
 @dataclass(frozen=True)
@@ -67,6 +69,8 @@ def assign_edges(p: np.ndarray, rng: np.random.Generator | None):
     Sampling: target slots in a random order, each drawing a free clique slot in proportion to p.
     """
     if rng is None:
+        if p.shape[0] == 1:                            # one target slot: its most probable partner
+            return [(0, int(np.argmax(p[0])))]
         rows, cols = linear_sum_assignment(-np.log(np.clip(p, 1e-9, 1)))
         return [(int(r), int(c)) for r, c in zip(rows, cols)]
     free = list(range(p.shape[1]))
@@ -192,7 +196,7 @@ class Attempt:
                 tier_of.update(zip(rest.tolist(), np.sort(t, kind="stable").tolist()))
             found = yield from self._try(graph, v, nll, rest, tier_of, step, rng)
         # the best few of the window that were never evaluated, for the trace
-        tried = {c.entry for c in step.candidates}
+        tried = {c.entry for c in step.candidates if c.evaluated}
         for e in pool[np.argsort(nll[pool], kind="stable")][:TRACE_TOP]:
             if int(e) not in tried:
                 step.candidates.append(self._candidate(-1, int(e), nll, tier_of.get(int(e), TIER_OTHER), False))
@@ -206,29 +210,34 @@ class Attempt:
                               int(tier), int(bank.num_slots[entry]), evaluated)
 
     def _try(self, graph, v, nll, seq, tier_of, step: StepTrace, rng):
-        """Rule 2 on candidates in order, HOW_CHUNK per how query; the first kept one, or None."""
+        """Rule 2 on candidates in order, in growing chunks per how query; the first kept one, or None."""
         bank = self.bank
         sample_rng = rng if self.options.sample else None
-        for s in range(0, len(seq), HOW_CHUNK):
-            chunk = [int(c) for c in seq[s:s + HOW_CHUNK]]
+        s, size = 0, HOW_CHUNK
+        while s < len(seq):
+            chunk = [int(c) for c in seq[s:s + size]]
+            s, size = s + size, min(2 * size, HOW_CHUNK_MAX)
             # the how module is skipped when both sides have one slot: they must connect (Sec. 5)
             ask = [c for c in chunk if not rules.too_few_slots(len(v), bank.num_slots[c])
                    and not (len(v) == 1 and bank.num_slots[c] == 1)]
             matrices = dict(zip(ask, (yield "how", (graph, v, ask)))) if ask else {}
             for c in chunk:
-                cand = self._candidate(len(step.candidates), c, nll, tier_of.get(c, 0), True)
-                step.candidates.append(cand)
                 n_c = int(bank.num_slots[c])
+                pairs, probs = [], []
                 if rules.too_few_slots(len(v), n_c):
-                    cand.reason = rules.FEWER_SLOTS
+                    reason = rules.FEWER_SLOTS
                 else:
                     p = matrices.get(c, np.ones((1, 1)))
                     pairs = assign_edges(p, sample_rng)
                     probs = [float(p[r, k]) for r, k in pairs]
-                    cand.edge_probs = probs
-                    cand.reason = rules.candidate_rejection(len(v), n_c, probs)
-                if cand.reason is not None:
-                    step.rejected[cand.reason] = step.rejected.get(cand.reason, 0) + 1
+                    reason = rules.candidate_rejection(len(v), n_c, probs)
+                if reason is None or len(step.candidates) < TRACE_TRIED:
+                    cand = self._candidate(step.tried, c, nll, tier_of.get(c, 0), True)
+                    cand.reason, cand.edge_probs = reason, probs
+                    step.candidates.append(cand)
+                step.tried += 1
+                if reason is not None:
+                    step.rejected[reason] = step.rejected.get(reason, 0) + 1
                     continue
                 return c, pairs, probs
         return None

@@ -11,7 +11,8 @@ The maths is the modules' own (``spsm.nn``); this file only re-groups the calls:
 - ``what``:  ``WhatModule.mixture``, then the NLL of supp. B against all bank embeddings (``bank_nll``,
   equal to ``mixture_nll`` up to rounding; a test compares them);
 - ``how``:   ``HowModule``'s encoder over G' (V_target highlighted) and f_edge on the pairs, the
-  same numbers as ``HowModule.pair_logits`` (a test compares them).
+  same numbers as ``HowModule.pair_logits`` (a test compares them).  The encoder's features of the
+  target slots are kept for the next chunk of candidates of the same step.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from ..nn.batch import batch_graphs
 from .bank import RetrievalBank
 
 BANK_CHUNK = 512          # cliques per encoder pass while the bank is encoded (memory only)
+TARGET_CACHE = 256        # how-encoder features of recent (G', V_target) kept for the next candidate chunk
 
 
 def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
@@ -65,6 +67,13 @@ class BankScorer:
                 hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False))[0])
         self.embeddings = torch.cat(emb).double()  # (M, D): X_C of every bank entry
         self.clique_slots = torch.cat(hq)         # (sum of slots, node_dim): h' of every bank slot
+        self._targets: dict = {}                  # (G', V_target) -> h of the target slots (how encoder)
+
+    @staticmethod
+    def _key(graph, v) -> tuple:
+        """Everything the how encoder reads of (G', V_target): slot features, parts, contacts, targets."""
+        return (graph.features.tobytes(), np.asarray(graph.slot_part, np.int64).tobytes(),
+                np.asarray(graph.contact_edges, np.int64).tobytes(), np.asarray(v, np.int64).tobytes())
 
     # -- where: p_continue and f_next ------------------------------------------------------------
     @torch.inference_mode()
@@ -90,14 +99,21 @@ class BankScorer:
     def how_probs(self, queries):
         """``queries``: (graph, sorted V_target, candidate entries).  Returns, per query, one
         (|V_target|, |C|) matrix of p(e_ij) per candidate."""
-        graphs = [g for g, _, _ in queries]
-        hl = [np.isin(np.arange(g.num_slots), v).astype(np.float32)[:, None] for g, v, _ in queries]
-        b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs])
-        h, _, _ = self.how.encoder(b)
-        off = b.offsets()
+        keys = [self._key(g, v) for g, v, _ in queries]
+        todo = [k for k, key in enumerate(keys) if key not in self._targets]
+        if todo:
+            graphs = [queries[k][0] for k in todo]
+            hl = [np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)]
+            b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs])
+            h, _, _ = self.how.encoder(b)
+            off = b.offsets()
+            for j, k in enumerate(todo):
+                self._targets[keys[k]] = h[torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]]
+            while len(self._targets) > TARGET_CACHE:
+                self._targets.pop(next(iter(self._targets)))
         out = []
         for k, (_, v, cands) in enumerate(queries):
-            hv = h[torch.from_numpy(np.asarray(v, np.int64)) + off[k]]
+            hv = self._targets[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])
             hq = self.clique_slots[torch.from_numpy(rows)]

@@ -3,7 +3,7 @@
 A ``Trace`` holds the start part, one ``StepTrace`` per where -> what -> how step, and how the
 attempt ended.  Each step keeps the selected slots with their probabilities, the ranked candidates
 that were looked at (with their NLL, symmetry tier and, when rejected, why), counts of rejections
-by reason over the whole NLL window, the chosen edges with their probabilities and the step's
+by reason among all tried candidates, the chosen edges with their probabilities and the step's
 outcome.  ``to_dict`` gives JSON-ready dictionaries (written beside each generated graph).
 """
 
@@ -11,8 +11,12 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
+TRACE_TRIED = 50
+"""Candidates the how module scored that a step's trace keeps in full: the first 50 tried, and the
+kept one (the rest are only counted in ``rejected``)."""
+
 TRACE_TOP = 10
-"""Candidates kept in a step's trace besides every evaluated one: the best ``TRACE_TOP`` of the window."""
+"""Never-scored candidates a step's trace also keeps: the best ``TRACE_TOP`` of the pool by NLL."""
 
 
 @dataclass
@@ -49,7 +53,8 @@ class StepTrace:
     pool: int                         # bank entries that could be retrieved (after --no-duplicate)
     window: int                       # of those, within the margin of the best
     best_nll: float | None            # lowest NLL in the pool (None before retrieval)
-    candidates: list = field(default_factory=list)    # CandidateTrace, in tried order
+    candidates: list = field(default_factory=list)    # CandidateTrace, in tried order, then the untried best
+    tried: int = 0                                     # candidates rule 2 was applied to
     rejected: dict = field(default_factory=dict)       # reason -> count among tried candidates
     chosen: int | None = None                          # bank entry attached
     edges: list = field(default_factory=list)          # (slot in G', new slot, probability)
