@@ -12,7 +12,7 @@ import torch
 
 import spsm
 from spsm.cli import main
-from spsm.generate import rules
+from spsm.generate import GenerationOptions, rules
 from spsm.generate.model import GenerationModel, PretrainedMissing, load_pretrained
 from spsm.generate.output import read_generated
 from spsm.generate.scoring import View, bank_nll
@@ -43,7 +43,6 @@ def report(trained):
 
 
 def attempts_of(model, n=16, seed=5, **options):
-    from spsm.generate.loop import GenerationOptions
     return model.attempts(range(n), seed, GenerationOptions(**options))
 
 
@@ -138,14 +137,13 @@ def test_sampling_with_different_seeds_gives_different_graphs(trained):
     start = ("table-train-0000", 0)
     seen = set()
     for seed in range(4):
-        for r in model.attempts(range(4), seed, __import__("spsm").generate.GenerationOptions(sample=True),
-                                start=start):
+        for r in model.attempts(range(4), seed, GenerationOptions(sample=True), start=start):
             assert r.builder.part_bank[0] == model.bank.entry_of(*start)
             seen.add((tuple(r.builder.part_bank), tuple(map(tuple, r.graph.contact_edges))))
     assert len(seen) > 4
     # MAP from one start part is one graph, whatever the seed
     maps = {tuple(r.builder.part_bank) for seed in range(3)
-            for r in model.attempts(range(2), seed, spsm.generate.GenerationOptions(), start=start)}
+            for r in model.attempts(range(2), seed, GenerationOptions(), start=start)}
     assert len(maps) == 1
 
 
