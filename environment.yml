@@ -22,5 +22,6 @@ dependencies:
   - nbval>=0.11
   - jupyterlab>=4
   - nbstripout>=0.7
+  - playwright-python>=1.44    # PyPI's playwright; the browser test also needs a system chromium on PATH
   - pip:
       - -e .[test]

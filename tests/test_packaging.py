@@ -22,7 +22,8 @@ def test_pyproject_and_environment_list_the_same_dependencies():
         m = re.match(r"  - ([A-Za-z][A-Za-z0-9_.-]*)", line)   # top-level conda entries, not pip's
         if m and m.group(1) not in ("pip", "python"):
             conda.add(m.group(1).lower())
-    conda = {"torch" if n == "pytorch" else n for n in conda}
+    pypi_name = {"pytorch": "torch", "playwright-python": "playwright"}   # conda-forge names that differ
+    conda = {pypi_name.get(n, n) for n in conda}
     assert conda == wanted
 
 

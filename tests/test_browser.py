@@ -1,0 +1,325 @@
+"""The notebooks as a person meets them: JupyterLab in headless Chromium, Run All Cells, a live 3D view.
+
+nbval checks what the kernel prints; this checks what the browser shows.  A module fixture starts
+JupyterLab on loopback (free port, no token, every Jupyter/IPython directory in a temp folder),
+copies the notebooks there with their outputs stripped (the committed files are never opened, so
+autosave cannot write into the repo), opens each in its own headless Chromium page and starts
+Run > Run All Cells in all of them at once; each test then waits for its notebook and asserts:
+every code cell ran without an error output, the pythreejs view has a canvas on which the page
+itself created a WebGL context, that canvas shows a drawn scene (not one flat colour), and no
+widget error text is on the page.  Console errors are collected for failure messages only: the
+widget stack logs harmless ones (see shared/notes/jupyter-stack.md).
+
+Needs Debian's ``chromium`` on PATH (``.ci/run`` installs it when missing; ``SPSM_CHROMIUM`` may name
+another binary) and Python ``playwright`` (the test extra), which drives that binary: its own browser
+download is not used.  Without them the tests skip and say why.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+import uuid
+from pathlib import Path
+
+import nbformat
+import pytest
+
+try:
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+    from playwright.sync_api import sync_playwright
+except ImportError:                                     # the fixture below skips and says why
+    PlaywrightTimeout = sync_playwright = None
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = ["01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
+WIDGET_ERRORS = ["Error displaying widget", "Click to show javascript error"]
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync"]
+SERVER_START_S = 60
+PAGE_READY_S = 90
+RUN_S = 400           # one notebook's Run All, counted from the test's start (07 takes ~1 min here)
+STOPPED_S = 10        # no cell queued or running for this long, yet some never ran: the run has stopped
+VIEW_S = 30           # the widget view after its cell has finished
+
+# Remember which kind of context the page itself first created on each canvas, so the check below
+# reads it without creating one (getContext on a bare canvas would make a fresh, empty context).
+RECORD_CONTEXTS = """(() => {
+  const original = HTMLCanvasElement.prototype.getContext;
+  HTMLCanvasElement.prototype.getContext = function (type, ...rest) {
+    const ctx = original.call(this, type, ...rest);
+    if (ctx && !this.__spsmContext) this.__spsmContext = type;
+    return ctx;
+  };
+})()"""
+
+CELL_STATE = r"""() => {
+  const prompts = Array.from(document.querySelectorAll('.jp-Notebook .jp-CodeCell .jp-InputArea-prompt'))
+    .map(e => e.textContent.trim());
+  // JupyterLab renders an error output as stderr text: a traceback tells it from a warning.
+  const errors = Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea-output'))
+    .map(e => e.textContent)
+    .filter(t => /Traceback \(most recent call last\)/.test(t))
+    .map(t => t.slice(-2000));
+  return {prompts, errors};
+}"""
+
+WEBGL_CANVASES = """() => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea .jupyter-threejs canvas'))
+  .map((c, i) => {
+    const type = c.__spsmContext || null;
+    const webgl = type === 'webgl' || type === 'webgl2' || type === 'experimental-webgl';
+    const gl = webgl ? c.getContext(type) : null;
+    return {index: i, type, width: c.width, height: c.height, lost: gl ? gl.isContextLost() : null};
+  })"""
+
+# The status bar's kernel item of this notebook says "Python 3 (ipykernel) | Idle" once its kernel is
+# connected (the toolbar's execution indicator reads "idle" already before a kernel exists).
+KERNEL_IDLE = """name => Array.from(document.querySelectorAll('.jp-StatusBar-TextItem'))
+  .some(e => e.getAttribute('title') === 'Change kernel for ' + name && /\\| Idle$/.test(e.textContent.trim()))"""
+
+HAS_WEBGL_CANVAS = """() => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea .jupyter-threejs canvas'))
+  .some(c => ['webgl', 'webgl2', 'experimental-webgl'].includes(c.__spsmContext))"""
+
+
+def _chromium() -> str:
+    path = os.environ.get("SPSM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+    if not path:
+        pytest.skip("no Chromium: neither SPSM_CHROMIUM nor `chromium` on PATH (Debian: apt-get install chromium; "
+                    ".ci/run does this when it can)")
+    return path
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _children(pid: int) -> list[int]:
+    """Direct children of pid (the kernels a lab server started), read from /proc."""
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+def _tail(path: Path, n: int = 40) -> str:
+    try:
+        return "\n".join(path.read_text(errors="replace").splitlines()[-n:])
+    except OSError:
+        return ""
+
+
+def _fresh_copy(src: Path, dst: Path) -> None:
+    """The notebook without outputs, counts or saved widget state: only what this run produces is checked."""
+    nb = nbformat.read(src, as_version=4)
+    nb.metadata.pop("widgets", None)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = []
+            cell.execution_count = None
+    nbformat.write(nb, dst)
+
+
+def _write_config(home: Path) -> dict:
+    """Fresh Jupyter/IPython directories, and a lab that makes no request off this machine."""
+    dirs = {"IPYTHONDIR": home / "ipython", "JUPYTER_CONFIG_DIR": home / "config", "JUPYTER_DATA_DIR": home / "data",
+            "JUPYTER_RUNTIME_DIR": home / "runtime", "JUPYTERLAB_SETTINGS_DIR": home / "config/lab/user-settings",
+            "JUPYTERLAB_WORKSPACES_DIR": home / "config/lab/workspaces"}
+    for d in dirs.values():
+        d.mkdir(parents=True, exist_ok=True)
+    (dirs["JUPYTER_CONFIG_DIR"] / "jupyter_server_config.json").write_text(json.dumps({
+        "LabApp": {"news_url": None, "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
+                   "extension_manager": "readonly"}}))
+    settings = dirs["JUPYTERLAB_SETTINGS_DIR"] / "@jupyterlab/apputils-extension/notification.jupyterlab-settings"
+    settings.parent.mkdir(parents=True)
+    settings.write_text(json.dumps({"fetchNews": "false", "checkForUpdates": False}))
+    return {k: str(v) for k, v in dirs.items()}
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """A JupyterLab server on 127.0.0.1 serving a temp copy of the notebooks; stopped afterwards, also on failure."""
+    home = tmp_path_factory.mktemp("lab")
+    work = home / "notebooks"
+    work.mkdir()
+    for name in NOTEBOOKS:
+        _fresh_copy(ROOT / "notebooks" / name, work / name)
+    env = dict(os.environ, **_write_config(home), PYTHONUNBUFFERED="1")
+    env.pop("JUPYTER_PATH", None)
+    port = _free_port()
+    log_path = home / "lab.log"
+    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip", "127.0.0.1", "--port", str(port),
+           "--ServerApp.port_retries=0", "--ServerApp.token=", "--ServerApp.password=", "--allow-root",
+           f"--ServerApp.root_dir={work}"]
+    with open(log_path, "wb") as log:
+        server = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + SERVER_START_S
+        while True:
+            if server.poll() is not None:
+                raise RuntimeError(f"jupyter lab exited with {server.returncode}:\n{_tail(log_path)}")
+            try:
+                with urllib.request.urlopen(f"{url}/api/status", timeout=2) as r:
+                    if r.status == 200:
+                        break
+            except OSError:
+                pass
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"jupyter lab did not answer on {url} within {SERVER_START_S} s:\n{_tail(log_path)}")
+            time.sleep(0.25)
+        yield {"url": url, "log": log_path, "work": work}
+    finally:
+        kids = _children(server.pid)
+        if server.poll() is None:
+            server.send_signal(signal.SIGTERM)          # the server shuts its kernels down, then exits
+            try:
+                server.wait(30)
+            except subprocess.TimeoutExpired:
+                server.kill()
+                server.wait(10)
+        for pid in kids:                                # only if the server could not stop them itself
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+
+
+@pytest.fixture(scope="module")
+def browser():
+    executable = _chromium()
+    if sync_playwright is None:
+        pytest.skip("Python playwright is missing (it is in the test extra: pip install -e '.[test]')")
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=executable, headless=True, args=CHROMIUM_FLAGS)
+        try:
+            yield b
+        finally:
+            b.close()
+
+
+@pytest.fixture(scope="module")
+def running(browser, lab):                              # browser first: a skip starts no server
+    """Every notebook open in its own page, Run All Cells started in all: they run side by side."""
+    pages, contexts = {}, []
+    try:
+        for name in NOTEBOOKS:                          # load all pages first: their kernels start side by side
+            context = browser.new_context(viewport={"width": 1400, "height": 1000})
+            contexts.append(context)
+            page = context.new_page()
+            page.add_init_script(RECORD_CONTEXTS)
+            page.spsm_console = []
+            page.on("console", lambda m, log=page.spsm_console: log.append(f"{m.type}: {m.text[:300]}")
+                    if m.type in ("error", "warning") else None)
+            page.on("pageerror", lambda e, log=page.spsm_console: log.append(f"pageerror: {str(e)[:300]}"))
+            # A fresh workspace name each time, so no tab of an earlier session reopens.
+            page.goto(f"{lab['url']}/lab/workspaces/spsm-{uuid.uuid4().hex[:12]}/tree/{name}")
+            pages[name] = page
+        for name, page in pages.items():
+            try:
+                page.wait_for_function(KERNEL_IDLE, arg=name, timeout=PAGE_READY_S * 1000, polling=250)
+                ready = True
+            except PlaywrightTimeout:
+                ready = False
+            if not ready:
+                pytest.fail(f"{name}: its kernel was not idle in the status bar within {PAGE_READY_S} s\n"
+                            f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+            if page.locator(".jp-Dialog").count():
+                pytest.fail(f"{name}: a dialog is open before Run All: {page.locator('.jp-Dialog').first.text_content()}")
+            page.get_by_role("menuitem", name="Run", exact=True).click()
+            page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+        yield pages
+    finally:
+        for context in contexts:
+            context.close()
+
+
+def _console(page) -> str:
+    return "\n".join(page.spsm_console[-25:]) or "(none)"
+
+
+def _output_text(page) -> str:
+    return "\n".join(page.locator(".jp-Notebook .jp-OutputArea").all_text_contents())
+
+
+def _wait_for_all_cells(page, lab, name: str) -> list[str]:
+    deadline, idle_since = time.monotonic() + RUN_S, None
+    while True:
+        state = page.evaluate(CELL_STATE)
+        prompts, errors = state["prompts"], state["errors"]
+        busy = any("*" in p for p in prompts)
+        if errors:
+            pytest.fail(f"{name}: a cell raised in the browser:\n{errors[0]}")
+        if prompts and all(re.fullmatch(r"\[\d+\]:", p) for p in prompts):
+            return prompts
+        if not busy and page.locator(".jp-Dialog").count():
+            pytest.fail(f"{name}: Run All Cells stopped at a dialog: {page.locator('.jp-Dialog').first.text_content()}")
+        if busy:
+            idle_since = None
+        elif idle_since is None:
+            idle_since = time.monotonic()
+        if idle_since and time.monotonic() - idle_since > STOPPED_S:
+            pytest.fail(f"{name}: Run All Cells stopped before the end; prompts {prompts}\n"
+                        f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+        if time.monotonic() > deadline:
+            pytest.fail(f"{name}: not all cells ran within {RUN_S} s; prompts {prompts}\n"
+                        f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+        page.wait_for_timeout(500)
+
+
+def _distinct_colours(png: bytes) -> tuple[int, float]:
+    """(number of colours, share of pixels unlike the most common one) of a screenshot."""
+    from PIL import Image
+
+    img = Image.open(io.BytesIO(png)).convert("RGB")
+    colours = img.getcolors(maxcolors=img.width * img.height)
+    top = max(count for count, _ in colours)
+    return len(colours), 1 - top / (img.width * img.height)
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_notebook_runs_in_jupyterlab_and_shows_a_webgl_view(running, lab, name):
+    page = running[name]
+    prompts = _wait_for_all_cells(page, lab, name)
+    code_cells = sum(c.cell_type == "code" for c in nbformat.read(lab["work"] / name, as_version=4).cells)
+    assert len(prompts) == code_cells, f"{name}: {len(prompts)} prompts on the page for {code_cells} code cells"
+
+    try:
+        page.wait_for_function(HAS_WEBGL_CANVAS, timeout=VIEW_S * 1000, polling=250)
+        found = True
+    except PlaywrightTimeout:
+        found = False
+    if not found:
+        canvases = page.evaluate(WEBGL_CANVASES)
+        shown = [m for m in WIDGET_ERRORS if m in _output_text(page)]
+        pytest.fail(f"{name}: no pythreejs canvas with a WebGL context after {VIEW_S} s; canvases {canvases}; "
+                    f"widget errors on the page: {shown or 'none'}\nconsole:\n{_console(page)}")
+    canvases = [c for c in page.evaluate(WEBGL_CANVASES) if c["type"] in ("webgl", "webgl2", "experimental-webgl")]
+    assert canvases and all(not c["lost"] and c["width"] > 0 and c["height"] > 0 for c in canvases), canvases
+
+    # The scene was drawn: the canvas as composited on screen has many colours, not just the background.
+    canvas = page.locator(".jp-Notebook .jp-OutputArea .jupyter-threejs canvas").nth(canvases[0]["index"])
+    canvas.scroll_into_view_if_needed()
+    page.wait_for_timeout(500)
+    colours, drawn = _distinct_colours(canvas.screenshot())
+    assert colours >= 16 and drawn >= 0.01, f"{name}: the WebGL canvas looks blank ({colours} colours, {drawn:.1%} drawn)"
+
+    text = _output_text(page)
+    for message in WIDGET_ERRORS:
+        assert message not in text, f"{name}: {message!r} on the page\nconsole:\n{_console(page)}"
+    assert page.locator(".jp-Notebook .jupyter-widgets-error-widget").count() == 0, f"{name}: a widget error view"
