@@ -14,20 +14,11 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
-
 import numpy as np
 import torch
 
 from spsm.data.toy import CATEGORIES
-from spsm.generate.model import WAVE, PretrainedMissing, load_pretrained
-
-
-def checkpoint(folder, category):
-    if folder is None:
-        return category
-    flat, nested = Path(folder) / f"{category}.pt", Path(folder) / category / "modules.pt"
-    return nested if nested.exists() and not flat.exists() else flat
+from spsm.generate.model import WAVE, PretrainedMissing, checkpoint_path, load_pretrained
 
 
 def measure(model, n: int, seed: int, wave: int, **options) -> dict:
@@ -52,7 +43,7 @@ def main() -> None:
     out = {}
     for category in (CATEGORIES if args.category == "all" else [args.category]):
         try:
-            model = load_pretrained(checkpoint(args.checkpoints, category), category=category)
+            model = load_pretrained(checkpoint_path(category, args.checkpoints), category=category)
         except PretrainedMissing as exc:
             out[category] = {"missing": str(exc)}
             continue

@@ -200,21 +200,16 @@ def cmd_generate(args) -> dict:
     """Generate slot graphs (Sec. 5, supp. B), assemble them (Sec. 6), write graphs, meshes, a gallery."""
     from pathlib import Path
 
-    from .generate.model import load_pretrained
+    from .generate.model import checkpoint_path, load_pretrained
     from .generate.output import write_generated
 
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     _check_positive(max_attempts=args.max_attempts)
 
-    def checkpoint(category):
-        if args.checkpoints is None:
-            return category                                  # the shipped toy_data/checkpoints/<category>.pt
-        flat, nested = Path(args.checkpoints) / f"{category}.pt", Path(args.checkpoints) / category / "modules.pt"
-        return nested if nested.exists() and not flat.exists() else flat
-
     def run(category):
-        model = load_pretrained(checkpoint(category), category=category, data=args.data)
+        source = category if args.checkpoints is None else checkpoint_path(category, args.checkpoints)
+        model = load_pretrained(source, category=category, data=args.data)
         report = model.run(args.n, args.seed, sample=args.sample, symmetry=not args.no_symmetry,
                            duplicates=not args.no_duplicate, assemble=not args.no_assemble,
                            max_attempts=args.max_attempts, progress=not args.quiet)

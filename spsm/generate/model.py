@@ -194,9 +194,12 @@ class GenerationModel:
 
 
 # ------------------------------------------------------------------------------------ loading
-def checkpoint_path(category: str) -> Path:
-    """Where the shipped checkpoint of a category lives: ``toy_data/checkpoints/<category>.pt``."""
-    return CHECKPOINT_DIR / f"{check_category(category)}.pt"
+def checkpoint_path(category: str, folder=None) -> Path:
+    """A category's checkpoint in ``folder`` (default ``toy_data/checkpoints``): ``<category>.pt``, or
+    ``<category>/modules.pt`` as ``spsm train --out`` writes it; the first when neither exists."""
+    folder = CHECKPOINT_DIR if folder is None else Path(folder)
+    flat, nested = folder / f"{check_category(category)}.pt", folder / category / "modules.pt"
+    return nested if nested.exists() and not flat.exists() else flat
 
 
 def _category_of(path: Path, category: str | None) -> str:
