@@ -1,27 +1,30 @@
-"""`spsm demo`, the README's main job, on a small run: files appear and hold the shapes."""
+"""`spsm demo`, the README's main job, on a small run: generated shapes are complete, assembled, written."""
 
 import json
 import subprocess
 import sys
+from collections import Counter
+from pathlib import Path
 
 import trimesh
 
-import spsm
 
-
-def test_demo_writes_meshes_and_pictures(tmp_path):
+def test_demo_generates_assembles_and_writes(tmp_path):
     out = tmp_path / "demo"
-    run = subprocess.run([sys.executable, "-m", "spsm", "demo", "--category", "table", "--per-category", "2",
-                          "--out", str(out), "--json", "--quiet"], capture_output=True, text=True, check=True)
+    run = subprocess.run([sys.executable, "-m", "spsm", "demo", "--category", "lamp", "--per-category", "2",
+                          "--out", str(out), "--json", "--quiet"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
     result = json.loads(run.stdout.strip().splitlines()[-1])
     assert result["shapes"] == 2 and (out / "gallery.png").stat().st_size > 10_000
-    assert (out / "slot_graphs.png").exists()
-    shapes = spsm.load_toy("table", "test")[:2]
-    for path, shape in zip(result["meshes"], shapes):
-        scene = trimesh.load(path)
-        assert len(scene.geometry) == shape.num_parts
-    # reassembled from slot graphs alone, the parts land where the toy truth has them
-    assert result["worst_error_percent"] < 1.0
+    assert result["categories"]["lamp"]["attempts"] >= result["categories"]["lamp"]["accepted"] >= 2
+    for mesh_path in result["meshes"]:
+        graph = json.loads(Path(mesh_path).with_suffix(".json").read_text())
+        assert len(trimesh.load(mesh_path).geometry) == len(graph["parts"])
+        # a finished slot graph: every slot in exactly one contact edge, between two different parts
+        slot_part = [slot["part"] for slot in graph["slots"]]
+        ends = Counter(v for edge in graph["contact_edges"] for v in edge)
+        assert set(ends) == set(range(len(slot_part))) and set(ends.values()) == {1}
+        assert all(slot_part[a] != slot_part[b] for a, b in graph["contact_edges"])
 
 
 def test_demo_refuses_a_zero_count():

@@ -1,0 +1,60 @@
+"""Rows of Table 1 for generators: generate ``n`` shapes with a method, then score them (Sec. 7).
+
+Methods (issue 6 section 2):
+
+    ours           the shipped where / what / how modules, symmetry re-ranking on
+    no-symmetry    the same without the symmetry re-ranking of Sec. 5
+    no-duplicate   the same, never two parts from one source shape
+    random         the what module replaced by a uniform choice among cliques with enough slots
+
+Fool (Sec. 7) needs a real-vs-generated classifier per category.  Ours is trained here, on the
+category's train split (real) against the generated shapes being scored; Fool is then the share of
+the held-out *test* split it labels "generated", so no shape it is scored on was seen in training.
+"""
+
+from __future__ import annotations
+
+import time
+
+from ..data.toy_io import check_category, load_toy
+from ..errors import SpsmError
+from .classifiers import PointNetConfig, train_realism_classifier
+from .table import evaluate_shapes
+
+METHODS = ("ours", "no-symmetry", "no-duplicate", "random")
+
+REALISM = PointNetConfig(epochs=10)
+"""Not in the paper: the real-vs-generated PointNet trains for 10 epochs (about 30 s on a toy category)."""
+
+
+def method_options(method: str) -> dict:
+    """Keyword options of ``GenerationModel.run`` that make up a method."""
+    if method not in METHODS:
+        raise SpsmError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}.")
+    return {"ours": {}, "no-symmetry": {"symmetry": False}, "no-duplicate": {"duplicates": False},
+            "random": {"retrieval": "random"}}[method]
+
+
+def evaluate_method(category: str, method: str = "ours", n: int = 50, seed: int = 0, model=None,
+                    fool: bool = True, progress: bool = False) -> dict:
+    """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
+
+    The row has ``root, stab, fool, fd, parts, novel`` (0-100 where a share) and the generation
+    figures ``attempts``, ``accepted``, ``rejected`` (reason -> count), ``generate_s``.
+    """
+    from ..generate.model import load_pretrained
+
+    check_category(category)
+    options = method_options(method)
+    model = load_pretrained(category) if model is None else model
+    t0 = time.perf_counter()
+    report = model.run(n, seed, progress=progress, **options)
+    generate_s = time.perf_counter() - t0
+    if not report.shapes:
+        raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
+    realism = None
+    if fool and len(report.shapes) > 1:
+        realism = train_realism_classifier(load_toy(category, "train"), report.shapes, REALISM, progress=progress)
+    row = evaluate_shapes(category, report.shapes, realism=realism, seed=seed, progress=progress)
+    return {**row, "method": method, "attempts": report.attempts, "accepted": report.accepted,
+            "rejected": report.rejected, "generate_s": round(generate_s, 1)}
