@@ -518,8 +518,8 @@ def plot_retrieval(rows, size=1.9, path=None, dpi=110, nll=True):
 def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viridis"):
     """The where module's autoregression (Sec. 5) on one step, one 3D panel per step of ``rollout``
     (``spsm.nn.inspect.where_rollout``): G' in the part colours, each candidate slot (unattached,
-    not yet chosen) a dot coloured by p_next with its value, the slots chosen so far red squares,
-    the true V_target ringed in black, p_continue in the title.  Returns ``(figure, axes list)``.
+    not yet chosen) a dot coloured by p_next (0 .. the largest p_next of the rollout) with its value,
+    the slots chosen so far red squares, the true V_target ringed in black, p_continue in the title.  Returns ``(figure, axes list)``.
     """
     g = step.graph
     parts = [int(p) for p in step.partial_parts]
@@ -528,7 +528,8 @@ def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viri
     truth = set(int(v) for v in step.target_slots)
     fig = plt.figure(figsize=(size * len(rollout) + 0.6, size + 0.3))
     axes = []
-    norm = plt.Normalize(0.0, 1.0)
+    top = max([p for st in rollout for p in st.p_next.values()], default=1.0)
+    norm = plt.Normalize(0.0, top)                       # colours span 0 .. the largest p_next shown
     colormap = plt.get_cmap(cmap)
     sc = None
     for k, st in enumerate(rollout):
