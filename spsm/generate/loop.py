@@ -43,6 +43,12 @@ class GenerationOptions:
     sample: bool = False           # sample the modules instead of MAP (Sec. 5: "support random sampling")
     symmetry: bool = True          # re-rank by symmetry (Sec. 5); --no-symmetry switches it off
     duplicates: bool = True        # False (--no-duplicate): never two parts from one source shape
+    retrieval: str = "what"        # "random": Table 1's baseline, the what module replaced by a uniform
+                                   # order over the bank (rule 2 then keeps the first with enough slots)
+
+    def __post_init__(self):
+        if self.retrieval not in ("what", "random"):
+            raise ValueError(f"retrieval must be 'what' or 'random', got {self.retrieval!r}.")
 
 
 @dataclass
@@ -131,7 +137,11 @@ class Attempt:
             if v_target is None:
                 return self._end(builder, trace, rules.WHERE_STOP, step)
             v = np.array(sorted(v_target), np.int64)
-            nll = yield "what", (graph, v)
+            if opts.retrieval == "random":
+                # uniform scores in [0, 1): every clique within any margin, in a uniformly random order
+                nll = rng.random(len(bank))
+            else:
+                nll = yield "what", (graph, v)
             found = yield from self._retrieve(builder, graph, v, nll, step, rng)
             if found is None:
                 return self._end(builder, trace, step.outcome, step)
@@ -174,7 +184,8 @@ class Attempt:
         if not len(pool):
             step.outcome = rules.NO_CANDIDATES
             return None
-        symmetric, siblings = targets_and_siblings(builder, bank, v) if opts.symmetry else (False, set())
+        use_symmetry = opts.symmetry and opts.retrieval == "what"      # the random baseline re-ranks nothing
+        symmetric, siblings = targets_and_siblings(builder, bank, v) if use_symmetry else (False, set())
         step.symmetric, step.siblings = symmetric, sorted(int(s) for s in siblings)
         step.margin = rules.nll_margin(symmetric)
         window = pool[rules.within_margin(nll[pool], step.margin)]

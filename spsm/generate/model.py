@@ -147,7 +147,7 @@ class GenerationModel:
 
     def run(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True,
             start=None, assemble: bool = True, max_attempts: int | None = None, progress: bool = False,
-            wave: int = WAVE) -> GenerationReport:
+            wave: int = WAVE, retrieval: str = "what") -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
@@ -156,7 +156,9 @@ class GenerationModel:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
-        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates)
+        if retrieval not in ("what", "random"):
+            raise SpsmError(f"retrieval must be 'what' or 'random', got {retrieval!r}.")
+        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates, retrieval=retrieval)
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0
         t0 = time.perf_counter()
