@@ -203,8 +203,12 @@ def cmd_generate(args) -> dict:
     """Generate slot graphs (Sec. 5, supp. B), assemble them (Sec. 6), write graphs, meshes, a gallery."""
     from pathlib import Path
 
+    import matplotlib
+
+    matplotlib.use("Agg")
     from .generate.model import checkpoint_path, load_pretrained
     from .generate.output import write_generated
+    from .viz.still import gallery
 
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
@@ -217,7 +221,7 @@ def cmd_generate(args) -> dict:
                            duplicates=not args.no_duplicate, assemble=not args.no_assemble,
                            max_attempts=args.max_attempts, progress=not args.quiet)
         out = Path(args.out) / category
-        files = write_generated(report.shapes, out, category)
+        files = write_generated(report.shapes, out, category, gallery=gallery)
         return {**report.summary(), "out": str(out), "gallery": files["gallery"], "shapes": len(report.shapes)}
 
     return _per_category(args.category, run)

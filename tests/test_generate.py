@@ -216,7 +216,8 @@ def test_generate_refuses_non_positive_counts(trained):
 
 def test_written_graph_reads_back_identically(trained, report, tmp_path):
     from spsm.generate.output import write_generated
-    files = write_generated(report.shapes[:2], tmp_path, "table")
+    from spsm.viz.still import gallery
+    files = write_generated(report.shapes[:2], tmp_path, "table", gallery=gallery)
     assert len(files["graphs"]) == 2 and files["meshes"] == []
     assert (tmp_path / "gallery.png").stat().st_size > 0
     for path, s in zip(files["graphs"], report.shapes):

@@ -78,21 +78,21 @@ def read_generated(path) -> SlotGraph:
     return graph_from_dict(d, str(path))
 
 
-def write_generated(shapes, out, category: str = "", gallery_title: str | None = None) -> dict:
-    """Write each shape's JSON and (if assembled) .glb, and one gallery PNG; returns the paths."""
+def write_generated(shapes, out, category: str = "", gallery=None, gallery_title: str | None = None) -> dict:
+    """Write each shape's JSON and (if assembled) .glb, atomically; returns the paths.
+
+    ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature; when given, one
+    ``gallery.png`` of the shapes is drawn too.  It is passed in (the command line passes it) so that
+    generation never imports the picture layer.
+    """
     out = Path(out)
     files = {"graphs": [], "meshes": [], "gallery": None}
     for s in shapes:
         files["graphs"].append(str(write_json(graph_dict(s, category), out / f"{s.name}.json")))
         if s.assembled is not None:
             files["meshes"].append(str(s.assembled.export(out / f"{s.name}.glb")))
-    if shapes:
-        import matplotlib
-
-        matplotlib.use("Agg")
+    if shapes and gallery is not None:
         import matplotlib.pyplot as plt
-
-        from ..viz.still import gallery
 
         items = [s.assembled if s.assembled is not None else s.graph for s in shapes]
         titles = [f"{s.name}\n{s.graph.num_parts} parts" for s in shapes]
