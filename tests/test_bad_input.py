@@ -6,6 +6,7 @@ command line prints it without a traceback and exits 2.
 """
 
 import dataclasses
+import functools
 import json
 import subprocess
 import sys
@@ -137,6 +138,12 @@ def unwritable_conversion(tmp):
     convert_partnet(tmp / "data", "Chair", tmp / "a-file" / "out", progress=False)
 
 
+@functools.lru_cache(maxsize=1)
+def _lamp_model():
+    import spsm
+    return spsm.load_pretrained("lamp")
+
+
 ROWS = [
     pytest.param(empty_mesh, MeshError, r"shape 'x', part 1: the mesh is empty", id="empty mesh"),
     pytest.param(nan_vertices, MeshError, r"shape 'x', part 0: the mesh has NaN", id="NaN vertices"),
@@ -166,8 +173,9 @@ ROWS = [
                  id="missing checkpoint"),
     pytest.param(crafted_pickle, CheckpointError, r"evil.pt holds code .*refusing to load it", id="crafted pickle"),
     pytest.param(unattached_slot, GraphError, r"slot graph 'tower': slot 2 on part 1 is not attached", id="unattached slot"),
-    pytest.param(None, SpsmError, "", id="generate: zero or negative counts",
-                 marks=pytest.mark.skip(reason="generate lands with issue 5")),
+    pytest.param(lambda tmp: _lamp_model().generate(n=0), SpsmError, r"generate needs a positive number of shapes, got n=0",
+                 id="generate: zero count"),
+    pytest.param(lambda tmp: _lamp_model().generate(n=-3), SpsmError, r"got n=-3", id="generate: negative count"),
     pytest.param(unwritable_conversion, SpsmError, r"cannot write to .*a-file/out", id="unwritable output"),
 ]
 
@@ -203,6 +211,9 @@ def _convert(tmp, *options, root=None, out=None):
 
 
 CLI_ROWS = [
+    pytest.param(lambda t: ["generate", "--category", "lamp", "-n", "0"], "-n must be a positive number", id="generate -n 0"),
+    pytest.param(lambda t: ["evaluate", "--category", "lamp", "-n", "1"], "-n must be at least 2", id="evaluate -n 1"),
+    pytest.param(lambda t: ["evaluate", "--method", "nearest"], "unknown method 'nearest'", id="evaluate unknown method"),
     pytest.param(lambda t: _convert(t, "--category", "Sofa"), "unknown PartNet category 'Sofa'", id="unknown category"),
     pytest.param(lambda t: _convert(t, "--category", "Chair", root=str(t / "nowhere")), "nowhere does not exist",
                  id="missing root"),
