@@ -1,0 +1,162 @@
+"""Table 1 (Sec. 7) on the toy data: every row for every category, as JSON and Markdown.
+
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/table.py                    # all categories, n = 32
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/table.py --category chair -n 32 --seed 0
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/table.py --category lamp --method random   # one row again
+    .venv/bin/python benchmarks/table.py --markdown                  # rewrite table.md from table.json
+
+Rows per category: ours, no-symmetry, no-duplicate, random (``spsm.evaluation.rows.evaluate_method``:
+generate ``-n`` shapes with the shipped checkpoint, assemble, score Root, Stab, Fool, FD, Parts, Novel)
+and ground-truth (``ground_truth_row``: the toy test split).  A method the generator does not support
+yet (``retrieval="random"`` before it lands) is reported as ``{"missing": reason}``, not skipped silently.
+
+Prints one JSON object (category -> method -> row) and merges it into ``benchmarks/results/table.json``
+(other categories and rows already there are kept, so one category per process is fine; the
+read-merge-write is under a file lock), then rewrites ``benchmarks/results/table.md`` from the
+merged file with the paper's Table 1 beside ours.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fcntl
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+from spsm.data.atomic import atomic_path
+from spsm.data.toy import CATEGORIES
+from spsm.evaluation.paper import paper_markdown, side_by_side_markdown
+from spsm.evaluation.rows import METHODS, evaluate_method
+from spsm.evaluation.table import KEYS, ground_truth_row, markdown_table, rounded
+from spsm.generate.model import PretrainedMissing, load_pretrained
+
+RESULTS = Path(__file__).resolve().parent / "results"
+ROWS = METHODS + ("ground-truth",)
+
+
+def method_row(category: str, method: str, n: int, seed: int, model, fool: bool) -> dict:
+    """One row, or ``{"missing": reason}`` when the generator cannot run the method (yet)."""
+    if method == "ground-truth":
+        t0 = time.perf_counter()
+        row = ground_truth_row(category, seed=seed)
+        return {**rounded(row, 2), "method": method, "seconds": round(time.perf_counter() - t0, 1)}
+    t0 = time.perf_counter()
+    try:
+        row = evaluate_method(category, method, n, seed, model=model, fool=fool)
+    except TypeError as exc:               # GenerationModel.run(..., retrieval="random") not supported yet
+        if method != "random" or "retrieval" not in str(exc):
+            raise
+        return {"method": method, "missing": f"the generator has no retrieval='random' option yet ({exc})"}
+    return {**rounded(row, 2), "seconds_total": round(time.perf_counter() - t0, 1)}
+
+
+def merge(results: dict, meta: dict, path: Path) -> dict:
+    """Merge ``results`` into the JSON at ``path`` under an exclusive lock; return the merged table."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        merged = json.loads(path.read_text()) if path.exists() else {}
+        table = merged.setdefault("table", {})
+        for category, rows in results.items():
+            table.setdefault(category, {}).update(rows)
+            merged.setdefault("runs", {}).setdefault(category, []).append(meta)
+        merged["table"] = {c: {m: table[c][m] for m in ROWS if m in table[c]} for c in CATEGORIES if c in table}
+        with atomic_path(path, suffix=".json") as tmp:
+            Path(tmp).write_text(json.dumps(merged, indent=1) + "\n")
+        write_markdown(merged, path.with_suffix(".md"))
+    return merged
+
+
+def write_markdown(merged: dict, path: Path) -> None:
+    table = merged["table"]
+    rows, missing = {}, []
+    for category, methods in table.items():
+        for method, row in methods.items():
+            if "missing" in row:
+                missing.append(f"- {category} / {method}: not computed ({row['missing']}).")
+            else:                          # shapes scored: chair and storage may have fewer (slow generation)
+                rows[(category, f"{method} (n={row.get('shapes')})")] = row
+    runs = "\n".join(f"- {c}: `{r['command']}` (n = {r['n']}, seed = {r['seed']}, {r['seconds']:.0f} s wall)"
+                     for c, rs in merged.get("runs", {}).items() for r in rs)
+    text = f"""# Table 1 on the toy data
+
+Written by `benchmarks/table.py` (the JSON beside this file has every figure, with generation
+attempts, rejections and stability failure reasons).  Shares are percentages; FD is the Fréchet
+distance of the shipped category PointNet's 64-d features against the toy test split; Novel is the
+share of shapes whose structure (part labels + contacts) no training shape has.  Ground truth = the
+toy test split (100 shapes; its FD is FD(val, test), the sampling floor; Fool is not defined for it).
+Protocols: `spsm/evaluation/` and notebook 08.
+
+{markdown_table(rows)}
+
+{chr(10).join(missing)}
+
+Runs:
+{runs}
+
+## Beside the paper's Table 1
+
+Toy data / paper (PartNet).  Only the pattern is comparable: the toy data has far fewer distinct
+structures and much simpler parts than PartNet, and FD is read from a different PointNet.
+
+{side_by_side_markdown(table)}
+
+## The paper's Table 1
+
+Copied from the paper (Sec. 7, Table 1, `\\label{{tab:quality}}` in `spsm-paper.tex`); the paper has no
+random-retrieval row and no Novel column, and reports no Stab for lamps.
+
+{paper_markdown()}
+"""
+    with atomic_path(path, suffix=".md") as tmp:
+        Path(tmp).write_text(text)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--category", default="all", help="chair, table, storage, lamp or all (default)")
+    p.add_argument("-n", type=int, default=32, help="generated shapes per row (default 32)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--method", default="all", help=f"one of {', '.join(ROWS)}, or all (default)")
+    p.add_argument("--no-fool", action="store_true", help="skip the real-vs-generated PointNets (fool = null)")
+    p.add_argument("--out", default=str(RESULTS / "table.json"), help="JSON to merge into (the .md is written beside it)")
+    p.add_argument("--markdown", action="store_true", help="only rewrite the .md from the JSON, run nothing")
+    args = p.parse_args(argv)
+    if args.markdown:
+        path = Path(args.out)
+        write_markdown(json.loads(path.read_text()), path.with_suffix(".md"))
+        return
+    torch.set_num_threads(1)
+    categories = CATEGORIES if args.category == "all" else [args.category]
+    methods = ROWS if args.method == "all" else [args.method]
+    results = {}
+    for category in categories:
+        t0 = time.perf_counter()
+        try:
+            model = load_pretrained(category) if set(methods) - {"ground-truth"} else None
+        except PretrainedMissing as exc:
+            results[category] = {m: {"method": m, "missing": str(exc)} for m in methods if m != "ground-truth"}
+            model = None
+        rows = results.setdefault(category, {})
+        for method in methods:
+            if method in rows:
+                continue
+            rows[method] = method_row(category, method, args.n, args.seed, model, not args.no_fool)
+            print(f"{category} / {method}: " + json.dumps({k: rows[method].get(k) for k in (*KEYS, "missing")
+                                                            if k in rows[method]}), file=sys.stderr, flush=True)
+        meta = {"command": "benchmarks/table.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+                "n": args.n, "seed": args.seed, "seconds": round(time.perf_counter() - t0, 1),
+                "threads": os.environ.get("OMP_NUM_THREADS"), "python": platform.python_version(),
+                "torch": torch.__version__}
+        merge({category: rows}, meta, Path(args.out))
+    print(json.dumps(results))
+
+
+if __name__ == "__main__":
+    main()
