@@ -11,7 +11,7 @@ from spsm.generate import rules
 from spsm.generate.bank import RetrievalBank
 from spsm.generate.loop import Attempt, GenerationOptions, run_attempt
 from spsm.generate.outliers import OutlierModel, graph_features
-from spsm.generate.symmetry import (TIER_CHAMFER, TIER_IN_GROUP, TIER_OTHER, TIER_SIBLING_GROUP, chamfer_tiers,
+from spsm.generate.symmetry import (TIER_CHAMFER, TIER_IN_GROUP, TIER_OTHER, TIER_SIBLING_GROUP, ApproxSymmetry,
                                     group_tiers, symmetric_chamfer)
 from spsm.slots.graph import SlotGraph, part_edges_for
 
@@ -234,8 +234,12 @@ def test_group_tiers_and_chamfer_tiers():
     mirrored = leg * [-1, 1, 1] + [3, 0, 0]                 # a mirror image elsewhere: symmetric
     fat = leg * [3, 1, 3]                                   # a thicker leg: not
     points = {3: mirrored, 4: fat, 1: leg}
-    assert symmetric_chamfer(leg, mirrored) < 1e-9
-    assert list(chamfer_tiers(np.array([3, 4]), {1}, BANK, points.__getitem__)) == [TIER_CHAMFER, TIER_OTHER]
+    turned = np.stack([leg[:, 2], leg[:, 1], -leg[:, 0]], 1)  # a quarter turn about y
+    assert symmetric_chamfer(leg, mirrored) < 1e-6 and symmetric_chamfer(leg, turned) < 1e-6
+    assert symmetric_chamfer(leg, fat) > 0.05
+    approx = ApproxSymmetry(BANK, points.__getitem__)
+    assert list(approx.tiers(np.array([3, 4]), {1})) == [TIER_CHAMFER, TIER_OTHER]
+    assert list(approx.tiers(np.array([4, 3]), {1})) == [TIER_OTHER, TIER_CHAMFER]     # from the kept answers
 
 
 # ------------------------------------------------------------------------------ OCSVM features

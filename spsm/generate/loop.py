@@ -29,7 +29,7 @@ from scipy.optimize import linear_sum_assignment
 
 from . import rules
 from .build import GraphBuilder
-from .symmetry import TIER_OTHER, chamfer_tiers, group_tiers, targets_and_siblings
+from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
 
 HOW_CHUNK = 16
@@ -114,8 +114,9 @@ def select_where(graph, free, sample_rng, picks: list):
 class Attempt:
     """The state one attempt needs besides its graph: bank, outlier model, geometry, options."""
 
-    def __init__(self, bank, outliers, points_of, options: GenerationOptions):
-        self.bank, self.outliers, self.points_of, self.options = bank, outliers, points_of, options
+    def __init__(self, bank, outliers, points_of, options: GenerationOptions, approx: ApproxSymmetry | None = None):
+        self.bank, self.outliers, self.options = bank, outliers, options
+        self.approx = approx or ApproxSymmetry(bank, points_of)
 
     # -- the loop --------------------------------------------------------------------------------
     def run(self, rng: np.random.Generator, start: int | None, attempt: int = 0, seed: int = 0, name: str = ""):
@@ -202,7 +203,7 @@ class Attempt:
         if found is None and (~head).any():
             rest = window[~head]
             if symmetric and siblings:
-                t = chamfer_tiers(rest, siblings, bank, self.points_of)
+                t = self.approx.tiers(rest, siblings)
                 rest = rest[np.argsort(t, kind="stable")]
                 tier_of.update(zip(rest.tolist(), np.sort(t, kind="stable").tolist()))
             found = yield from self._try(graph, v, nll, rest, tier_of, step, rng)

@@ -32,6 +32,7 @@ from .loop import Attempt, GenerationOptions
 from .outliers import OutlierModel
 from .scoring import BankScorer
 from .sources import SourceStore
+from .symmetry import ApproxSymmetry
 
 CHECKPOINT_DIR = TOY_DATA_DIR / "checkpoints"
 
@@ -123,6 +124,7 @@ class GenerationModel:
             self.scorer = BankScorer(self.modules, self.bank)
         self.outliers = OutlierModel(graphs)
         self.sources = SourceStore(self.bank, category, "train", data)
+        self.approx = ApproxSymmetry(self.bank, self.sources.points_of)
 
     def __repr__(self) -> str:
         return f"GenerationModel({self.category!r}: {len(self.bank)} bank cliques, OCSVMs for {self.outliers.sizes})"
@@ -130,7 +132,7 @@ class GenerationModel:
     # -- generation ------------------------------------------------------------------------------
     def attempts(self, indices, seed: int, options: GenerationOptions, start=None) -> list:
         """The ``AttemptResult`` of each attempt index (one lockstep batch)."""
-        runner = Attempt(self.bank, self.outliers, self.sources.points_of, options)
+        runner = Attempt(self.bank, self.outliers, self.sources.points_of, options, self.approx)
         start = self._start(start)
         gens = [runner.run(np.random.default_rng([seed, int(i)]), start, int(i), seed,
                            f"{self.category}-gen-s{seed}-{int(i):04d}") for i in indices]

@@ -22,7 +22,7 @@ from ..errors import DataFormatError
 from ..slots.extract import extract_slot_graph
 from ..slots.graph import SlotGraph
 
-CHAMFER_POINTS = 128
+CHAMFER_POINTS = 64
 """Not in the paper: surface samples per part for the approximate-symmetry chamfer of Sec. 5."""
 
 

@@ -69,23 +69,36 @@ def group_tiers(candidates: np.ndarray, bank, siblings: set[int]) -> np.ndarray:
     return tier
 
 
+CHAMFER_CHUNK = 64
+"""Candidates compared per vectorised chamfer call (memory only)."""
+
+
 def _centred(points: np.ndarray) -> np.ndarray:
     p = np.asarray(points, float)
     return p - 0.5 * (p.min(0) + p.max(0))
 
 
-def _chamfer(a: np.ndarray, b: np.ndarray) -> float:
-    d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
-    return 0.5 * (d.min(1).mean() + d.min(0).mean())
+def _images(p: np.ndarray) -> np.ndarray:
+    """(6, k, 3): centred points under identity, x and z mirrors and three quarter turns about y."""
+    return np.stack([p, reflect(p, 0, 0.0), reflect(p, 2, 0.0)] + [rotate_y(p, k, np.zeros(2)) for k in (1, 2, 3)])
+
+
+def best_chamfer(candidates: np.ndarray, images: np.ndarray) -> np.ndarray:
+    """(L,) symmetric chamfer distance of each candidate sample (L, k, 3) to the best of ``images``
+    (I, m, 3), every set already centred.  The image set is closed under inversion, so moving the
+    sibling instead of the candidate gives the same minimum."""
+    sq = ((candidates ** 2).sum(-1)[:, None, :, None] + (images ** 2).sum(-1)[None, :, None, :]
+          - 2 * np.einsum("lkd,imd->likm", candidates, images))
+    d = np.sqrt(np.maximum(sq, 0.0))                                   # (L, I, k, m)
+    return (0.5 * (d.min(3).mean(2) + d.min(2).mean(2))).min(1)
 
 
 def symmetric_chamfer(a: np.ndarray, b: np.ndarray) -> float:
-    """Chamfer distance of two centred point samples under the best of the supp. A symmetry kinds
+    """Chamfer distance of two point samples, centred, under the best of the supp. A symmetry kinds
     (identity for translation, mirrors in x and z, quarter turns about y), over their mean radius."""
     a, b = _centred(a), _centred(b)
     radius = 0.5 * (np.linalg.norm(a, axis=1).max() + np.linalg.norm(b, axis=1).max())
-    images = [a, reflect(a, 0, 0.0), reflect(a, 2, 0.0)] + [rotate_y(a, k, np.zeros(2)) for k in (1, 2, 3)]
-    return min(_chamfer(m, b) for m in images) / max(radius, 1e-9)
+    return float(best_chamfer(a[None], _images(b))[0]) / max(radius, 1e-9)
 
 
 def similar_boxes(extents: np.ndarray, other: np.ndarray) -> np.ndarray:
@@ -97,17 +110,42 @@ def similar_boxes(extents: np.ndarray, other: np.ndarray) -> np.ndarray:
     return same | turned
 
 
-def chamfer_tiers(candidates: np.ndarray, siblings: set[int], bank, points_of) -> np.ndarray:
-    """TIER_CHAMFER for candidates approximately symmetric to some sibling, TIER_OTHER otherwise.
+class ApproxSymmetry:
+    """Tier (b): which candidates are approximately symmetric to a sibling by chamfer distance.
 
-    ``points_of(entry)`` gives a bank entry's surface sample (any pose; it is centred here).
+    ``points_of(entry)`` gives a bank entry's surface sample (any pose; it is centred here).  Answers
+    are kept per (sibling, candidate) pair, so that attempts of a run reuse them.
     """
-    candidates = np.asarray(candidates, np.int64)
-    out = np.full(len(candidates), TIER_OTHER)
-    for s in sorted(siblings):
-        near = np.flatnonzero((out == TIER_OTHER) & similar_boxes(bank.extents[candidates], bank.extents[s]))
-        ps = points_of(s)
-        for k in near:
-            if symmetric_chamfer(points_of(int(candidates[k])), ps) < APPROX_SYMMETRY_TOLERANCE:
-                out[k] = TIER_CHAMFER
-    return out
+
+    def __init__(self, bank, points_of):
+        self.bank, self.points_of = bank, points_of
+        self._samples: dict[int, tuple[np.ndarray, float]] = {}
+        self._pairs: dict[tuple[int, int], bool] = {}
+
+    def _sample(self, entry: int):
+        if entry not in self._samples:
+            p = _centred(self.points_of(entry))
+            self._samples[entry] = (p, float(np.linalg.norm(p, axis=1).max()))
+        return self._samples[entry]
+
+    def tiers(self, candidates: np.ndarray, siblings: set[int]) -> np.ndarray:
+        """TIER_CHAMFER for candidates approximately symmetric to some sibling, TIER_OTHER otherwise."""
+        candidates = np.asarray(candidates, np.int64)
+        out = np.full(len(candidates), TIER_OTHER)
+        for s in sorted(siblings):
+            near = np.flatnonzero((out == TIER_OTHER) & similar_boxes(self.bank.extents[candidates], self.bank.extents[s]))
+            todo = [k for k in near if (s, int(candidates[k])) not in self._pairs]
+            if todo:
+                ps, rs = self._sample(s)
+                images = _images(ps)
+                for c0 in range(0, len(todo), CHAMFER_CHUNK):
+                    chunk = todo[c0:c0 + CHAMFER_CHUNK]
+                    samples = [self._sample(int(candidates[k])) for k in chunk]
+                    dist = best_chamfer(np.stack([p for p, _ in samples]), images)
+                    radius = 0.5 * (np.array([r for _, r in samples]) + rs)
+                    for k, d, r in zip(chunk, dist, radius):
+                        self._pairs[(s, int(candidates[k]))] = bool(d / max(r, 1e-9) < APPROX_SYMMETRY_TOLERANCE)
+            for k in near:
+                if self._pairs[(s, int(candidates[k]))]:
+                    out[k] = TIER_CHAMFER
+        return out
