@@ -64,11 +64,11 @@ def replay_builder(trace, bank) -> tuple:
 
 
 def with_meshes(graph, geometry):
-    """``graph`` (a prefix of ``geometry``'s parts) with ``geometry``'s meshes on its parts."""
+    """``graph`` (a prefix of ``geometry``'s parts) with ``geometry``'s meshes and name."""
     n = graph.num_parts
     if geometry.num_parts < n:
         raise SpsmError(f"geometry has {geometry.num_parts} parts, fewer than the {n} of the partial graph.")
-    return replace(graph, part_meshes=list(geometry.part_meshes[:n]),
+    return replace(graph, name=geometry.name or graph.name, part_meshes=list(geometry.part_meshes[:n]),
                    part_centres=np.asarray(geometry.part_centres[:n], float).copy(),
                    part_extents=np.asarray(geometry.part_extents[:n], float).copy())
 
