@@ -106,12 +106,13 @@ def cmd_demo(args) -> dict:
 
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
+    _check_positive(max_attempts=args.max_attempts)
     out = Path(args.out)
     cats = _categories(args.category)
     shapes, meshes, per_category = [], [], {}
     for category in cats:
         model = load_pretrained(category)
-        report = model.run(args.per_category, args.seed, progress=not args.quiet)
+        report = model.run(args.per_category, args.seed, progress=not args.quiet, max_attempts=args.max_attempts)
         files = write_generated(report.shapes, out / category, category)
         shapes += [(category, s) for s in report.shapes]
         meshes += files["meshes"]
@@ -294,6 +295,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("demo", help="the main job: new shapes from the shipped checkpoints, assembled, in out/demo/")
     sp.add_argument("--category", default="all")
     sp.add_argument("--per-category", type=int, default=3, help="generated shapes per category (default 3)")
+    sp.add_argument("--max-attempts", type=int, default=40,
+                    help="attempts per category before showing what was accepted (default 40)")
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     sp.add_argument("--seed", type=int, default=0)
     common(sp)
