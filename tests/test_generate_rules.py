@@ -57,7 +57,13 @@ def link():
     return hand_graph("link", ["end", "link", "end"], [(0, 1), (1, 0), (1, 2), (2, 1)], [(0, 1), (2, 3)])
 
 
-BANK = RetrievalBank([star(), rod(), hub(), twin(), link()])
+def pedestal():
+    """A column with four feet in a quarter-turn group: entries 14 (column, 4 slots), 15 ... 18 (feet)."""
+    return hand_graph("pedestal", ["column"] + ["foot"] * 4, [(0, j) for j in range(1, 5)] + [(j, 0) for j in range(1, 5)],
+                      [(j, 4 + j) for j in range(4)], [("rotation-y4", (1, 2, 3, 4))])
+
+
+BANK = RetrievalBank([star(), rod(), hub(), twin(), link(), pedestal()])
 
 
 class Scripted:
@@ -224,11 +230,26 @@ def test_symmetric_siblings_come_first():
     assert second.candidates[0].tier == TIER_SIBLING_GROUP
 
 
+def test_turned_copies_come_from_the_group_not_the_same_mesh_again():
+    # translation group (the star's legs): the same leg may stand at every slot
+    # rotation group (the pedestal's feet): each foot slot gets another member of the group,
+    # even though foot 15 keeps the best NLL, because assembly cannot turn a part
+    res = attempt(Scripted(first_free_where(), nll_table({15: 0.0, 16: 1.0, 17: 2.0, 18: 3.0})), start=14)
+    assert res.accepted and res.builder.part_bank == [14, 15, 16, 17, 18]
+    assert [s.siblings for s in res.trace.steps] == [[], [15], [15, 16], [15, 16, 17]]
+    plain = attempt(Scripted(first_free_where(), nll_table({15: 0.0, 16: 1.0, 17: 2.0, 18: 3.0})), start=14,
+                    symmetry=False)
+    assert plain.builder.part_bank == [14, 15, 15, 15, 15]
+
+
 # ------------------------------------------------------------------------------ symmetry helpers
 def test_group_tiers_and_chamfer_tiers():
     cands = np.array([1, 2, 3, 9])
     assert list(group_tiers(cands, BANK, set())) == [TIER_IN_GROUP, TIER_IN_GROUP, TIER_OTHER, TIER_IN_GROUP]
     assert list(group_tiers(cands, BANK, {1})) == [TIER_SIBLING_GROUP, TIER_SIBLING_GROUP, TIER_OTHER, TIER_IN_GROUP]
+    feet = np.array([15, 16, 17, 18, 3])
+    assert list(group_tiers(feet, BANK, {15}, used=[14, 15])) == [TIER_IN_GROUP] + [TIER_SIBLING_GROUP] * 3 + [TIER_OTHER]
+    assert list(group_tiers(np.array([3, 4]), BANK, {3})) == [TIER_SIBLING_GROUP, TIER_OTHER]   # no group: itself
     rng = np.random.default_rng(0)
     leg = rng.uniform([-0.05, 0, -0.05], [0.05, 1, 0.05], size=(128, 3))
     mirrored = leg * [-1, 1, 1] + [3, 0, 0]                 # a mirror image elsewhere: symmetric

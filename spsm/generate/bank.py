@@ -27,12 +27,12 @@ class RetrievalBank:
             raise SpsmError(f"no training shape has fewer than {SOURCE_MAX_PARTS} parts; nothing to generate from.")
         self.cliques: list[SlotGraph] = []
         graph_of, part_of, group_of, neighbour_group = [], [], [], []
-        next_group = 0
+        self.group_kind: list[str] = []                      # group id -> supp. A kind
         for gi, g in enumerate(self.graphs):
             member = -np.ones(g.num_parts, np.int64)
-            for _, parts in g.symmetry_groups:
-                member[list(parts)] = next_group
-                next_group += 1
+            for kind, parts in g.symmetry_groups:
+                member[list(parts)] = len(self.group_kind)
+                self.group_kind.append(kind)
             for p in range(g.num_parts):
                 self.cliques.append(g.clique(p))
                 graph_of.append(gi)

@@ -194,7 +194,7 @@ class Attempt:
         # ranking key: the NLL (MAP), or the NLL minus Gumbel noise (a sample from softmax(-NLL))
         key = nll[window] - (rng.gumbel(size=len(window)) if opts.sample else 0.0)
         window = window[np.argsort(key, kind="stable")]
-        tiers = group_tiers(window, bank, siblings) if symmetric else np.zeros(len(window), np.int64)
+        tiers = group_tiers(window, bank, siblings, builder.part_bank) if symmetric else np.zeros(len(window), np.int64)
         order = np.argsort(tiers, kind="stable")
         window, tiers = window[order], tiers[order]
         head = tiers < TIER_OTHER

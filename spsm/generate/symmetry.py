@@ -12,8 +12,13 @@ Our reading, where the paper leaves room (the closing note of issue 5 explains i
 - Its *siblings* are the parts already attached, in G', at other slots of the same part whose
   source neighbours were in the same group (the legs already standing on that seat).
 - Tiers, best first, NLL order inside a tier:
-  0. a sibling itself, or a part that was in the same source symmetry group as a sibling (its
-     symmetric copy in the dataset) -- "(a)" in its strongest form;
+  0. a part that was in the same source symmetry group as a sibling (its symmetric copy in the
+     dataset) -- "(a)" in its strongest form.  For a translation group this includes the sibling
+     itself (a translated copy is the same part).  For mirror and rotation groups it excludes the
+     parts already in G': assembly (Sec. 6) moves and scales parts but never turns or mirrors
+     them, so the same mesh used again would stand in the same orientation (measured: four
+     copies of one star foot on one spot), while the group's other members are the dataset's
+     mirrored / turned copies;
   1. any part that was in a symmetry group in its source shape -- "(a)";
   2. a part approximately symmetric to a sibling by chamfer distance -- "(b)";
   3. every other candidate.
@@ -57,16 +62,25 @@ def targets_and_siblings(builder, bank, v_target) -> tuple[bool, set[int]]:
     return involved, siblings
 
 
-def group_tiers(candidates: np.ndarray, bank, siblings: set[int]) -> np.ndarray:
-    """Tier 0, 1 or (provisionally) 3 of each candidate; tier 2 needs geometry (``chamfer_tiers``)."""
+def group_tiers(candidates: np.ndarray, bank, siblings: set[int], used=()) -> np.ndarray:
+    """Tier 0, 1 or (provisionally) 3 of each candidate; tier 2 needs geometry (``ApproxSymmetry``).
+
+    ``used``: bank entries already in G' (excluded from tier 0 for mirror and rotation groups).
+    """
+    candidates = np.asarray(candidates, np.int64)
     groups = bank.group_of[candidates]
     tier = np.where(groups >= 0, TIER_IN_GROUP, TIER_OTHER)
-    sib = np.array(sorted(siblings), np.int64)
-    if len(sib):
-        sib_groups = bank.group_of[sib]
-        same = np.isin(candidates, sib) | ((groups >= 0) & np.isin(groups, sib_groups[sib_groups >= 0]))
-        tier = np.where(same, TIER_SIBLING_GROUP, tier)
-    return tier
+    same = np.zeros(len(candidates), bool)
+    fresh = ~np.isin(candidates, np.asarray(list(used), np.int64))
+    for s in siblings:
+        group = bank.group_of[s]
+        if group < 0:
+            same |= candidates == s                      # no group: the part itself is its only copy
+        elif bank.group_kind[group] == "translation":
+            same |= groups == group
+        else:
+            same |= (groups == group) & fresh
+    return np.where(same, TIER_SIBLING_GROUP, tier)
 
 
 CHAMFER_CHUNK = 64
