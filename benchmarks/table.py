@@ -11,8 +11,8 @@ and ground-truth (``ground_truth_row``: the toy test split).  A method the gener
 yet (``retrieval="random"`` before it lands) is reported as ``{"missing": reason}``, not skipped silently.
 
 Prints one JSON object (category -> method -> row) and merges it into ``benchmarks/results/table.json``
-(other categories and rows already there are kept, so one category per process is fine; the
-read-merge-write is under a file lock), then rewrites ``benchmarks/results/table.md`` from the
+after every row (other categories and rows already there are kept, so one category per process is fine;
+the read-merge-write is under a file lock), then rewrites ``benchmarks/results/table.md`` from the
 merged file with the paper's Table 1 beside ours.
 """
 
@@ -31,12 +31,31 @@ import torch
 
 from spsm.data.atomic import atomic_path
 from spsm.data.toy import CATEGORIES
+from spsm.errors import SpsmError
 from spsm.evaluation.paper import paper_markdown, side_by_side_markdown
 from spsm.evaluation.rows import METHODS, evaluate_method
 from spsm.evaluation.table import KEYS, ground_truth_row, markdown_table, rounded
 from spsm.generate.model import PretrainedMissing, load_pretrained
 
 RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def _commit() -> str:
+    """HEAD of the checkout the run imported (``+dirty`` when spsm/ has uncommitted changes)."""
+    import subprocess
+
+    root = Path(__file__).resolve().parent.parent
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
+                              check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "spsm"], cwd=root, capture_output=True, text=True,
+                               check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return head + ("+dirty" if dirty else "")
+
+
+COMMIT = _commit()
 ROWS = METHODS + ("ground-truth",)
 
 
@@ -53,11 +72,18 @@ def method_row(category: str, method: str, n: int, seed: int, model, fool: bool)
         if method != "random" or "retrieval" not in str(exc):
             raise
         return {"method": method, "missing": f"the generator has no retrieval='random' option yet ({exc})"}
+    except SpsmError as exc:               # e.g. no attempt accepted: a result, recorded, not a crash
+        if "no attempt was accepted" not in str(exc):
+            raise
+        return {"method": method, "missing": str(exc), "accepted": 0, "seconds_total": round(time.perf_counter() - t0, 1)}
     return {**rounded(row, 2), "seconds_total": round(time.perf_counter() - t0, 1)}
 
 
-def merge(results: dict, meta: dict, path: Path) -> dict:
-    """Merge ``results`` into the JSON at ``path`` under an exclusive lock; return the merged table."""
+def merge(results: dict, meta: dict, path: Path, replace_run: bool = False) -> dict:
+    """Merge ``results`` into the JSON at ``path`` under an exclusive lock; return the merged table.
+
+    ``meta`` describes the run: appended to the category's runs, or (``replace_run``) replacing the
+    last one (the same run, one row further)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -65,7 +91,11 @@ def merge(results: dict, meta: dict, path: Path) -> dict:
         table = merged.setdefault("table", {})
         for category, rows in results.items():
             table.setdefault(category, {}).update(rows)
-            merged.setdefault("runs", {}).setdefault(category, []).append(meta)
+            runs = merged.setdefault("runs", {}).setdefault(category, [])
+            if replace_run and runs and runs[-1]["command"] == meta["command"]:
+                runs[-1] = meta
+            else:
+                runs.append(meta)
         merged["table"] = {c: {m: table[c][m] for m in ROWS if m in table[c]} for c in CATEGORIES if c in table}
         with atomic_path(path, suffix=".json") as tmp:
             Path(tmp).write_text(json.dumps(merged, indent=1) + "\n")
@@ -82,8 +112,15 @@ def write_markdown(merged: dict, path: Path) -> None:
                 missing.append(f"- {category} / {method}: not computed ({row['missing']}).")
             else:                          # shapes scored: chair and storage may have fewer (slow generation)
                 rows[(category, f"{method} (n={row.get('shapes')})")] = row
-    runs = "\n".join(f"- {c}: `{r['command']}` (n = {r['n']}, seed = {r['seed']}, {r['seconds']:.0f} s wall)"
-                     for c, rs in merged.get("runs", {}).items() for r in rs)
+    for category, methods in table.items():
+        missing += [f"- {category} / {m}: not run yet (run it with `--category {category} --method {m}`)."
+                    for m in ROWS if m not in methods]
+    def wall(r):
+        return "time not recorded" if r.get("seconds") is None else f"{r['seconds']:.0f} s wall"
+
+    runs = "\n".join(f"- {c}: `{r['command']}` (n = {r['n']}, seed = {r['seed']}, {wall(r)})"
+                      + (f"; {r['note']}" if r.get("note") else "")
+                      for c, rs in merged.get("runs", {}).items() for r in rs)
     text = f"""# Table 1 on the toy data
 
 Written by `benchmarks/table.py` (the JSON beside this file has every figure, with generation
@@ -91,6 +128,8 @@ attempts, rejections and stability failure reasons).  Shares are percentages; FD
 distance of the shipped category PointNet's 64-d features against the toy test split; Novel is the
 share of shapes whose structure (part labels + contacts) no training shape has.  Ground truth = the
 toy test split (100 shapes; its FD is FD(val, test), the sampling floor; Fool is not defined for it).
+`(n=…)` is the number of shapes a row scored: fewer than `-n` when generation ran out of attempts
+(25 per requested shape); rows of a few shapes are anecdotes, and FD is biased up for small sets.
 Protocols: `spsm/evaluation/` and notebook 08.
 
 {markdown_table(rows)}
@@ -134,7 +173,10 @@ def main(argv=None) -> None:
         return
     torch.set_num_threads(1)
     categories = CATEGORIES if args.category == "all" else [args.category]
-    methods = ROWS if args.method == "all" else [args.method]
+    methods = ROWS if args.method == "all" else args.method.split(",")
+    unknown = [m for m in methods if m not in ROWS]
+    if unknown:
+        p.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(ROWS)} (comma-separated) or all")
     results = {}
     for category in categories:
         t0 = time.perf_counter()
@@ -144,17 +186,17 @@ def main(argv=None) -> None:
             results[category] = {m: {"method": m, "missing": str(exc)} for m in methods if m != "ground-truth"}
             model = None
         rows = results.setdefault(category, {})
+        command = "benchmarks/table.py " + " ".join(argv if argv is not None else sys.argv[1:])
         for method in methods:
-            if method in rows:
-                continue
-            rows[method] = method_row(category, method, args.n, args.seed, model, not args.no_fool)
+            if method not in rows:
+                rows[method] = method_row(category, method, args.n, args.seed, model, not args.no_fool)
             print(f"{category} / {method}: " + json.dumps({k: rows[method].get(k) for k in (*KEYS, "missing")
                                                             if k in rows[method]}), file=sys.stderr, flush=True)
-        meta = {"command": "benchmarks/table.py " + " ".join(argv if argv is not None else sys.argv[1:]),
-                "n": args.n, "seed": args.seed, "seconds": round(time.perf_counter() - t0, 1),
-                "threads": os.environ.get("OMP_NUM_THREADS"), "python": platform.python_version(),
-                "torch": torch.__version__}
-        merge({category: rows}, meta, Path(args.out))
+            # merged after every row, so an interrupted run keeps the rows it finished
+            meta = {"command": command, "n": args.n, "seed": args.seed, "rows": list(rows),
+                    "seconds": round(time.perf_counter() - t0, 1), "threads": os.environ.get("OMP_NUM_THREADS"),
+                    "python": platform.python_version(), "torch": torch.__version__, "commit": COMMIT}
+            merge({category: {method: rows[method]}}, meta, Path(args.out), replace_run=method != methods[0])
     print(json.dumps(results))
 
 
