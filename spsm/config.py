@@ -106,9 +106,44 @@ class AssemblyConfig:
     early_stop_tol: float | None = None
     # Not in the paper: scales are kept above this so that no part collapses or flips.
     min_scale: float = 0.05
+    # Not in the paper: return the lowest-loss pose of the run (or the last, if lower).  At a constant
+    # learning rate Adam passes through the minimum (on the toy shapes, the source pose to a loss
+    # of 1e-13) and then keeps stepping about it, so the last iterate is a draw from a band one to
+    # two orders of magnitude wide (benchmarks/assembly.py); the lowest one is what the run found.
+    keep_best: bool = True
+    # Not in the paper: "adam" runs the schedule above (the paper's); "gauss-newton" minimises the
+    # same objective (and prior) with damped Gauss-Newton steps on nearest neighbours searched again
+    # at every step, translations first, then translations and scales (``assembly/gauss_newton.py``);
+    # a faster option, see ``FAST_ASSEMBLY``.
+    solver: str = "adam"
+    # Gauss-Newton only: at most this many accepted steps per phase; a phase ends when a step lowers
+    # the loss by less than ``gn_tol`` of it, or no damping makes it go down.
+    gn_iterations: int = 50
+    gn_tol: float = 1e-4
+    # Gauss-Newton only: ... or once the RMS residual per slot point is below this (a fit exact to
+    # about a millionth of the shape's size; float64 rounding alone leaves ~1e-8).
+    gn_stop_rms: float = 1e-6
+    # Gauss-Newton only: starting damping lambda (Levenberg-Marquardt, times diag H + gn_ridge).
+    gn_damping: float = 1e-3
+    gn_ridge: float = 1e-6
+    # Gauss-Newton only: after a step that lowers the loss, try it 2, 4, ... 2^this times as long and
+    # keep the longest that still lowers it.  A part with one long contact strip (a door on its
+    # hinge) otherwise slides into place by a millimetre per step (storage-test-0029: 34 steps -> 16).
+    gn_extrapolate: int = 3
+    # Gauss-Newton only: the first rounds sum over an even spread of at most this many points of
+    # each slot (the nearest partner point is still searched among all the partner's points); the
+    # last rounds use every point.  None: all points throughout.  On the test split 64 took the
+    # median storage shape from 0.29 s to 0.07 s with the same shapes in place.
+    coarse_points_per_slot: int | None = 64
 
     def to_dict(self) -> dict:
         return asdict(self)
 
     def replace(self, **changes) -> "AssemblyConfig":
         return replace(self, **changes)
+
+
+# The faster option for the same objective and prior: Levenberg-Marquardt steps on nearest
+# neighbours searched again at every step instead of 1500 Adam iterations (benchmarks/assembly.py
+# measures both; the README's assembly table has the figures).
+FAST_ASSEMBLY = AssemblyConfig(solver="gauss-newton")

@@ -8,7 +8,8 @@ import torch
 
 import spsm
 from spsm.assembly.matching import NearestMatcher
-from spsm.assembly.objective import loss_and_grad, objective, pose_points, reference_objective
+from spsm.assembly import gauss_newton as gn
+from spsm.assembly.objective import loss_and_grad, objective, pose_points, reference_matches, reference_objective
 from spsm.assembly.problem import pack
 from spsm.slots.graph import SlotGraph, part_edges_for
 
@@ -116,6 +117,57 @@ def test_gradients_match_autograd_and_finite_differences(table_graph):
             assert fd == pytest.approx(float(grad[i, axis]), rel=1e-4, abs=1e-7)
 
 
+def test_gauss_newton_system_is_the_objectives_gradient(table_graph):
+    """The solver's gradient is half the autograd gradient of the per-contact loop (same matches),
+    and its curvature is symmetric positive semi-definite."""
+    g, weight = table_graph, 100.0
+    t, s = random_pose(g, 5)
+    prob = gn._Problem(g)
+    sub = prob.rows(None)
+    st = gn._State(prob, sub, t.numpy().copy(), s.numpy().copy(), weight)
+    H, grad = gn._system(prob, sub, st, weight)
+    tt, ss = t.clone().requires_grad_(), s.clone().requires_grad_()
+    loss = reference_objective(g, tt, ss, reference_matches(g, t, s)) + weight * ((1 - ss) ** 4).sum()
+    loss.backward()
+    assert st.loss == pytest.approx(float(loss.detach()), rel=1e-10)
+    np.testing.assert_allclose(grad, 0.5 * np.concatenate([tt.grad.numpy().ravel(), ss.grad.numpy().ravel()]),
+                               rtol=1e-7, atol=1e-10)
+    np.testing.assert_allclose(H, H.T, atol=1e-12)
+    assert np.linalg.eigvalsh(H).min() > -1e-9 * np.abs(H).max()
+
+
+def test_coarse_rows_are_an_even_spread_of_each_slot(table_graph):
+    prob = gn._Problem(table_graph)
+    sub = prob.rows(16)
+    np.testing.assert_array_equal(sub.count, np.minimum(prob.count, 16))
+    for k, sl in enumerate(sub.slices):
+        rows = sub.rows[sl]
+        assert np.all(np.diff(rows) > 0) and rows[0] == prob.start[k] and rows[-1] == prob.start[k] + prob.count[k] - 1
+    assert sub.share == pytest.approx(len(prob.points) / len(sub.rows))
+    assert len(prob.rows(None).rows) == len(prob.points)
+
+
+def test_gauss_newton_step_lowers_the_objective_on_a_hand_case():
+    """Two 5 x 5 grids that touch (d_o = 0), the second part moved off: one damped step lands
+    next to the truth, and every accepted step lowers the exact Sec. 6 objective."""
+    grid = np.stack(np.meshgrid(np.linspace(-0.5, 0.5, 5), [0.0], np.linspace(-0.5, 0.5, 5)), -1).reshape(-1, 3)
+    g = make_graph(grid, np.zeros(25), grid, np.zeros(25), name="grids")
+    prob = gn._Problem(g)
+    sub = prob.rows(None)
+    t0 = np.array([[0.0, 0, 0], [0.04, 0.1, -0.03]])
+    st = gn._State(prob, sub, t0, np.ones((2, 3)), 100.0)
+    one = gn._phase(prob, sub, st, np.arange(6), spsm.FAST_ASSEMBLY.replace(gn_iterations=1), lambda *_: None)
+    def exact(state):
+        return float(objective(pack([g], F64), torch.as_tensor(state.t), torch.as_tensor(state.s))[0])
+    assert exact(one) == pytest.approx(one.objective, rel=1e-12)
+    assert exact(one) < 0.05 * exact(st)
+    offset = (one.t[1] - one.t[0]) - (t0[1] - t0[0])
+    assert abs(offset[1] + 0.1) < 1e-3            # the normal gap closed in one step
+    curve = [st.loss]
+    full = gn._phase(prob, sub, st, np.arange(6), spsm.FAST_ASSEMBLY, lambda state, rows: curve.append(state.loss))
+    assert np.all(np.diff(curve) < 0) and full.loss < 1e-10
+
+
 def test_degenerate_graphs_give_no_nan():
     cases = {
         "one point each": make_graph([[0, 0, 0]], [0.0], [[0, 0, 0]], [0.0]),        # coincident points
@@ -134,8 +186,9 @@ def test_degenerate_graphs_give_no_nan():
         reference_objective(g, tt, ss).backward()
         assert torch.isfinite(tt.grad).all() and torch.isfinite(ss.grad).all(), name
         for init in ("slots", "random"):
-            a = spsm.assemble(g, config=config, init=init)
-            assert np.isfinite(a.translations).all() and np.isfinite(a.scales).all() and np.isfinite(a.loss), name
+            for cfg in (config, spsm.FAST_ASSEMBLY):
+                a = spsm.assemble(g, config=cfg, init=init)
+                assert np.isfinite(a.translations).all() and np.isfinite(a.scales).all() and np.isfinite(a.loss), name
 
 
 def test_unattached_slot_is_refused(lamp_graph):

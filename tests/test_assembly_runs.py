@@ -14,7 +14,7 @@ from spsm.assembly.objective import pose_points
 from spsm.assembly.optimize import optimize
 from spsm.assembly.problem import pack
 from spsm.assembly.reference import reference_optimize
-from spsm.assembly.schedule import SCALE, TRANSLATION, phase, total_iterations
+from spsm.assembly.schedule import SCALE, TRANSLATION, phase, total_iterations, translating
 from spsm.assembly.starts import slot_centroid_start, start
 from spsm.assembly.truth import centre_errors, in_place, worst_error
 
@@ -44,6 +44,8 @@ def test_schedule_is_the_papers():
     assert {phase(i, config) for i in range(1000)} == {TRANSLATION}
     assert phase(1000, config) == SCALE and phase(1049, config) == SCALE
     assert phase(1050, config) == TRANSLATION and phase(1100, config) == SCALE and phase(1499, config) == TRANSLATION
+    its = np.arange(1500)
+    np.testing.assert_array_equal(translating(its, config), [phase(i, config) == TRANSLATION for i in its])
 
 
 def test_vectorised_run_follows_the_reference_loop(graphs):
@@ -54,6 +56,32 @@ def test_vectorised_run_follows_the_reference_loop(graphs):
     np.testing.assert_allclose(run.curve, curve, rtol=1e-6, atol=1e-12)
     np.testing.assert_allclose(run.translations, t_ref, atol=1e-7)
     np.testing.assert_allclose(run.scales, s_ref, atol=1e-7)
+
+
+def test_reference_loop_follows_the_search_rule(graphs):
+    """With the default rule (search again once a part has moved) both implementations search at
+    the same iterations, so the runs agree as closely as with a search at every iteration."""
+    g = thin(graphs["table-0"], 8)
+    config = SHORT.replace(rematch_every=50, rematch_shift=0.002, rematch_gap=3, learning_rate=0.002)
+    t0 = start(g, "slots", 0, seed=0, config=config) + 0.02
+    run = optimize([g], [t0], config, dtype=torch.float64)[0]
+    t_ref, s_ref, curve = reference_optimize(g, t0, config)
+    np.testing.assert_allclose(run.curve, curve, rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(run.translations, t_ref, atol=1e-7)
+
+
+def test_the_lowest_loss_pose_is_kept(graphs):
+    g = thin(graphs["lamp-0"], 4)
+    t0 = start(g, "random", 0, seed=1, config=SHORT)
+    best, last = (optimize([g], [t0], SHORT.replace(keep_best=k), dtype=torch.float64)[0] for k in (True, False))
+    np.testing.assert_array_equal(best.curve, last.curve)              # the same run ...
+    assert best.objective <= last.objective                           # ... returning its best pose
+    g2 = graphs["chair-1"]                                             # converges, then wanders about the truth
+    t0 = start(g2, "slots", 0, seed=0, config=SHORT)
+    config = SHORT.replace(translation_iterations=300, rematch_every=50, learning_rate=0.005)
+    best, last = (optimize([g2], [t0], config.replace(keep_best=k), dtype=torch.float64)[0] for k in (True, False))
+    assert best.objective < 0.1 * last.objective
+    assert best.objective + 100 * ((1 - best.scales) ** 4).sum() <= 1.01 * best.curve.min() + 1e-12
 
 
 def test_tree_and_block_searches_agree(graphs):
@@ -95,6 +123,23 @@ def test_ground_truth_reassembly(graphs):
         assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)   # placed on the ground
 
 
+def test_fast_solver_puts_toy_shapes_in_place(graphs):
+    results = spsm.assemble_many(list(graphs.values()), seed=0, config=spsm.FAST_ASSEMBLY)
+    for name, a in zip(graphs, results):
+        assert in_place(a), f"{name}: worst part-centre error {worst_error(a):.2%} of the diagonal"
+        assert np.abs(a.scales - 1).max() < 0.05 and a.loss < 1e-6, name
+        assert np.isfinite(a.loss_curve).all() and len(a.loss_curve) < 100, name    # steps, not 1500 iterations
+        assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_fast_solver_trajectory_and_errors(graphs):
+    a = spsm.assemble(graphs["lamp-1"], config=spsm.FAST_ASSEMBLY, trajectory=True)
+    assert a.trajectory[0][0] == 0 and len(a.trajectory) == len(a.loss_curve)     # one frame per step
+    np.testing.assert_allclose(a.trajectory[-1][1], a.translations)
+    with pytest.raises(ValueError, match="unknown assembly solver"):
+        spsm.assemble(graphs["lamp-1"], config=spsm.AssemblyConfig(solver="sgd"))
+
+
 def test_random_start_is_the_papers_and_worse(graphs):
     g = thin(graphs["chair-0"], 3)
     config = spsm.AssemblyConfig(restarts=0, translation_iterations=300, alternating_iterations=0)
@@ -114,6 +159,8 @@ def test_mixed_source_graph_needs_scale():
     assert np.all(moved.scales == 1)
     assert scaled.loss < 0.5 * moved.loss
     assert scaled.scales[5, 0] > 1.03                      # the shelf is stretched along its width
+    fast = spsm.assemble(mixed, config=spsm.FAST_ASSEMBLY.replace(restarts=0))
+    assert fast.loss < 0.5 * moved.loss and fast.scales[5, 0] > 1.03
 
 
 def test_trajectory_for_animation(graphs):

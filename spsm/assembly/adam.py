@@ -17,11 +17,20 @@ class MaskedAdam:
         self.v = torch.zeros_like(param)
         self.steps = torch.zeros(len(param), dtype=param.dtype, device=param.device)
 
-    def step(self, grad: torch.Tensor, rows: torch.Tensor) -> None:
-        """Update the rows (parts) where ``rows`` is True; the others keep their values and moments."""
-        if not bool(rows.any()):
+    def step(self, grad: torch.Tensor, rows: torch.Tensor | None = None) -> None:
+        """Update the rows (parts) where ``rows`` is True (all rows if None); the others keep their
+        values and moments."""
+        if rows is not None and not bool(rows.any()):
             return
         b1, b2 = self.betas
+        if rows is None or bool(rows.all()):     # every part moves (one shape, or all in one phase)
+            self.steps += 1
+            self.m.mul_(b1).add_(grad, alpha=1 - b1)
+            self.v.mul_(b2).addcmul_(grad, grad, value=1 - b2)
+            steps = self.steps[:, None]
+            denom = (self.v / torch.rsub(torch.pow(b2, steps), 1)).sqrt_().add_(self.eps)
+            self.param.addcdiv_(self.m / torch.rsub(torch.pow(b1, steps), 1), denom, value=-self.lr)
+            return
         mask = rows[:, None]
         self.steps = self.steps + rows.to(self.steps.dtype)
         self.m = torch.where(mask, b1 * self.m + (1 - b1) * grad, self.m)

@@ -5,10 +5,23 @@ from __future__ import annotations
 import torch
 
 from ..config import AssemblyConfig
-from .optimize import optimize
+from .gauss_newton import gauss_newton
+from .optimize import one_thread, optimize
 from .problem import check_graph
 from .result import AssembledShape, placement_shift
 from .starts import start
+
+
+def solve(graphs, starts, config: AssemblyConfig, **options):
+    """One attempt per graph from the given start translations, with ``config.solver``: "adam"
+    (the paper's schedule, vectorised over the batch, ``optimize.py``) or "gauss-newton"
+    (``gauss_newton.py``, one graph at a time, float64 on the CPU)."""
+    if config.solver == "adam":
+        return optimize(graphs, starts, config, **options)
+    if config.solver == "gauss-newton":
+        with one_thread():
+            return gauss_newton(graphs, starts, config, record_every=options.get("record_every"))
+    raise ValueError(f"unknown assembly solver {config.solver!r}; use 'adam' or 'gauss-newton'.")
 
 
 def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *, init: str | None = None,
@@ -20,6 +33,8 @@ def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *
     "random": the paper's random start).  A graph whose RMS residual stays above
     ``config.restart_rms`` gets up to ``config.restarts`` more attempts (jittered or new random
     starts, seeded by ``(seed, attempt)``); the attempt with the lowest objective is kept.
+    ``config.solver`` picks the optimizer (``solve``); with "gauss-newton" every step is a
+    trajectory frame and ``dtype`` / ``device`` do not apply (float64 numpy).
     """
     config = config or AssemblyConfig()
     init = init or config.init
@@ -27,15 +42,15 @@ def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *
     for g in graphs:
         check_graph(g)          # refuse bad graphs before any work, with the graph's name
     record = record_every if trajectory else None
-    best = optimize(graphs, [start(g, init, 0, seed, config) for g in graphs], config,
-                    dtype=dtype, device=device, record_every=record)
+    best = solve(graphs, [start(g, init, 0, seed, config) for g in graphs], config,
+                 dtype=dtype, device=device, record_every=record)
     attempts = [1] * len(graphs)
     for attempt in range(1, config.restarts + 1):
         stuck = [i for i, run in enumerate(best) if run.rms > config.restart_rms]
         if not stuck:
             break
-        runs = optimize([graphs[i] for i in stuck], [start(graphs[i], init, attempt, seed, config) for i in stuck],
-                        config, dtype=dtype, device=device, record_every=record)
+        runs = solve([graphs[i] for i in stuck], [start(graphs[i], init, attempt, seed, config) for i in stuck],
+                     config, dtype=dtype, device=device, record_every=record)
         for i, run in zip(stuck, runs):
             attempts[i] += 1
             if run.objective < best[i].objective:

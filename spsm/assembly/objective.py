@@ -56,30 +56,46 @@ def objective(problem: Problem, t, s, match=None) -> torch.Tensor:
     return per_shape(problem, r * r)
 
 
-def loss_and_grad(problem: Problem, t, s, match, prior_weight: float):
+def loss_and_grad(problem: Problem, t, s, match, prior_weight: float, matched=None):
     """Per-graph loss (objective + scale prior) and its analytic gradients for fixed matches.
 
     With q* fixed at the current nearest point, d/dT of min_q |T_i p - T_j q| is the derivative of
     |T_i p - T_j q*| (the min is attained there), so these are the gradients of the Sec. 6 objective.
+    Point p of slot u_ij pulls on part i with g = 2 r (T_i p - T_j q*) / |.| and on part j with -g;
+    since every point of a slot has the same two parts, the sums run per slot (one sparse product).
+    ``matched`` may hold ``problem.points[match]`` (it changes only when matches are searched).
     """
-    offset, r = residuals(problem, t, s, match)
-    dist = r + problem.d_o
-    weight = torch.where(dist > 0, 2 * r / torch.where(dist > 0, dist, torch.ones_like(dist)), torch.zeros_like(r))
-    g = weight[:, None] * offset                               # d loss / d (T_i p), per point
-    g = g.index_add(0, match, -g)                              # ... and the matched q* pulls back
-    part_t = torch.zeros_like(t).index_add(0, problem.point_part, g)
-    part_s = torch.zeros_like(s).index_add(0, problem.point_part, g * problem.points)
-    prior = scale_prior(s, prior_weight)
-    part_s = part_s - 4 * prior_weight * (1 - s) ** 3
-    loss = per_shape(problem, r * r)
-    loss = loss.index_add(0, problem.part_shape, prior)
-    return loss, part_t, part_s
+    pp = problem.point_part
+    world = torch.addcmul(t.index_select(0, pp), problem.points, s.index_select(0, pp))
+    q = problem.points.index_select(0, match) if matched is None else matched
+    offset = world - world.index_select(0, match)
+    dist = torch.linalg.vector_norm(offset, dim=1)
+    r = dist - problem.d_o
+    weight = torch.where(dist > 0, 2 * r / dist.clamp_min(torch.finfo(dist.dtype).tiny), torch.zeros_like(r))
+    terms = torch.empty(r.shape[0], 10, dtype=r.dtype, device=r.device)    # per point: g, g p, g q*, r^2
+    g = torch.mul(offset, weight[:, None], out=terms[:, :3])   # d loss / d (T_i p), per point
+    torch.mul(g, problem.points, out=terms[:, 3:6])
+    torch.mul(g, q, out=terms[:, 6:9])
+    torch.mul(r, r, out=terms[:, 9])
+    per_slot = problem.slot_sum @ terms
+    part = torch.zeros(t.shape[0], 6, dtype=t.dtype, device=t.device)
+    part.index_add_(0, problem.slot_part, per_slot[:, :6])
+    part[:, :3].index_add_(0, problem.slot_other, per_slot[:, :3], alpha=-1)     # ... and q* pulls back
+    part[:, 3:6].index_add_(0, problem.slot_other, per_slot[:, 6:9], alpha=-1)
+    u = torch.rsub(s, 1)                  # 1 - s; method calls here skip torch's Python operator wrappers
+    part_s = part[:, 3:6] - 4 * prior_weight * u.pow(3)
+    loss = torch.zeros(problem.num_shapes, dtype=t.dtype, device=t.device)
+    loss.index_add_(0, problem.slot_shape, per_slot[:, 9])
+    loss.index_add_(0, problem.part_shape, prior_weight * u.pow(4).sum(1))
+    return loss, part[:, :3], part_s
 
 
-def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
+def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor, matches=None) -> torch.Tensor:
     """The Sec. 6 objective written as the plain loop over contacts (for tests and the benchmark).
 
-    ``t`` and ``s`` are (N, 3) tensors (they may require grad); returns a scalar tensor.
+    ``t`` and ``s`` are (N, 3) tensors (they may require grad); returns a scalar tensor.  With
+    ``matches`` (slot -> index of each point's partner point, from ``reference_matches``) the min
+    over q is taken at those points instead of searched.
     """
     check_graph(graph)
     total = t.new_zeros(())
@@ -89,6 +105,22 @@ def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor) -> t
             p = torch.as_tensor(graph.slot_points[u], dtype=t.dtype) * s[i] + t[i]
             q = torch.as_tensor(graph.slot_points[v], dtype=t.dtype) * s[j] + t[j]
             d_o = torch.as_tensor(graph.slot_dists[u], dtype=t.dtype)
-            nearest = torch.cdist(p, q).min(1).values            # cdist's gradient is 0 at distance 0
+            if matches is None:
+                nearest = torch.cdist(p, q).min(1).values        # cdist's gradient is 0 at distance 0
+            else:
+                nearest = safe_norm(p - q[matches[u]])
             total = total + ((nearest - d_o) ** 2).sum()
     return total
+
+
+@torch.no_grad()
+def reference_matches(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor) -> dict:
+    """Slot -> (k,) index of the nearest partner point of each of its points, by brute force."""
+    out = {}
+    for a, b in graph.contact_edges:
+        for u, v in ((a, b), (b, a)):
+            i, j = int(graph.slot_part[u]), int(graph.slot_part[v])
+            p = torch.as_tensor(graph.slot_points[u], dtype=t.dtype) * s[i] + t[i]
+            q = torch.as_tensor(graph.slot_points[v], dtype=t.dtype) * s[j] + t[j]
+            out[u] = torch.cdist(p, q, compute_mode="donot_use_mm_for_euclid_dist").argmin(1)
+    return out

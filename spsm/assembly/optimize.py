@@ -17,7 +17,7 @@ from .adam import MaskedAdam
 from .matching import make_matcher
 from .objective import loss_and_grad, objective, pose_points
 from .problem import pack
-from .schedule import SCALE, TRANSLATION, phase, total_iterations
+from .schedule import total_iterations, translating
 
 REPACK_SHARE = 1 / 3
 
@@ -47,6 +47,9 @@ class _Batch:
         self.matcher = make_matcher(self.problem, matcher)
         self.t, self.s, self.adam_t, self.adam_s = t, s, adam_t, adam_s
         self.match = None
+        # the lowest-loss pose of each shape so far (``AssemblyConfig.keep_best``)
+        self.best_loss = np.full(len(ids), np.inf)
+        self.best_t, self.best_s = t.clone(), s.clone()
         # the largest |p| per axis over each part's slot points: scale changes move points by at most this
         rows = self.problem.point_part[:, None].expand(-1, 3)
         self.reach = torch.zeros_like(t).scatter_reduce(0, rows, self.problem.points.abs().to(t.dtype), "amax")
@@ -54,21 +57,38 @@ class _Batch:
     def rematch(self) -> None:
         """Search the nearest partner point of every slot point again (the min of Sec. 6)."""
         self.match = self.matcher(pose_points(self.problem, self.t, self.s))
+        self.matched = self.problem.points.index_select(0, self.match)
         self.matched_at = (self.t.clone(), self.s.clone())
         self.since_search = 0
 
     def moved(self) -> float:
         """The largest displacement of any part's slot points since the last search (a bound)."""
         t0, s0 = self.matched_at
-        shift = (self.t - t0).norm(dim=1) + ((self.s - s0) * self.reach).norm(dim=1)
-        return float(shift.max()) if len(shift) else 0.0
+        shift = torch.linalg.vector_norm(self.t - t0, dim=1) + torch.linalg.vector_norm((self.s - s0) * self.reach, dim=1)
+        return float(shift.max()) if shift.shape[0] else 0.0
+
+    def remember(self, loss: np.ndarray) -> None:
+        """Keep the current pose of every shape whose loss is its lowest so far."""
+        better = loss < self.best_loss
+        if better.all():
+            self.best_loss = loss.copy()
+            self.best_t.copy_(self.t)
+            self.best_s.copy_(self.s)
+        elif better.any():
+            self.best_loss = np.where(better, loss, self.best_loss)
+            rows = torch.as_tensor(better, device=self.t.device)[self.problem.part_shape][:, None]
+            self.best_t = torch.where(rows, self.t, self.best_t)
+            self.best_s = torch.where(rows, self.s, self.best_s)
 
     def keep(self, local: list[int], dtype, device) -> "_Batch":
         off = self.problem.part_offset
         parts = torch.as_tensor(np.concatenate([np.arange(off[b], off[b + 1]) for b in local]))
         at, as_ = self.adam_t.take(parts), self.adam_s.take(parts)
-        return _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device,
-                      self.matcher_kind)
+        out = _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device,
+                     self.matcher_kind)
+        out.best_loss = self.best_loss[local]
+        out.best_t, out.best_s = self.best_t[parts], self.best_s[parts]
+        return out
 
 
 @contextmanager
@@ -105,19 +125,22 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
         alive = np.array([i not in results for i in ids])
         if batch.match is None or _search_due(batch, config):
             batch.rematch()
-        loss, g_t, g_s = loss_and_grad(p, batch.t, batch.s, batch.match, config.scale_prior_weight)
+        loss, g_t, g_s = loss_and_grad(p, batch.t, batch.s, batch.match, config.scale_prior_weight, batch.matched)
         loss = loss.detach().cpu().numpy()
+        if config.keep_best:
+            batch.remember(np.where(alive, loss, np.inf))
         running = ids[alive]
-        phases = np.array([phase(int(its[i]), config) if a else "" for i, a in zip(ids, alive)])
+        in_t = translating(its[ids], config)
         if record_every:
             for b in np.flatnonzero(alive):
                 if its[ids[b]] % record_every == 0:
                     frames[ids[b]].append(_frame(batch, b, int(its[ids[b]])))
         curves[running, its[running]] = loss[alive]
-        move_t = torch.as_tensor(phases == TRANSLATION, device=device)[p.part_shape]
-        move_s = torch.as_tensor(phases == SCALE, device=device)[p.part_shape]
-        batch.adam_t.step(g_t, move_t)
-        batch.adam_s.step(g_s, move_s)
+        for adam, grad, moving in ((batch.adam_t, g_t, alive & in_t), (batch.adam_s, g_s, alive & ~in_t)):
+            if moving.all():
+                adam.step(grad)
+            elif moving.any():
+                adam.step(grad, torch.as_tensor(moving, device=device)[p.part_shape])
         batch.s.clamp_(min=config.min_scale)
         its[running] += 1
         batch.since_search += 1
@@ -131,8 +154,13 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
             batch = batch.keep(keep, dtype, device)
     out = []
     for i, g in enumerate(graphs):
-        tr, sc = results[i]
+        (tr, sc), best = results[i]
         obj = _exact_objective(g, tr, sc, dtype, device)
+        if config.keep_best:        # the lowest-loss pose seen, unless the pose after the last step is lower
+            best_obj = _exact_objective(g, *best, dtype, device)
+            prior = lambda x: config.scale_prior_weight * float(((1 - x) ** 4).sum())  # noqa: E731
+            if best_obj + prior(best[1]) < obj + prior(sc):
+                (tr, sc), obj = best, best_obj
         if record_every:
             frames[i].append((int(its[i]), tr, sc))
         out.append(Run(tr, sc, obj, int(sum(len(x) for x in g.slot_points)), curves[i, :its[i]], frames[i]))
@@ -174,8 +202,11 @@ def _frame(batch, b, iteration):
 
 
 def _final(batch, b):
-    _, t, s = _frame(batch, b, 0)
-    return t.astype(np.float64), s.astype(np.float64)
+    """Shape b's last pose and its lowest-loss pose so far, each (translations, scales)."""
+    off = batch.problem.part_offset
+    sl = slice(int(off[b]), int(off[b + 1]))
+    grab = lambda x: x[sl].detach().cpu().numpy().astype(np.float64).copy()  # noqa: E731
+    return (grab(batch.t), grab(batch.s)), (grab(batch.best_t), grab(batch.best_s))
 
 
 def _exact_objective(graph, t, s, dtype, device) -> float:

@@ -8,6 +8,7 @@ padding happens only where nearest neighbours are searched (``matching.py``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +56,10 @@ class Problem:
     part_shape: torch.Tensor    # (P,) graph of each part
     part_offset: np.ndarray     # (B + 1,) parts of graph b are part_offset[b]:part_offset[b + 1]
     num_shapes: int
+    slot_sum: torch.Tensor      # (S, N) sparse: row s sums the rows of slot s
+    slot_part: torch.Tensor     # (S,) batch-wide part of each slot ...
+    slot_other: torch.Tensor    # (S,) ... and of its partner slot
+    slot_shape: torch.Tensor    # (S,) graph of each slot
 
     @property
     def num_parts(self) -> int:
@@ -70,6 +75,7 @@ class Problem:
 def pack(graphs, dtype=torch.float32, device="cpu") -> Problem:
     """Flatten ``graphs`` (each checked with ``check_graph``) into one ``Problem``."""
     pts, dists, ppart, pshape, starts, counts, partners, part_shape = [], [], [], [], [], [], [], []
+    slot_part, slot_shape = [], []
     part_offset, slot_base, row = [0], 0, 0
     for b, g in enumerate(graphs):
         check_graph(g)
@@ -82,6 +88,8 @@ def pack(graphs, dtype=torch.float32, device="cpu") -> Problem:
             dists.append(np.asarray(g.slot_dists[s], np.float64))
             ppart.append(np.full(k, part_offset[-1] + int(g.slot_part[s])))
             pshape.append(np.full(k, b))
+            slot_part.append(part_offset[-1] + int(g.slot_part[s]))
+            slot_shape.append(b)
             starts.append(row)
             counts.append(k)
             row += k
@@ -91,6 +99,14 @@ def pack(graphs, dtype=torch.float32, device="cpu") -> Problem:
         part_offset.append(part_offset[-1] + g.num_parts)
     cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
     as_long = lambda x: torch.as_tensor(np.asarray(x, np.int64), device=device)  # noqa: E731
+    counts_a, partner_a = np.asarray(counts, np.int64), cat(partners, (0,)).astype(np.int64)
+    slot_part = np.asarray(slot_part, np.int64)
+    crow = np.concatenate([[0], np.cumsum(counts_a)])
+    with warnings.catch_warnings():          # "sparse CSR support is in beta": we use only its product
+        warnings.simplefilter("ignore", UserWarning)
+        slot_sum = torch.sparse_csr_tensor(as_long(crow), as_long(np.arange(row)),
+                                           torch.ones(row, dtype=dtype, device=device),
+                                           size=(len(counts_a), row), check_invariants=False)
     return Problem(
         points=torch.as_tensor(cat(pts, (0, 3)), dtype=dtype, device=device).reshape(-1, 3),
         d_o=torch.as_tensor(cat(dists, (0,)), dtype=dtype, device=device),
@@ -98,5 +114,6 @@ def pack(graphs, dtype=torch.float32, device="cpu") -> Problem:
         slot_start=np.asarray(starts, np.int64), slot_count=np.asarray(counts, np.int64),
         slot_partner=cat(partners, (0,)).astype(np.int64),
         part_shape=as_long(cat(part_shape, (0,))), part_offset=np.asarray(part_offset, np.int64),
-        num_shapes=len(graphs),
+        num_shapes=len(graphs), slot_sum=slot_sum, slot_part=as_long(slot_part),
+        slot_other=as_long(slot_part[partner_a]), slot_shape=as_long(slot_shape),
     )

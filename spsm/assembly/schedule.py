@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 TRANSLATION, SCALE = "translation", "scale"
 
 
@@ -16,3 +18,10 @@ def phase(iteration: int, config) -> str:
         return TRANSLATION
     block = (iteration - config.translation_iterations) // config.alternate_every
     return SCALE if block % 2 == 0 else TRANSLATION
+
+
+def translating(iterations, config):
+    """``phase(i) == TRANSLATION`` for an array of iteration counts, as a boolean array."""
+    its = np.asarray(iterations)
+    block = (its - config.translation_iterations) // config.alternate_every
+    return (its < config.translation_iterations) | (block % 2 == 1)
