@@ -1,15 +1,25 @@
 """Assembly optimizer (Sec. 6) figures, printed as one JSON object.
 
-    .venv/bin/python benchmarks/assembly.py                 # full test split, a few minutes
-    .venv/bin/python benchmarks/assembly.py --limit 5 --reference 0   # a quick look
+    .venv/bin/python benchmarks/assembly.py --batch 0 --reference 1    # the README's figures, ~15 min
+    .venv/bin/python benchmarks/assembly.py --limit 5 --reference 0    # a quick look
 
 Ground-truth reassembly: every test shape is assembled from its own slot graph (world pose
 forgotten); it is in place when every part centre is within 1 % of the bounding-box diagonal of
-the truth after removing one global translation.  Speed: seconds per shape (one shape per call,
-restarts included, slot-graph extraction not included) with the paper's schedule, with the
-early-stopping option, and per shape in one batch.  Reference: the per-contact loop on the
-smallest shape of each category's first ten (smallest, so the loop finishes in minutes; small
-shapes are where the vectorised optimizer gains least), from the same start, no restarts.
+the truth after removing one global translation.  Seconds per shape (one shape per call,
+restarts included, slot-graph extraction not included), wall clock and CPU time of this process
+(the machine is shared, so wall time also counts waiting for a core), for three configurations:
+the paper's schedule (the default), the early-stopping option, and the Gauss-Newton solver
+(``spsm.FAST_ASSEMBLY``).
+
+Reference: the per-contact loop (``reference.py``) against the vectorised optimizer on the
+smallest shape of each category's first ten, both in float64 from the same start, no restarts,
+running the same algorithm: the paper's schedule, the scale prior, the same rule for searching
+nearest neighbours again (the default rule, and a search at every iteration) and the same choice of
+returned pose (the lowest-loss one).  Reported per shape: the loss of the returned pose on both
+sides, the iteration up to which the two loss curves agree to 1e-6, the last iterates' losses and
+the spread of the last 50, and the same reference run from a start moved by 1e-12 (how much the
+last iterate depends on rounding alone).  Speedups are CPU-time ratios (wall ratios beside them),
+one shape per call and for the four shapes in one vectorised batch.
 """
 
 from __future__ import annotations
@@ -22,25 +32,31 @@ import numpy as np
 import torch
 
 import spsm
+from spsm.assembly.objective import objective
 from spsm.assembly.optimize import one_thread, optimize
+from spsm.assembly.problem import pack
 from spsm.assembly.reference import reference_optimize
 from spsm.assembly.starts import start
 from spsm.assembly.truth import worst_error
 from spsm.slots import extract_split
 
+AGREE = 0.05            # "equal final loss": within 5 %
+SAME_CURVE = 1e-6       # two loss curves are "the same run" while they agree to this relative error
+
 
 def timed(fn, *args, **kwargs):
-    t0 = time.perf_counter()
+    """(result, wall seconds, CPU seconds of this process)."""
+    w, c = time.perf_counter(), time.process_time()
     out = fn(*args, **kwargs)
-    return out, time.perf_counter() - t0
+    return out, time.perf_counter() - w, time.process_time() - c
 
 
 def reassembly(graphs, config):
-    """Per shape: (name, worst centre error, seconds)."""
+    """Per shape: (name, worst centre error, wall s, CPU s, attempts)."""
     rows = []
     for g in graphs:
-        a, sec = timed(spsm.assemble, g, seed=0, config=config)
-        rows.append((g.name, worst_error(a), sec))
+        a, wall, cpu = timed(spsm.assemble, g, seed=0, config=config)
+        rows.append((g.name, worst_error(a), wall, cpu, a.attempts))
     return rows
 
 
@@ -50,41 +66,72 @@ def summarise(rows, worst=3):
     return {"shapes": len(rows), "in_place_pct": round(100 * float(np.mean(err <= 0.01)), 1),
             "median_error_pct": round(100 * float(np.median(err)), 4),
             "median_s": round(float(np.median([r[2] for r in rows])), 3),
+            "median_cpu_s": round(float(np.median([r[3] for r in rows])), 3),
+            "max_s": round(float(np.max([r[2] for r in rows])), 2),
+            "restarted": int(sum(r[4] > 1 for r in rows)),
             "worst": [{"shape": rows[i][0], "error_pct": round(100 * float(err[i]), 3)} for i in order]}
 
 
-def time_to(curve, target, seconds):
-    """Seconds a run took to first reach ``target`` (iterations skipped by early stopping hold NaN)."""
-    curve = np.asarray(curve, float)
-    reached = np.flatnonzero(curve <= target)
-    k = (reached[0] + 1) if len(reached) else len(curve)
-    return seconds * k / len(curve)
+def exact_loss(graph, t, s) -> float:
+    """Sec. 6 objective at (t, s), exact nearest neighbours, float64."""
+    return float(objective(pack([graph], torch.float64), torch.as_tensor(t), torch.as_tensor(s))[0])
 
 
-def reference_comparison(graphs, config):
-    """Reference loop against the vectorised optimizer from the same start (no restarts)."""
-    exact = config.replace(rematch_every=1)
-    out = []
-    for g in graphs:
-        t0 = start(g, config.init, 0, 0, config)
-        (t_ref, s_ref, ref_curve), ref_s = timed(reference_optimize, g, t0, config)
-        ref_loss = float(spsm.assembly.objective.objective(
-            spsm.assembly.problem.pack([g], torch.float64), torch.as_tensor(t_ref), torch.as_tensor(s_ref))[0])
-        row = {"shape": g.name, "points": int(sum(len(p) for p in g.slot_points)),
-               "reference_s": round(ref_s, 2), "reference_loss": float(f"{ref_loss:.4g}")}
-        for name, cfg in (("default", config), ("exact_rematch", exact)):
-            (run,), sec = timed(optimize, [g], [t0], cfg, dtype=torch.float32)
-            row[f"{name}_s"] = round(sec, 3)
-            row[f"{name}_loss"] = float(f"{run.objective:.4g}")
-            row[f"{name}_speedup"] = round(ref_s / sec, 1)
-            row[f"{name}_loss_within_5pct"] = bool(run.objective <= 1.05 * ref_loss + 1e-9)
-            # Speedup at equal loss: the time each needs to first reach one common level, 5% above
-            # the worse of the two final losses (both curves: objective + prior, per iteration; the
-            # time of k iterations taken as k / total of the run's time).
-            target = 1.05 * max(ref_curve[-1], run.curve[~np.isnan(run.curve)][-1])
-            row[f"{name}_speedup_at_equal_loss"] = round(
-                time_to(ref_curve, target, ref_s) / max(time_to(run.curve, target, sec), 1e-9), 1)
-        out.append(row)
+def agree(a: float, b: float) -> bool:
+    return abs(a - b) <= AGREE * max(a, b)
+
+
+def g3(x: float) -> float:
+    return float(f"{x:.4g}")
+
+
+def reference_comparison(graphs, config, self_check: bool):
+    """Reference loop against the vectorised optimizer, same algorithm and start (see the docstring)."""
+    algorithms = {"search_rule": config, "exact_search": config.replace(rematch_every=1)}
+    starts = [start(g, config.init, 0, 0, config) for g in graphs]
+    out = {"shapes": [], "batch": {}}
+    for g, t0 in zip(graphs, starts):
+        row = {"shape": g.name, "points": int(sum(len(p) for p in g.slot_points)), "slots": int(g.num_slots)}
+        for name, cfg in algorithms.items():
+            (t_ref, s_ref, ref_curve), ref_wall, ref_cpu = timed(reference_optimize, g, t0, cfg)
+            (run,), wall, cpu = timed(optimize, [g], [t0], cfg, dtype=torch.float64)
+            ref_loss = exact_loss(g, t_ref, s_ref)
+            rel = np.abs(run.curve - ref_curve) / np.maximum(np.abs(ref_curve), 1e-300)
+            apart = np.flatnonzero(rel > SAME_CURVE)
+            r = {"reference_s": round(ref_wall, 2), "reference_cpu_s": round(ref_cpu, 2),
+                 "vectorised_s": round(wall, 3), "vectorised_cpu_s": round(cpu, 3),
+                 "speedup_cpu": round(ref_cpu / cpu, 1), "speedup_wall": round(ref_wall / wall, 1),
+                 "reference_loss": g3(ref_loss), "vectorised_loss": g3(run.objective),
+                 "loss_within_5pct": agree(ref_loss, run.objective),
+                 "curves_agree_until": int(apart[0]) if len(apart) else len(ref_curve),
+                 "last_iterate_loss": {"reference": g3(ref_curve[-1]), "vectorised": g3(run.curve[-1])},
+                 "last_50_range": {"reference": [g3(ref_curve[-50:].min()), g3(ref_curve[-50:].max())],
+                                   "vectorised": [g3(run.curve[-50:].min()), g3(run.curve[-50:].max())]}}
+            if self_check and name == "search_rule":
+                t_b, s_b, curve_b = reference_optimize(g, t0 + 1e-12, cfg)
+                rel_b = np.abs(curve_b - ref_curve) / np.maximum(np.abs(ref_curve), 1e-300)
+                apart_b = np.flatnonzero(rel_b > SAME_CURVE)
+                r["reference_from_start_plus_1e-12"] = {
+                    "loss": g3(exact_loss(g, t_b, s_b)), "last_iterate_loss": g3(curve_b[-1]),
+                    "curves_agree_until": int(apart_b[0]) if len(apart_b) else len(ref_curve)}
+            row[name] = r
+        out["shapes"].append(row)
+    for name, cfg in algorithms.items():
+        runs, wall, cpu = timed(optimize, graphs, starts, cfg, dtype=torch.float64)
+        rows = [row[name] for row in out["shapes"]]
+        ref_cpu = sum(r["reference_cpu_s"] for r in rows)
+        ref_wall = sum(r["reference_s"] for r in rows)
+        out["batch"][name] = {
+            "shapes": len(graphs), "vectorised_s": round(wall, 3), "vectorised_cpu_s": round(cpu, 3),
+            "reference_cpu_s": round(ref_cpu, 2), "speedup_cpu": round(ref_cpu / cpu, 1),
+            "speedup_wall": round(ref_wall / wall, 1),
+            "losses": [g3(run.objective) for run in runs],
+            "loss_within_5pct": [agree(r["reference_loss"], run.objective) for r, run in zip(rows, runs)]}
+    for name in algorithms:
+        rows = [row[name] for row in out["shapes"]]
+        out[name] = {"median_speedup_cpu": round(float(np.median([r["speedup_cpu"] for r in rows])), 1),
+                     "median_speedup_wall": round(float(np.median([r["speedup_wall"] for r in rows])), 1),
+                     "loss_within_5pct": f"{sum(r['loss_within_5pct'] for r in rows)}/{len(rows)}"}
     return out
 
 
@@ -92,39 +139,38 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--limit", type=int, default=100, help="test shapes per category (100 = all)")
     ap.add_argument("--reference", type=int, default=1, help="shapes per category for the reference loop")
+    ap.add_argument("--self-check", type=int, default=1, help="1: also rerun the reference from a start moved by 1e-12")
     ap.add_argument("--batch", type=int, default=20, help="shapes per category in the batched timing")
     ap.add_argument("--json", action="store_true", help="accepted for symmetry with the CLI; output is JSON")
     args = ap.parse_args()
     config = spsm.AssemblyConfig()
-    early = config.replace(early_stop_tol=0.01)
+    setups = {"paper_schedule": config, "early_stop": config.replace(early_stop_tol=0.01),
+              "gauss_newton": spsm.FAST_ASSEMBLY}
     torch.set_num_threads(1)
-    report = {"torch_threads": 1, "config": config.to_dict(), "early_stop_tol": early.early_stop_tol,
-              "paper_schedule": {}, "early_stop": {}, "batched": {}, "reference": []}
-    all_paper, all_early = [], []
+    default = config.to_dict()
+    report = {"torch_threads": 1, "config": default,
+              "options": {k: {f: v for f, v in c.to_dict().items() if v != default[f]} for k, c in setups.items()},
+              **{k: {} for k in setups}, "batched": {}}
+    rows = {k: [] for k in setups}
+    reference_graphs = []
     for category in spsm.CATEGORIES:
         graphs, _, rejected = extract_split(category, "test", limit=args.limit, progress=False)
-        paper = reassembly(graphs, config)
-        fast = reassembly(graphs, early)
-        all_paper += paper
-        all_early += fast
-        report["paper_schedule"][category] = {**summarise(paper), "rejected_by_extraction": rejected}
-        report["early_stop"][category] = summarise(fast)
+        for key, cfg in setups.items():
+            r = reassembly(graphs, cfg)
+            rows[key] += r
+            report[key][category] = summarise(r)
+        report["paper_schedule"][category]["rejected_by_extraction"] = rejected
         if args.batch:
             subset = graphs[:args.batch]
-            _, sec = timed(spsm.assemble_many, subset, seed=0, config=config)
-            report["batched"][category] = {"shapes": len(subset), "s_per_shape": round(sec / len(subset), 3)}
-        if args.reference:
-            small = sorted(graphs[:10], key=lambda g: sum(len(p) for p in g.slot_points))[:args.reference]
-            with one_thread():
-                report["reference"] += reference_comparison(small, config.replace(restarts=0))
-    report["median_s_per_shape"] = {"paper_schedule": round(float(np.median([r[2] for r in all_paper])), 3),
-                                    "early_stop": round(float(np.median([r[2] for r in all_early])), 3)}
-    if report["reference"]:
-        report["median_speedup"] = {k: round(float(np.median([r[f"{k}_speedup"] for r in report["reference"]])), 1)
-                                    for k in ("default", "exact_rematch")}
-        report["median_speedup_at_equal_loss"] = {
-            k: round(float(np.median([r[f"{k}_speedup_at_equal_loss"] for r in report["reference"]])), 1)
-            for k in ("default", "exact_rematch")}
+            _, wall, cpu = timed(spsm.assemble_many, subset, seed=0, config=config)
+            report["batched"][category] = {"shapes": len(subset), "s_per_shape": round(wall / len(subset), 3),
+                                           "cpu_s_per_shape": round(cpu / len(subset), 3)}
+        reference_graphs += sorted(graphs[:10], key=lambda g: sum(len(p) for p in g.slot_points))[:args.reference]
+    report["median_s_per_shape"] = {k: round(float(np.median([r[2] for r in v])), 3) for k, v in rows.items()}
+    if reference_graphs:
+        with one_thread():
+            report["reference"] = reference_comparison(reference_graphs, config.replace(restarts=0),
+                                                       bool(args.self_check))
     print(json.dumps(report, indent=1))
 
 
