@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +19,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from ..assembly.optimize import one_thread   # module queries are small tensors: one thread is faster
 from ..config import AssemblyConfig
 from ..data.toy import CATEGORIES
 from ..data.toy_io import TOY_DATA_DIR, check_category
@@ -45,21 +45,6 @@ MAX_ATTEMPTS_PER_SHAPE = 25
 ASSEMBLY = AssemblyConfig(restarts=0)
 """Generated graphs mix parts of several shapes, so no pose makes every slot touch exactly and the
 restart test of the assembly optimizer (RMS residual) would always fire: one attempt each."""
-
-
-@contextmanager
-def single_thread():
-    """One torch thread while the modules answer generation queries (restored afterwards).
-
-    The tensors of a step are small (a few hundred slots); on a shared 2-core machine intra-op
-    threads only add synchronisation: measured about 10x slower with 2 threads than with 1.
-    """
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(before)
 
 
 class PretrainedMissing(CheckpointError):
@@ -120,7 +105,7 @@ class GenerationModel:
         self.checkpoint, self.metrics, self.data = checkpoint, metrics or {}, data
         graphs = toy_graphs(category, "train", root=data) if train_graphs is None else list(train_graphs)
         self.bank = RetrievalBank(graphs)
-        with single_thread():
+        with one_thread():
             self.scorer = BankScorer(self.modules, self.bank)
         self.outliers = OutlierModel(graphs)
         self.sources = SourceStore(self.bank, category, "train", data)
@@ -136,7 +121,7 @@ class GenerationModel:
         start = self._start(start)
         gens = [runner.run(np.random.default_rng([seed, int(i)]), start, int(i), seed,
                            f"{self.category}-gen-s{seed}-{int(i):04d}") for i in indices]
-        with torch.inference_mode(), single_thread():
+        with torch.inference_mode(), one_thread():
             return run_lockstep(gens, self.scorer)
 
     def _start(self, start):

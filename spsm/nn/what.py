@@ -44,6 +44,7 @@ class WhatModule(nn.Module):
         # the graph's size) and its output layer starts at zero, so training starts from mu = 0,
         # sigma = 1, pi uniform.  With the default start, |mu| was ~20 against embeddings of size ~1:
         # every NLL was ~1e4 and the triplet loss collapsed to the margin (measured on toy chairs).
+        # Its hidden width (graph_dim, not the output's 650) is ours too: it keeps a checkpoint under 10 MB.
         self.mdn = nn.Sequential(nn.LayerNorm(2 * graph_dim, elementwise_affine=False),
                                  *mlp(2 * graph_dim, components * (1 + 2 * emb_dim), hidden=graph_dim))
         nn.init.zeros_(self.mdn[-1].weight)
