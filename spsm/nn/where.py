@@ -5,6 +5,12 @@ Autoregressive over V_target, already chosen slots highlighted with a one-hot in
     p(V_target | G') = prod_i p_cont^i * p_next^i[V_target,i]
     p_cont^i = p_continue(h_G' | V^i)  for i < |V_target|,  1 - p_continue  for the last factor
     p_next^i = softmax over unattached, unchosen slots of f_next(h_u | V^i)
+
+Both conditionings on V^i are the highlight bit (Sec. 5) plus, ours where the paper writes only
+"| V^i": the readout h_V^i over the chosen slots (Sec. 4.3's subset readout, zero when none is chosen)
+is an input of f_continue (beside h_G') and of f_next (beside h_u).  Without it in f_next, the second
+slot of a two-slot target had to be told apart from distant look-alikes through ten rounds of summed
+messages; measured on toy chairs (2000 steps, 1 thread), validation Attach Acc rose from 80-87 to 91-95.
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ class WhereModule(nn.Module):
         # p_continue(h_G' | V^i): the graph feature and the readout over the chosen slots V^i
         # (Sec. 4.3's subset readout; empty when nothing is chosen yet)
         self.f_continue = mlp(2 * graph_dim, 1)
-        self.f_next = mlp(node_dim, 1)
+        self.f_next = mlp(node_dim + graph_dim, 1)   # f_next(h_u | V^i): h_u beside h_V^i (see above)
 
     def score(self, graphs, nodes, chosen):
         """For each (graph, kept slots, chosen local indices): continue logit and per-slot next logits."""
@@ -49,7 +55,8 @@ class WhereModule(nn.Module):
         empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
         chosen_feat = torch.where(empty[:, None], torch.zeros_like(chosen_feat), chosen_feat)
         cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
-        return cont, self.f_next(node_feat).squeeze(1), b.offsets()
+        nxt = self.f_next(torch.cat([node_feat, chosen_feat[b.graph]], 1)).squeeze(1)
+        return cont, nxt, b.offsets()
 
     def loss(self, steps, rng: np.random.Generator) -> torch.Tensor:
         """Negative log of the factorised likelihood, V_target in a random order, mean over steps."""

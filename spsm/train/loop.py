@@ -7,6 +7,7 @@ after every epoch with its Sec. 7 metric, and the best epoch's weights are kept.
 from __future__ import annotations
 
 import copy
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -71,13 +72,17 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc).to(device)
     opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
+    total = tc.epochs * tc.steps_per_epoch
+    # Cosine decay (ours): at a constant rate the validation metric swung by +-5 points between epochs.
+    schedule = torch.optim.lr_scheduler.LambdaLR(
+        opt, lambda k: tc.lr_floor + (1 - tc.lr_floor) * 0.5 * (1 + math.cos(math.pi * min(k, total) / total)))
     samples = TeacherForcingSamples(train_graphs, seed=tc.seed, length=10**9)
     val_steps = fixed_steps(val_graphs, tc.val_steps, tc.seed + 1)
     bank = bank_of(train_graphs) if name == "what" else None
     val_bank = bank_of(val_graphs) if name == "what" else None
     hist, best, best_state = History(), -1.0, None
     start = time.perf_counter()
-    bar = tqdm(total=tc.epochs * tc.steps_per_epoch, desc=f"train {name}", disable=not progress)
+    bar = tqdm(total=total, desc=f"train {name}", disable=not progress)
     k = 0
     for epoch in range(tc.epochs):
         module.train()
@@ -89,6 +94,7 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
             loss.backward()
             torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
             opt.step()
+            schedule.step()
             hist.losses.append(float(loss.detach()))
             bar.update(1)
             bar.set_postfix(loss=f"{hist.losses[-1]:.3f}")
