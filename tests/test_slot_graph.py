@@ -78,3 +78,20 @@ def test_clique_of_a_part_keeps_its_slots_features():
     top = g.part_labels.index("top")
     c = g.clique(top)
     assert c.num_slots == len(g.slots_of(top)) == sum(top in pair for pair in g.contacts)
+
+
+def test_extraction_keeps_nothing_alive_after_it_returns():
+    """Point clouds and KD-trees of one extraction are freed once it returns (a long run must not grow)."""
+    import gc
+
+    from spsm.slots.extract import PartCloud, extract_slot_graph
+
+    def live_clouds():
+        gc.collect()
+        return sum(isinstance(o, PartCloud) for o in gc.get_objects())
+
+    shapes = spsm.load_toy("table", "test")[:3]
+    before = live_clouds()
+    graphs = [extract_slot_graph(s) for s in shapes]
+    assert all(g.num_slots > 0 for g in graphs)
+    assert live_clouds() == before

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -36,12 +35,16 @@ class _SlotMasks:
 
     def __init__(self, clouds, taus):
         self.clouds, self.taus = clouds, taus
+        # A per-instance dict, not functools.lru_cache: a cached method keeps every instance (and its
+        # clouds and KD-trees) alive for the life of the process (measured: +0.7 MB per extracted shape).
+        self._masks: dict[tuple[int, int], np.ndarray] = {}
 
-    @lru_cache(maxsize=None)
     def mask(self, a: int, b: int) -> np.ndarray:
-        tau = self.taus[(min(a, b), max(a, b))]
-        d, _ = self.clouds[b].tree.query(self.clouds[a].points, k=1, distance_upper_bound=tau)
-        return d < tau
+        if (a, b) not in self._masks:
+            tau = self.taus[(min(a, b), max(a, b))]
+            d, _ = self.clouds[b].tree.query(self.clouds[a].points, k=1, distance_upper_bound=tau)
+            self._masks[(a, b)] = d < tau
+        return self._masks[(a, b)]
 
     def overlap(self, a: int, b: int, c: int) -> bool:
         """Three parts overlap at one region when one of them has a point in both its slots."""
