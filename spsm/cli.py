@@ -156,8 +156,8 @@ def cmd_train(args) -> dict:
     from .slots.cache import toy_graphs
     from .train.config import ModelConfig, TrainConfig
     from .train.loop import MODULES, train_module
-    from .train.checkpoint import round_to_stored
-    from .train.modules_io import save_modules
+    from .train.checkpoint import CheckpointError, round_to_stored
+    from .train.modules_io import load_modules, save_modules
     from .viz.still import plot_training_curves
 
     _check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
@@ -168,17 +168,25 @@ def cmd_train(args) -> dict:
     tc = TrainConfig(epochs=args.epochs, steps_per_epoch=args.steps, val_steps=args.val_steps, seed=args.seed)
 
     def run(category):
+        out = Path(args.out) / category
+        kept = {}
+        if args.update:
+            # replace only the trained module(s) of an existing checkpoint; read it before any training
+            kept, old_mc, _ = load_modules(out / "modules.pt")
+            if old_mc != mc:
+                raise CheckpointError(f"checkpoint {out / 'modules.pt'} has another model configuration; "
+                                      f"train every module instead of --update.")
         train, val, test = (toy_graphs(category, s, root=args.data) for s in ("train", "val", "test"))
-        modules, histories = {}, {}
+        modules, histories = dict(kept), {}
         for name in names:
             modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet)
             round_to_stored(modules[name])        # the metrics below then describe the fp16 file
         metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
-        out = Path(args.out) / category
         path = save_modules(out / "modules.pt", modules, mc, metrics)
-        plot_training_curves(histories, path=out / "loss_curves.png")
+        curves = out / ("loss_curves.png" if not args.update else f"loss_curves_{'_'.join(names)}.png")
+        plot_training_curves(histories, path=curves)
         return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
-                "checkpoint": str(path), "curves": str(out / "loss_curves.png")}
+                "checkpoint": str(path), "curves": str(curves)}
 
     return _per_category(args.category, run)
 
@@ -311,6 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--eval-steps", type=int, default=200, help="test steps for the final metrics")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and loss_curves.png")
+    sp.add_argument("--update", action="store_true",
+                    help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules")
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
     common(sp)
     sp.set_defaults(run=cmd_train)

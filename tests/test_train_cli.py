@@ -33,3 +33,27 @@ def test_train_refuses_unknown_modules_and_zero_steps():
         out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", *argv],
                              capture_output=True, text=True)
         assert out.returncode == 2 and text in out.stderr and "Traceback" not in out.stderr
+
+
+def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
+    first = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
+                "--eval-steps", "6", "--out", str(tmp_path))
+    before = torch.load(first["checkpoint"], weights_only=True)["states"]
+    second = run("train", "--category", "lamp", "--module", "where", "--epochs", "1", "--steps", "3", "--val-steps", "4",
+                 "--eval-steps", "6", "--seed", "1", "--out", str(tmp_path), "--update")
+    after = torch.load(second["checkpoint"], weights_only=True)["states"]
+    assert set(after) == {"where", "what", "how"}
+    for name in ("what", "how"):                                   # kept bit for bit
+        assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
+    assert any(not torch.equal(before["where"][k], after["where"][k]) for k in before["where"])
+    assert second["curves"].endswith("loss_curves_where.png")
+    # the stored metrics describe the merged file: eval-modules reproduces them
+    evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6",
+                    "--seed", "1")
+    assert evaluated == {k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
+
+
+def test_update_without_a_checkpoint_says_so(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--module", "where", "--update",
+                          "--out", str(tmp_path)], capture_output=True, text=True)
+    assert out.returncode != 0 and "Traceback" not in out.stderr and "modules.pt" in out.stderr
