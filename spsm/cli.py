@@ -186,6 +186,7 @@ def cmd_train(args) -> dict:
         curves = out / ("loss_curves.png" if not args.update else f"loss_curves_{'_'.join(names)}.png")
         plot_training_curves(histories, path=curves)
         return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
+                "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
                 "checkpoint": str(path), "curves": str(curves)}
 
     return _per_category(args.category, run)
