@@ -21,14 +21,14 @@ import torch
 from spsm.data.toy import CATEGORIES
 from spsm.slots.cache import toy_graphs
 from spsm.train.config import ModelConfig, TrainConfig
-from spsm.train.loop import MODULES, _loss, bank_of, build_module
+from spsm.train.loop import MODULES, bank_of, build_module, train_step
 from spsm.train.samples import TeacherForcingSamples
 
 WARMUP = 5
 
 
 def seconds_per_step(name: str, train, steps: int) -> float:
-    """Wall seconds of one training step (sample a batch, loss, backward, clip, Adam), as ``train_module`` runs it."""
+    """Wall seconds of one ``train_step`` (sample a batch, loss, backward, clip, Adam), the step ``train_module`` runs."""
     tc, mc = TrainConfig(), ModelConfig()
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
@@ -40,12 +40,7 @@ def seconds_per_step(name: str, train, steps: int) -> float:
     for k in range(WARMUP + steps):
         if k == WARMUP:
             t0 = time.perf_counter()
-        batch = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
-        loss = _loss(name, module, batch, bank, rng, tc)
-        opt.zero_grad()
-        loss.backward()
-        torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
-        opt.step()
+        train_step(name, module, opt, samples, k, bank, rng, tc)
     return (time.perf_counter() - t0) / steps
 
 

@@ -57,6 +57,17 @@ def _loss(name, module, steps, bank, rng, tc: TrainConfig):
     return module.loss(steps, rng, tc.how_extra_slots)
 
 
+def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConfig) -> float:
+    """Optimisation step ``k``: batch k of ``samples``, the module's loss, backward, clipping, Adam; the loss."""
+    steps = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
+    loss = _loss(name, module, steps, bank, rng, tc)
+    opt.zero_grad()
+    loss.backward()
+    torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
+    opt.step()
+    return float(loss.detach())
+
+
 @dataclass
 class History:
     losses: list = field(default_factory=list)         # one per optimisation step
@@ -87,15 +98,9 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     for epoch in range(tc.epochs):
         module.train()
         for _ in range(tc.steps_per_epoch):
-            steps = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
+            hist.losses.append(train_step(name, module, opt, samples, k, bank, rng, tc))
             k += 1
-            loss = _loss(name, module, steps, bank, rng, tc)
-            opt.zero_grad()
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
-            opt.step()
             schedule.step()
-            hist.losses.append(float(loss.detach()))
             bar.update(1)
             bar.set_postfix(loss=f"{hist.losses[-1]:.3f}")
         score = score_module(name, module, val_steps, val_bank)
