@@ -165,12 +165,15 @@ def cmd_train(args) -> dict:
     if args.module != "all" and args.module not in MODULES:
         raise UnknownNameError(f"unknown module {args.module!r}; choose one of {', '.join(MODULES)} or all.")
     mc = ModelConfig()
-    tc = TrainConfig(epochs=args.epochs, steps_per_epoch=args.steps, val_steps=args.val_steps, seed=args.seed)
+    tc = TrainConfig(epochs=args.epochs, steps_per_epoch=args.steps, val_steps=args.val_steps, seed=args.seed,
+                     **({"lr": args.lr} if args.lr is not None else {}))
+    if args.resume and args.module == "all":
+        raise SpsmError("--resume continues one module of an existing checkpoint; name it with --module.")
 
     def run(category):
         out = Path(args.out) / category
         kept = {}
-        if args.update:
+        if args.update or args.resume:
             # replace only the trained module(s) of an existing checkpoint; read it before any training
             kept, old_mc, _ = load_modules(out / "modules.pt")
             if old_mc != mc:
@@ -179,11 +182,13 @@ def cmd_train(args) -> dict:
         train, val, test = (toy_graphs(category, s, root=args.data) for s in ("train", "val", "test"))
         modules, histories = dict(kept), {}
         for name in names:
-            modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet)
+            start = kept[name] if args.resume else None
+            modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet,
+                                                          start_from=start)
             round_to_stored(modules[name])        # the metrics below then describe the fp16 file
         metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
         path = save_modules(out / "modules.pt", modules, mc, metrics)
-        curves = out / ("loss_curves.png" if not args.update else f"loss_curves_{'_'.join(names)}.png")
+        curves = out / ("loss_curves.png" if not (args.update or args.resume) else f"loss_curves_{'_'.join(names)}.png")
         plot_training_curves(histories, path=curves)
         return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
                 "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
@@ -322,6 +327,10 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and loss_curves.png")
     sp.add_argument("--update", action="store_true",
                     help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules")
+    sp.add_argument("--resume", action="store_true",
+                    help="like --update, but --module continues from its weights in the checkpoint (a warm restart; "
+                         "use another --seed for fresh teacher-forcing steps)")
+    sp.add_argument("--lr", type=float, default=None, help=f"Adam's rate (default {TRAIN_DEFAULTS.lr})")
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
     common(sp)
     sp.set_defaults(run=cmd_train)

@@ -57,3 +57,22 @@ def test_update_without_a_checkpoint_says_so(tmp_path):
     out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--module", "where", "--update",
                           "--out", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode != 0 and "Traceback" not in out.stderr and "modules.pt" in out.stderr
+
+
+def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_path):
+    first = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
+                "--eval-steps", "6", "--out", str(tmp_path))
+    before = torch.load(first["checkpoint"], weights_only=True)["states"]
+    # at a vanishing rate no epoch beats the start on validation, so the start's weights come back as they were
+    # (a run that ignored the checkpoint would return a fresh random start instead)
+    run("train", "--category", "lamp", "--module", "how", "--epochs", "2", "--steps", "2", "--val-steps", "4",
+        "--eval-steps", "6", "--seed", "1", "--lr", "1e-12", "--out", str(tmp_path), "--resume")
+    after = torch.load(first["checkpoint"], weights_only=True)["states"]
+    for name in ("where", "what", "how"):
+        assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
+
+
+def test_resume_needs_one_named_module(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--resume", "--out", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "--resume continues one module" in out.stderr and "Traceback" not in out.stderr

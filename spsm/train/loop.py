@@ -77,11 +77,17 @@ class History:
 
 
 def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelConfig(), tc: TrainConfig = TrainConfig(),
-                 progress: bool = True, device: str = "cpu"):
-    """(trained module with its best epoch's weights, History)."""
+                 progress: bool = True, device: str = "cpu", start_from: torch.nn.Module | None = None):
+    """(trained module with its best epoch's weights, History).
+
+    ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
+    its own validation score is the one to beat, so a resumed module never comes back worse on validation.
+    """
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc).to(device)
+    if start_from is not None:
+        module.load_state_dict({k: v.float() for k, v in start_from.state_dict().items()})
     opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
     total = tc.epochs * tc.steps_per_epoch
     # Cosine decay (ours): at a constant rate the validation metric swung by +-5 points between epochs.
@@ -92,6 +98,9 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     bank = bank_of(train_graphs) if name == "what" else None
     val_bank = bank_of(val_graphs) if name == "what" else None
     hist, best, best_state = History(), -1.0, None
+    if start_from is not None:
+        module.eval()
+        best, best_state = score_module(name, module, val_steps, val_bank), copy.deepcopy(module.state_dict())
     start = time.perf_counter()
     bar = tqdm(total=total, desc=f"train {name}", disable=not progress)
     k = 0
