@@ -188,7 +188,8 @@ def cmd_train(args) -> dict:
             round_to_stored(modules[name])        # the metrics below then describe the fp16 file
         metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
         path = save_modules(out / "modules.pt", modules, mc, metrics)
-        curves = out / ("loss_curves.png" if not (args.update or args.resume) else f"loss_curves_{'_'.join(names)}.png")
+        suffix = "" if not (args.update or args.resume) else "_" + "_".join(names) + ("_resumed" if args.resume else "")
+        curves = out / f"loss_curves{suffix}.png"     # an --update or --resume run keeps the earlier runs' curves
         plot_training_curves(histories, path=curves)
         return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
                 "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},

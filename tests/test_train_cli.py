@@ -65,8 +65,9 @@ def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_pat
     before = torch.load(first["checkpoint"], weights_only=True)["states"]
     # at a vanishing rate no epoch beats the start on validation, so the start's weights come back as they were
     # (a run that ignored the checkpoint would return a fresh random start instead)
-    run("train", "--category", "lamp", "--module", "how", "--epochs", "2", "--steps", "2", "--val-steps", "4",
-        "--eval-steps", "6", "--seed", "1", "--lr", "1e-12", "--out", str(tmp_path), "--resume")
+    resumed = run("train", "--category", "lamp", "--module", "how", "--epochs", "2", "--steps", "2", "--val-steps", "4",
+                  "--eval-steps", "6", "--seed", "1", "--lr", "1e-12", "--out", str(tmp_path), "--resume")
+    assert resumed["curves"].endswith("loss_curves_how_resumed.png")
     after = torch.load(first["checkpoint"], weights_only=True)["states"]
     for name in ("where", "what", "how"):
         assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
