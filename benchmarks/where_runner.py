@@ -1,0 +1,78 @@
+"""Why runner chairs fall over: the where module on one teacher-forcing case, counted on true toy chairs.
+
+    .venv/bin/python benchmarks/where_runner.py            # shipped chair checkpoint, test split
+
+A runner chair has two floor runners, each joined to the front and back upright of its side. Take a true
+chair, a partial graph G' = {seat, one upright u1, u1's runner r}, and an upright u2 as the next part:
+- u2 on u1's side touches the seat and r's free end: V_target has two slots;
+- the other two uprights touch only the seat: V_target has one slot.
+Attach Acc's protocol (Sec. 7) hands the module the seat slot first and asks it to finish V_target. Prints
+one JSON object: how often it is exactly right in each case, and its mean p_continue and p_next (of the
+runner's free end) after the seat slot. A generated runner chair whose where module always stops there joins
+a runner to uprights on opposite sides of the seat, and the assembly then pulls the base together.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import torch
+
+from spsm.nn.inspect import module_checkpoint, where_distribution
+from spsm.slots.cache import toy_graphs
+from spsm.train.modules_io import load_modules
+from spsm.train.samples import make_step, part_neighbours
+
+
+def runner_cases(graph):
+    """(step, two-slot case?) for every (u1, u2) pair of uprights of a runner chair."""
+    labels = graph.part_labels
+    seat = labels.index("seat")
+    uprights = [i for i, label in enumerate(labels) if label == "upright"]
+    nbr = part_neighbours(graph)
+    for u1 in uprights:
+        runner = next(j for j in nbr[u1] if labels[j] == "runner")
+        for u2 in uprights:
+            if u2 != u1:
+                yield make_step(graph, [seat, u1, runner], u2), u2 in nbr[runner], seat, runner
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoint", default=None, help="modules.pt (default: the shipped chair checkpoint)")
+    ap.add_argument("--split", default="test")
+    args = ap.parse_args(argv)
+    torch.set_num_threads(1)
+    where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
+    stats = {True: [], False: []}
+    for graph in toy_graphs("chair", args.split):
+        if "runner" not in graph.part_labels:
+            continue
+        for step, two, seat, runner in runner_cases(graph):
+            first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
+            free = step.unattached()
+            end = int(next(v for v in free if graph.slot_part[v] == runner))
+            chosen, p_conts = [first], []
+            while True:                                  # the MAP rollout of WhereModule.select
+                p_cont, p_next = where_distribution(where, graph, step.partial_slots, free, chosen)
+                p_conts.append(p_cont)
+                if p_cont < 0.5 or not p_next:
+                    break
+                chosen.append(max(p_next, key=p_next.get))
+            _, after_seat = where_distribution(where, graph, step.partial_slots, free, [first])
+            exact = set(chosen) == {int(v) for v in step.target_slots}
+            stats[two].append((exact, p_conts[0], after_seat.get(end, 0.0)))
+    out = {"split": args.split}
+    for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
+        rows = np.array(stats[two], float)
+        out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
+                     "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3),
+                     "mean_p_next_of_runner_end": round(float(rows[:, 2].mean()), 3)}
+    print(json.dumps(out, indent=1))
+    return out
+
+
+if __name__ == "__main__":
+    main()
