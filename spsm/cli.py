@@ -140,6 +140,10 @@ def _module_metrics(modules: dict, graphs, n: int, seed: int) -> dict:
     return {METRIC[name]: round(score_module(name, m, steps, bank), 2) for name, m in modules.items()}
 
 
+EVAL_SEED = 0
+"""``spsm eval-modules``'s default --seed: its test steps are those of seed EVAL_SEED + 2."""
+
+
 def _check_positive(**counts):
     for name, value in counts.items():
         if value is not None and value <= 0:
@@ -186,7 +190,9 @@ def cmd_train(args) -> dict:
             modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=not args.quiet,
                                                           start_from=start)
             round_to_stored(modules[name])        # the metrics below then describe the fp16 file
-        metrics = _module_metrics(modules, test, args.eval_steps, args.seed + 2)
+        # the test steps of eval-modules' default seed, whatever seed trained: the stored metrics are then the
+        # README's protocol for every checkpoint, also one continued with --resume --seed 1
+        metrics = _module_metrics(modules, test, args.eval_steps, EVAL_SEED + 2)
         path = save_modules(out / "modules.pt", modules, mc, metrics)
         suffix = "" if not (args.update or args.resume) else "_" + "_".join(names) + ("_resumed" if args.resume else "")
         curves = out / f"loss_curves{suffix}.png"     # an --update or --resume run keeps the earlier runs' curves
@@ -340,7 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--category", default="chair")
     sp.add_argument("--checkpoints", default="out/checkpoints", help="folder with <category>/modules.pt")
     sp.add_argument("--eval-steps", type=int, default=200)
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)")
     sp.add_argument("--data", default=None)
     common(sp)
     sp.set_defaults(run=cmd_eval_modules)

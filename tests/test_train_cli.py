@@ -48,8 +48,8 @@ def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
     assert any(not torch.equal(before["where"][k], after["where"][k]) for k in before["where"])
     assert second["curves"].endswith("loss_curves_where.png")
     # the stored metrics describe the merged file: eval-modules reproduces them
-    evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6",
-                    "--seed", "1")
+    # (at eval-modules' default seed, whichever seed trained)
+    evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
     assert evaluated == {k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
 
 
