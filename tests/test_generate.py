@@ -155,6 +155,22 @@ def test_no_duplicate_option(trained):
 
 
 # ------------------------------------------------------------------------------ batched queries
+def test_how_queries_survive_the_feature_cache_overflowing(trained, monkeypatch):
+    """A batch whose new entries push out a cached entry that the same batch needs (found in a 800-attempt run)."""
+    from spsm.generate import scoring
+
+    model, _ = trained
+    g = toy_graphs("table", "test")[0]
+    cands = [5, 17]
+    first = model.scorer.how_probs([(g, np.array([0]), cands)])[0]     # cached now
+    monkeypatch.setattr(scoring, "TARGET_CACHE", 1)
+    # the cached query first in the batch, a new one after it: adding the new one evicts the cached one
+    both = model.scorer.how_probs([(g, np.array([0]), cands), (g, np.array([1]), cands)])
+    for a, b in zip(first, both[0]):
+        assert np.allclose(a, b)
+    assert len(model.scorer._targets) <= 1
+
+
 def test_batched_queries_match_the_modules_own_calls(trained):
     model, _ = trained
     where, what, how = (model.modules[k] for k in ("where", "what", "how"))

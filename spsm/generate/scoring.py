@@ -101,6 +101,9 @@ class BankScorer:
         (|V_target|, |C|) matrix of p(e_ij) per candidate."""
         keys = [self._key(g, v) for g, v, _ in queries]
         todo = [k for k, key in enumerate(keys) if key not in self._targets]
+        # this call's features are held here: evicting the cache's oldest entries below may drop a key that a
+        # query of this very batch found cached (a long run filled the cache and then crashed on that)
+        held = {key: self._targets[key] for key in keys if key in self._targets}
         if todo:
             graphs = [queries[k][0] for k in todo]
             hl = [np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)]
@@ -108,12 +111,12 @@ class BankScorer:
             h, _, _ = self.how.encoder(b)
             off = b.offsets()
             for j, k in enumerate(todo):
-                self._targets[keys[k]] = h[torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]]
+                held[keys[k]] = self._targets[keys[k]] = h[torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]]
             while len(self._targets) > TARGET_CACHE:
                 self._targets.pop(next(iter(self._targets)))
         out = []
         for k, (_, v, cands) in enumerate(queries):
-            hv = self._targets[keys[k]]
+            hv = held[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])
             hq = self.clique_slots[torch.from_numpy(rows)]
