@@ -20,14 +20,14 @@ import json
 import numpy as np
 import torch
 
-from spsm.nn.inspect import module_checkpoint, where_distribution
+from spsm.nn.inspect import module_checkpoint, where_rollout
 from spsm.slots.cache import toy_graphs
 from spsm.train.modules_io import load_modules
 from spsm.train.samples import make_step, part_neighbours
 
 
 def runner_cases(graph):
-    """(step, two-slot case?) for every (u1, u2) pair of uprights of a runner chair."""
+    """(step, two-slot case?, seat, runner of u1) for every (u1, u2) pair of uprights of a runner chair."""
     labels = graph.part_labels
     seat = labels.index("seat")
     uprights = [i for i, label in enumerate(labels) if label == "upright"]
@@ -54,16 +54,10 @@ def main(argv=None) -> dict:
             first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
             free = step.unattached()
             end = int(next(v for v in free if graph.slot_part[v] == runner))
-            chosen, p_conts = [first], []
-            while True:                                  # the MAP rollout of WhereModule.select
-                p_cont, p_next = where_distribution(where, graph, step.partial_slots, free, chosen)
-                p_conts.append(p_cont)
-                if p_cont < 0.5 or not p_next:
-                    break
-                chosen.append(max(p_next, key=p_next.get))
-            _, after_seat = where_distribution(where, graph, step.partial_slots, free, [first])
-            exact = set(chosen) == {int(v) for v in step.target_slots}
-            stats[two].append((exact, p_conts[0], after_seat.get(end, 0.0)))
+            rollout = where_rollout(where, graph, step.partial_slots, free, first=first)   # WhereModule.select's MAP
+            after_seat = rollout[0]                      # the state with only the seat slot chosen
+            exact = set(rollout[-1].chosen) == {int(v) for v in step.target_slots}
+            stats[two].append((exact, after_seat.p_continue, after_seat.p_next.get(end, 0.0)))
     out = {"split": args.split}
     for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
         rows = np.array(stats[two], float)

@@ -87,7 +87,7 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc).to(device)
     if start_from is not None:
-        module.load_state_dict({k: v.float() for k, v in start_from.state_dict().items()})
+        module.load_state_dict(start_from.state_dict())
     opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
     total = tc.epochs * tc.steps_per_epoch
     # Cosine decay (ours): at a constant rate the validation metric swung by +-5 points between epochs.
