@@ -8,7 +8,9 @@ chair, a partial graph G' = {seat, one upright u1, u1's runner r}, and an uprigh
 - the other two uprights touch only the seat: V_target has one slot.
 Attach Acc's protocol (Sec. 7) hands the module the seat slot first and asks it to finish V_target. Prints
 one JSON object: how often it is exactly right in each case, and its mean p_continue and p_next (of the
-runner's free end) after the seat slot. A generated runner chair whose where module always stops there joins
+runner's free end) after the seat slot. ``runner_end_first`` hands it the runner's free end first instead,
+in the two-slot case: p_next of u2's seat slot against the seat slot of the upright across the seat (the same
+end of the seat, the other side), which only the runner's side of the seat tells apart. A generated runner chair whose where module always stops there joins
 a runner to uprights on opposite sides of the seat, and the assembly then pulls the base together.
 """
 
@@ -39,6 +41,20 @@ def runner_cases(graph):
                 yield make_step(graph, [seat, u1, runner], u2), u2 in nbr[runner], seat, runner
 
 
+def runner_end_first(where, graph, step, seat, end, seat_slot):
+    """(exact, p_continue, p_next of u2's seat slot, p_next of the seat slot across) with the runner's end first.
+
+    "Across" is the free seat slot at the same end of the seat (the same z) on the other side (the other x)."""
+    free = step.unattached()
+    centre = lambda v: 0.5 * (graph.features[v][:3] + graph.features[v][3:6])      # in the seat's frame
+    mine = centre(seat_slot)
+    across = next(int(v) for v in free if graph.slot_part[v] == seat and v != seat_slot
+                  and np.sign(centre(v)[2]) == np.sign(mine[2]) and np.sign(centre(v)[0]) != np.sign(mine[0]))
+    rollout = where_rollout(where, graph, step.partial_slots, free, first=end)
+    exact = set(rollout[-1].chosen) == {int(v) for v in step.target_slots}
+    return exact, rollout[0].p_continue, rollout[0].p_next.get(seat_slot, 0.0), rollout[0].p_next.get(across, 0.0)
+
+
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--checkpoint", default=None, help="modules.pt (default: the shipped chair checkpoint)")
@@ -47,6 +63,7 @@ def main(argv=None) -> dict:
     torch.set_num_threads(1)
     where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
     stats = {True: [], False: []}
+    end_first = []
     for graph in toy_graphs("chair", args.split):
         if "runner" not in graph.part_labels:
             continue
@@ -58,12 +75,19 @@ def main(argv=None) -> dict:
             after_seat = rollout[0]                      # the state with only the seat slot chosen
             exact = set(rollout[-1].chosen) == {int(v) for v in step.target_slots}
             stats[two].append((exact, after_seat.p_continue, after_seat.p_next.get(end, 0.0)))
+            if two:
+                end_first.append(runner_end_first(where, graph, step, seat, end, first))
     out = {"split": args.split}
     for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
         rows = np.array(stats[two], float)
         out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
                      "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3),
                      "mean_p_next_of_runner_end": round(float(rows[:, 2].mean()), 3)}
+    rows = np.array(end_first, float)
+    out["runner_end_first"] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
+                               "mean_p_continue_after_runner_end": round(float(rows[:, 1].mean()), 3),
+                               "mean_p_next_of_same_side_seat_slot": round(float(rows[:, 2].mean()), 3),
+                               "mean_p_next_of_across_seat_slot": round(float(rows[:, 3].mean()), 3)}
     print(json.dumps(out, indent=1))
     return out
 
