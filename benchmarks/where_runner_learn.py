@@ -1,0 +1,65 @@
+"""Can the where module learn the runner rule at all?  Train it on runner chairs only, then ask where_runner.py's cases.
+
+    .venv/bin/python benchmarks/where_runner_learn.py              # 1500 steps, about 8 min on one thread
+
+``where_runner.py`` shows the shipped chair where module stopping after the seat slot whether or not the next
+upright shares the runner already in G'. Here every training shape is a runner chair, so these cases are common in
+teacher forcing (not 2% of the steps, as on all chairs). Prints one JSON object: the validation Attach Acc of each
+epoch (runner chairs of the val split) and the where_runner.py figures of the module trained here. If the
+two-slot case stays at 0 exact with one p_continue for both cases, the encoder does not carry, to the chosen
+seat slot, which side of the seat the runner's free end lies on, however often it is shown.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import torch
+
+from spsm.slots.cache import toy_graphs
+from spsm.train.config import ModelConfig, TrainConfig
+from spsm.train.loop import train_module
+from where_runner import runner_cases, runner_end_first
+
+
+def runner_chairs(split: str) -> list:
+    return [g for g in toy_graphs("chair", split) if "runner" in g.part_labels]
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=1500, help="training steps, in epochs of 100 (default 1500)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--lr", type=float, default=TrainConfig.lr, help="Adam's rate (default: spsm train's)")
+    args = ap.parse_args(argv)
+    torch.set_num_threads(1)
+    tc = TrainConfig(epochs=max(1, args.steps // 100), seed=args.seed, lr=args.lr)
+    where, hist = train_module("where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc, progress=False)
+    stats = {True: [], False: []}
+    end_first = []
+    for graph in runner_chairs("test"):
+        for step, two, seat, runner in runner_cases(graph):
+            first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
+            chosen, p_conts, _ = where.select(graph, step.partial_slots, step.unattached(), first=first)
+            stats[two].append((set(chosen) == {int(v) for v in step.target_slots}, p_conts[0]))
+            if two:
+                end = int(next(v for v in step.unattached() if graph.slot_part[v] == runner))
+                end_first.append(runner_end_first(where, graph, step, seat, end, first))
+    out = {"train_shapes": len(runner_chairs("train")), "steps": tc.epochs * tc.steps_per_epoch, "lr": tc.lr,
+           "val_attach_acc_per_epoch": hist.val}
+    for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
+        rows = np.array(stats[two], float)
+        out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
+                     "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3)}
+    rows = np.array(end_first, float)
+    out["runner_end_first"] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
+                               "mean_p_next_of_same_side_seat_slot": round(float(rows[:, 2].mean()), 3),
+                               "mean_p_next_of_across_seat_slot": round(float(rows[:, 3].mean()), 3)}
+    print(json.dumps(out, indent=1))
+    return out
+
+
+if __name__ == "__main__":
+    main()
