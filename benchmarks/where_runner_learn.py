@@ -1,6 +1,7 @@
 """Can the where module learn the runner rule at all?  Train it on runner chairs only, then ask where_runner.py's cases.
 
     .venv/bin/python benchmarks/where_runner_learn.py              # 1500 steps, about 8 min on one thread
+    .venv/bin/python benchmarks/where_runner_learn.py --cases-only --lr 3e-4    # about 5 min
 
 ``where_runner.py`` shows the shipped chair where module stopping after the seat slot whether or not the next
 upright shares the runner already in G'. Here every training shape is a runner chair, so these cases are common in
@@ -8,6 +9,11 @@ teacher forcing (not 2% of the steps, as on all chairs). Prints one JSON object:
 epoch (runner chairs of the val split) and the where_runner.py figures of the module trained here. If the
 two-slot case stays at 0 exact with one p_continue for both cases, the encoder does not carry, to the chosen
 seat slot, which side of the seat the runner's free end lies on, however often it is shown.
+
+``--cases-only`` trains a fresh where module on nothing but the one decision in question: where_runner.py's
+states on the train split (G' = {seat, u1, u1's runner}, u2's seat slot chosen), with the binary cross-entropy of
+p_continue against "u2 shares the runner" as the loss, batch 32, Adam at ``--lr``, no schedule. Its f_next and
+its later p_continue are never trained, so only the p_continue figures speak for it, not "exact".
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import torch
 
 from spsm.slots.cache import toy_graphs
 from spsm.train.config import ModelConfig, TrainConfig
+from spsm.nn.where import WhereModule
 from spsm.train.loop import train_module
 from where_runner import runner_cases, runner_end_first
 
@@ -28,31 +35,72 @@ def runner_chairs(split: str) -> list:
     return [g for g in toy_graphs("chair", split) if "runner" in g.part_labels]
 
 
+def case_states(split: str) -> list:
+    """(graph, partial slots, [local index of u2's seat slot], 1.0 if u2 shares u1's runner) of every runner case."""
+    out = []
+    for graph in runner_chairs(split):
+        for step, two, seat, _ in runner_cases(graph):
+            first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
+            out.append((graph, step.partial_slots, [int(np.flatnonzero(step.partial_slots == first)[0])], float(two)))
+    return out
+
+
+def train_on_cases(steps: int, lr: float, seed: int) -> tuple[WhereModule, list]:
+    """A fresh where module fit to p_continue of the runner cases alone; (module, train accuracy every 100 steps)."""
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    states = case_states("train")
+    where = WhereModule()
+    opt = torch.optim.Adam(where.parameters(), lr=lr)
+    accuracy = []
+    for k in range(steps):
+        batch = [states[i] for i in rng.integers(len(states), size=32)]
+        cont, _, _ = where.score(*zip(*[s[:3] for s in batch]))
+        loss = torch.nn.functional.binary_cross_entropy_with_logits(cont, torch.tensor([s[3] for s in batch]))
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        if k % 100 == 99:
+            with torch.no_grad():
+                cont, _, _ = where.score(*zip(*[s[:3] for s in states]))
+            accuracy.append(round(100.0 * float(((cont > 0).float() == torch.tensor([s[3] for s in states])).float().mean()), 1))
+    where.eval()
+    return where, accuracy
+
+
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=1500, help="training steps, in epochs of 100 (default 1500)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lr", type=float, default=TrainConfig.lr, help="Adam's rate (default: spsm train's)")
+    ap.add_argument("--cases-only", action="store_true", help="train on the runner cases' p_continue alone (see above)")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     tc = TrainConfig(epochs=max(1, args.steps // 100), seed=args.seed, lr=args.lr)
-    where, hist = train_module("where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc, progress=False)
+    if args.cases_only:
+        where, curve = train_on_cases(tc.epochs * tc.steps_per_epoch, args.lr, args.seed)
+        trained = {"training": "runner cases, p_continue only", "train_accuracy_per_100_steps": curve}
+    else:
+        where, hist = train_module("where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc,
+                                   progress=False)
+        trained = {"training": "teacher forcing on runner chairs", "val_attach_acc_per_epoch": hist.val}
     stats = {True: [], False: []}
     end_first = []
     for graph in runner_chairs("test"):
         for step, two, seat, runner in runner_cases(graph):
             first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
             chosen, p_conts, _ = where.select(graph, step.partial_slots, step.unattached(), first=first)
-            stats[two].append((set(chosen) == {int(v) for v in step.target_slots}, p_conts[0]))
+            stats[two].append((set(chosen) == {int(v) for v in step.target_slots}, p_conts[0], (p_conts[0] >= 0.5) == two))
             if two:
                 end = int(next(v for v in step.unattached() if graph.slot_part[v] == runner))
                 end_first.append(runner_end_first(where, graph, step, seat, end, first))
     out = {"train_shapes": len(runner_chairs("train")), "steps": tc.epochs * tc.steps_per_epoch, "lr": tc.lr,
-           "val_attach_acc_per_epoch": hist.val}
+           **trained}
     for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
         rows = np.array(stats[two], float)
         out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
-                     "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3)}
+                     "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3),
+                     "p_continue_on_the_right_side_of_0.5": int(rows[:, 2].sum())}
     rows = np.array(end_first, float)
     out["runner_end_first"] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
                                "mean_p_next_of_same_side_seat_slot": round(float(rows[:, 2].mean()), 3),
