@@ -27,6 +27,7 @@ from spsm.evaluation.shapes import as_eval_shapes
 from spsm.evaluation.stability import stability_checks
 from spsm.generate.model import load_pretrained
 from spsm.slots.cache import toy_graphs
+from spsm.train.samples import partner_of
 
 
 def star_type(graph, part: int) -> str:
@@ -44,21 +45,18 @@ def source_star_type(sources, entry, bank) -> str:
 def diagonal_aprons(graph) -> int:
     """Aprons whose two legs touch top slots that differ in the sign of both x and z (in the top's frame)."""
     labels = graph.part_labels
-    partner = {}
-    for i, j in graph.contact_edges:
-        partner[int(i)], partner[int(j)] = int(j), int(i)
+    partner = partner_of(graph)                      # -1 for a slot with no contact edge
     part_of = lambda v: int(graph.slot_part[v])
     centre = lambda v: 0.5 * (graph.features[v][:3] + graph.features[v][3:6])
     count = 0
     for a in (p for p, label in enumerate(labels) if label == "apron"):
         corners = []
         for v in graph.slots_of(a):
-            leg = part_of(partner[int(v)]) if int(v) in partner else None
-            if leg is None or labels[leg] != "leg":
+            if partner[v] < 0 or labels[part_of(partner[v])] != "leg":
                 continue
-            tops = [partner[int(u)] for u in graph.slots_of(leg)
-                    if int(u) in partner and labels[part_of(partner[int(u)])] == "top"]
-            corners += [centre(t) for t in tops]
+            leg = part_of(partner[v])
+            corners += [centre(partner[u]) for u in graph.slots_of(leg)
+                        if partner[u] >= 0 and labels[part_of(partner[u])] == "top"]
         if len(corners) == 2 and all(np.sign(corners[0][k]) != np.sign(corners[1][k]) for k in (0, 2)):
             count += 1
     return count

@@ -55,16 +55,11 @@ def runner_end_first(where, graph, step, seat, end, seat_slot):
     return exact, rollout[0].p_continue, rollout[0].p_next.get(seat_slot, 0.0), rollout[0].p_next.get(across, 0.0)
 
 
-def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--checkpoint", default=None, help="modules.pt (default: the shipped chair checkpoint)")
-    ap.add_argument("--split", default="test")
-    args = ap.parse_args(argv)
-    torch.set_num_threads(1)
-    where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
+def runner_figures(where, graphs) -> dict:
+    """The figures of every runner case of ``graphs`` (chairs without runners are skipped), as main prints them."""
     stats = {True: [], False: []}
     end_first = []
-    for graph in toy_graphs("chair", args.split):
+    for graph in graphs:
         if "runner" not in graph.part_labels:
             continue
         for step, two, seat, runner in runner_cases(graph):
@@ -74,20 +69,33 @@ def main(argv=None) -> dict:
             rollout = where_rollout(where, graph, step.partial_slots, free, first=first)   # WhereModule.select's MAP
             after_seat = rollout[0]                      # the state with only the seat slot chosen
             exact = set(rollout[-1].chosen) == {int(v) for v in step.target_slots}
-            stats[two].append((exact, after_seat.p_continue, after_seat.p_next.get(end, 0.0)))
+            right = (after_seat.p_continue >= 0.5) == two
+            stats[two].append((exact, after_seat.p_continue, after_seat.p_next.get(end, 0.0), right))
             if two:
                 end_first.append(runner_end_first(where, graph, step, seat, end, first))
-    out = {"split": args.split}
+    out = {}
     for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
         rows = np.array(stats[two], float)
         out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
                      "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3),
-                     "mean_p_next_of_runner_end": round(float(rows[:, 2].mean()), 3)}
+                     "mean_p_next_of_runner_end": round(float(rows[:, 2].mean()), 3),
+                     "p_continue_on_the_right_side_of_0.5": int(rows[:, 3].sum())}
     rows = np.array(end_first, float)
     out["runner_end_first"] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
                                "mean_p_continue_after_runner_end": round(float(rows[:, 1].mean()), 3),
                                "mean_p_next_of_same_side_seat_slot": round(float(rows[:, 2].mean()), 3),
                                "mean_p_next_of_across_seat_slot": round(float(rows[:, 3].mean()), 3)}
+    return out
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoint", default=None, help="modules.pt (default: the shipped chair checkpoint)")
+    ap.add_argument("--split", default="test")
+    args = ap.parse_args(argv)
+    torch.set_num_threads(1)
+    where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
+    out = {"split": args.split, **runner_figures(where, toy_graphs("chair", args.split))}
     print(json.dumps(out, indent=1))
     return out
 

@@ -28,7 +28,7 @@ from spsm.slots.cache import toy_graphs
 from spsm.train.config import ModelConfig, TrainConfig
 from spsm.nn.where import WhereModule
 from spsm.train.loop import train_module
-from where_runner import runner_cases, runner_end_first
+from where_runner import runner_cases, runner_figures
 
 
 def runner_chairs(split: str) -> list:
@@ -84,27 +84,8 @@ def main(argv=None) -> dict:
         where, hist = train_module("where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc,
                                    progress=False)
         trained = {"training": "teacher forcing on runner chairs", "val_attach_acc_per_epoch": hist.val}
-    stats = {True: [], False: []}
-    end_first = []
-    for graph in runner_chairs("test"):
-        for step, two, seat, runner in runner_cases(graph):
-            first = int(next(v for v in step.target_slots if graph.slot_part[v] == seat))
-            chosen, p_conts, _ = where.select(graph, step.partial_slots, step.unattached(), first=first)
-            stats[two].append((set(chosen) == {int(v) for v in step.target_slots}, p_conts[0], (p_conts[0] >= 0.5) == two))
-            if two:
-                end = int(next(v for v in step.unattached() if graph.slot_part[v] == runner))
-                end_first.append(runner_end_first(where, graph, step, seat, end, first))
     out = {"train_shapes": len(runner_chairs("train")), "steps": tc.epochs * tc.steps_per_epoch, "lr": tc.lr,
-           **trained}
-    for two, name in ((True, "same_side_two_slots"), (False, "other_uprights_one_slot")):
-        rows = np.array(stats[two], float)
-        out[name] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
-                     "mean_p_continue_after_seat_slot": round(float(rows[:, 1].mean()), 3),
-                     "p_continue_on_the_right_side_of_0.5": int(rows[:, 2].sum())}
-    rows = np.array(end_first, float)
-    out["runner_end_first"] = {"cases": len(rows), "exact": int(rows[:, 0].sum()),
-                               "mean_p_next_of_same_side_seat_slot": round(float(rows[:, 2].mean()), 3),
-                               "mean_p_next_of_across_seat_slot": round(float(rows[:, 3].mean()), 3)}
+           **trained, **runner_figures(where, runner_chairs("test"))}
     print(json.dumps(out, indent=1))
     return out
 
