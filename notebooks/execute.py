@@ -15,6 +15,9 @@ from pathlib import Path
 import nbformat
 from nbclient import NotebookClient
 
+# One torch thread in the kernel, as under nbval (tests/conftest.py): the same floating-point order.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
 
 def execute(path: Path) -> None:
     nb = nbformat.read(path, as_version=4)

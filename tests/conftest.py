@@ -1,6 +1,12 @@
 import functools
+import os
 
 import pytest
+
+# The notebooks are executed and committed with one torch thread (notebooks/execute.py); nbval's kernels
+# inherit this, so they recompute in the same floating-point order, and on a 2-core machine that is busy
+# with anything else two spinning OpenMP threads per kernel no longer slow a cell tenfold.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import spsm
 
