@@ -241,6 +241,7 @@ def cmd_generate(args) -> dict:
         model = load_pretrained(source, category=category, data=args.data)
         report = model.run(args.n, args.seed, sample=args.sample, symmetry=not args.no_symmetry,
                            duplicates=not args.no_duplicate, assemble=not args.no_assemble,
+                           consistent_edges=args.consistent_edges,
                            max_attempts=args.max_attempts, progress=not args.quiet)
         out = Path(args.out) / category
         files = write_generated(report.shapes, out, category, gallery=gallery)
@@ -359,6 +360,9 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--sample", action="store_true", help="sample the modules instead of MAP inference")
     sp.add_argument("--no-symmetry", action="store_true", help="no symmetry-aware re-ranking (Sec. 5)")
     sp.add_argument("--no-duplicate", action="store_true", help="never two parts from one source shape")
+    sp.add_argument("--consistent-edges", action="store_true",
+                    help="not in the paper: a part joining at two or more slots takes the admissible edges that "
+                         "lay out best (spsm/generate/consistency.py)")
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
     sp.add_argument("--checkpoints", default=None,
@@ -371,7 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
     sp.add_argument("-n", "--n", type=int, default=50, help="generated shapes to score (default 50)")
     sp.add_argument("--seed", type=int, default=0)
-    sp.add_argument("--method", default="ours", help="ours (default), no-symmetry, no-duplicate or random")
+    sp.add_argument("--method", default="ours", help="ours (default), no-symmetry, no-duplicate, random or consistent-edges (not in the paper)")
     sp.add_argument("--no-fool", action="store_true", help="skip training the real-vs-generated PointNet (fool = null)")
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)")
     common(sp)

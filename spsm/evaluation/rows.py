@@ -6,6 +6,8 @@ Methods (issue 6 section 2):
     no-symmetry    the same without the symmetry re-ranking of Sec. 5
     no-duplicate   the same, never two parts from one source shape
     random         the what module replaced by a uniform choice among cliques with enough slots
+    consistent-edges  not in the paper: ours, with a part that joins G' at two or more slots taking the
+                   admissible edges that lay out best (``spsm/generate/consistency.py``)
 
 Fool (Sec. 7) needs a real-vs-generated classifier per category.  Ours is trained here, on the
 category's train split (real) against the generated shapes being scored; Fool is then the share of
@@ -21,7 +23,7 @@ from ..errors import SpsmError
 from .classifiers import PointNetConfig, train_realism_classifier
 from .table import evaluate_shapes
 
-METHODS = ("ours", "no-symmetry", "no-duplicate", "random")
+METHODS = ("ours", "no-symmetry", "no-duplicate", "random", "consistent-edges")
 
 REALISM = PointNetConfig(epochs=10)
 """Not in the paper: the real-vs-generated PointNet trains for 10 epochs (about 30 s on a toy category)."""
@@ -32,7 +34,7 @@ def method_options(method: str) -> dict:
     if method not in METHODS:
         raise SpsmError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}.")
     return {"ours": {}, "no-symmetry": {"symmetry": False}, "no-duplicate": {"duplicates": False},
-            "random": {"retrieval": "random"}}[method]
+            "random": {"retrieval": "random"}, "consistent-edges": {"consistent_edges": True}}[method]
 
 
 def evaluate_method(category: str, method: str = "ours", n: int = 50, seed: int = 0, model=None,

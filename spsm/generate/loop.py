@@ -29,6 +29,7 @@ from scipy.optimize import linear_sum_assignment
 
 from . import rules
 from .build import GraphBuilder
+from .consistency import consistent_assignment
 from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
 
@@ -45,6 +46,8 @@ class GenerationOptions:
     duplicates: bool = True        # False (--no-duplicate): never two parts from one source shape
     retrieval: str = "what"        # "random": Table 1's baseline, the what module replaced by a uniform
                                    # order over the bank (rule 2 then keeps the first with enough slots)
+    consistent_edges: bool = False # not in the paper: a multi-slot join takes the admissible assignment
+                                   # that lays out best (consistency.py); --consistent-edges
 
     def __post_init__(self):
         if self.retrieval not in ("what", "random"):
@@ -243,6 +246,10 @@ class Attempt:
                     pairs = assign_edges(p, sample_rng)
                     probs = [float(p[r, k]) for r, k in pairs]
                     reason = rules.candidate_rejection(len(v), n_c, probs)
+                    if reason is None and self.options.consistent_edges and len(v) > 1:
+                        pairs = consistent_assignment(graph, v, bank.cliques[c], p, pairs,
+                                                      rules.edge_threshold(len(v), n_c))
+                        probs = [float(p[r, k]) for r, k in pairs]
                 if reason is None or len(step.candidates) < TRACE_TRIED:
                     cand = self._candidate(step.tried, c, nll, tier_of.get(c, 0), True)
                     cand.reason, cand.edge_probs = reason, probs

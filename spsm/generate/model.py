@@ -134,7 +134,7 @@ class GenerationModel:
 
     def run(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True,
             start=None, assemble: bool = True, max_attempts: int | None = None, progress: bool = False,
-            wave: int = WAVE, retrieval: str = "what") -> GenerationReport:
+            wave: int = WAVE, retrieval: str = "what", consistent_edges: bool = False) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
@@ -145,7 +145,8 @@ class GenerationModel:
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
         if retrieval not in ("what", "random"):
             raise SpsmError(f"retrieval must be 'what' or 'random', got {retrieval!r}.")
-        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates, retrieval=retrieval)
+        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates, retrieval=retrieval,
+                                    consistent_edges=consistent_edges)
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0
         t0 = time.perf_counter()
