@@ -154,6 +154,24 @@ def test_no_duplicate_option(trained):
         assert len(set(names)) == len(names)
 
 
+def test_consistent_edges_option_keeps_rule_2_and_changes_only_multi_slot_joins():
+    """On the shipped table checkpoint (the briefly trained modules above rarely join at two slots)."""
+    torch.set_num_threads(1)
+    model = load_pretrained("table")
+    off, on = attempts_of(model, 16, seed=0), attempts_of(model, 16, seed=0, consistent_edges=True)
+    multi = 0
+    for a, b in zip(off, on):
+        for s in b.trace.steps:
+            if s.chosen is not None and len(s.v_target) > 1:       # the joins the option may change
+                multi += 1
+                threshold = rules.edge_threshold(len(s.v_target), int(model.bank.num_slots[s.chosen]))
+                assert all(p >= threshold for *_, p in s.edges)
+        if not any(len(s.v_target) > 1 for s in a.trace.steps):    # nothing for the option to do
+            assert a.builder.part_bank == b.builder.part_bank and a.builder.contact_edges == b.builder.contact_edges
+    assert multi > 0
+    assert any(a.builder.contact_edges != b.builder.contact_edges for a, b in zip(off, on))
+
+
 # ------------------------------------------------------------------------------ batched queries
 def test_how_queries_survive_the_feature_cache_overflowing(trained, monkeypatch):
     """A batch whose new entries push out a cached entry that the same batch needs (found in a 800-attempt run)."""
@@ -260,3 +278,7 @@ def test_generate_command(trained, tmp_path, capsys):
     assert out["out"] == str(tmp_path / "table") and out["shapes"] == 1
     written = sorted(p.suffix for p in (tmp_path / "table").iterdir())
     assert written == [".glb", ".json", ".png"]
+    code = main(["generate", "--category", "table", "-n", "1", "--seed", "3", "--checkpoints", str(folder),
+                 "--out", str(tmp_path / "consistent"), "--json", "--quiet", "--max-attempts", "16",
+                 "--consistent-edges", "--no-assemble"])
+    assert code == 0 and json.loads(capsys.readouterr().out.strip().splitlines()[-1])["shapes"] == 1
