@@ -1,6 +1,7 @@
 """Why generated tables fall over: Table 1's "ours" table row regenerated, each unstable shape put in a class.
 
     .venv/bin/python benchmarks/table_failures.py            # -n 32 --seed 0, as benchmarks/table.py; about 3 min
+    .venv/bin/python benchmarks/table_failures.py --consistent-edges      # the consistent-edges row instead
 
 Two ways a table fails that the modules cannot avoid and the assembly (Sec. 6: it moves and scales parts, never
 turns them) cannot repair:
@@ -77,17 +78,18 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-n", type=int, default=32)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--consistent-edges", action="store_true", help="generate as Table 1's consistent-edges row")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     model = load_pretrained("table")
     sources = {g.name: g for g in toy_graphs("table", "train")}
-    shapes = model.run(args.n, args.seed).shapes
+    shapes = model.run(args.n, args.seed, consistent_edges=args.consistent_edges).shapes
     results = stability_checks(as_eval_shapes(shapes))
     classes = [failure_class(s, model.bank, sources) for s in shapes]
     failures = [{"shape": k, "labels": sorted(set(s.graph.part_labels)), "reason": r.reason, "class": c}
                 for k, (s, r, c) in enumerate(zip(shapes, results, classes)) if not r.stable]
     stood, fell = Counter(c for c, r in zip(classes, results) if r.stable), Counter(f["class"] for f in failures)
-    out = {"shapes": len(shapes), "stable": len(shapes) - len(failures),
+    out = {"consistent_edges": args.consistent_edges, "shapes": len(shapes), "stable": len(shapes) - len(failures),
            "classes": {c: {"stable": stood[c], "unstable": fell[c]} for c in sorted(set(classes))},
            "failures": failures}
     print(json.dumps(out, indent=1))
