@@ -48,7 +48,7 @@ def diagonal_aprons(graph) -> int:
     labels = graph.part_labels
     partner = partner_of(graph)                      # -1 for a slot with no contact edge
     part_of = lambda v: int(graph.slot_part[v])
-    centre = lambda v: 0.5 * (graph.features[v][:3] + graph.features[v][3:6])
+    centres = graph.slot_centres_local()
     count = 0
     for a in (p for p, label in enumerate(labels) if label == "apron"):
         corners = []
@@ -56,7 +56,7 @@ def diagonal_aprons(graph) -> int:
             if partner[v] < 0 or labels[part_of(partner[v])] != "leg":
                 continue
             leg = part_of(partner[v])
-            corners += [centre(partner[u]) for u in graph.slots_of(leg)
+            corners += [centres[partner[u]] for u in graph.slots_of(leg)
                         if partner[u] >= 0 and labels[part_of(partner[u])] == "top"]
         if len(corners) == 2 and all(np.sign(corners[0][k]) != np.sign(corners[1][k]) for k in (0, 2)):
             count += 1

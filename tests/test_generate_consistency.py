@@ -11,8 +11,7 @@ import pytest
 from spsm.generate import rules
 from spsm.generate.bank import RetrievalBank
 from spsm.generate.build import GraphBuilder
-from spsm.generate.consistency import (RESIDUAL_MARGIN, admissible_assignments, consistent_assignment,
-                                       layout_residual, slot_centres)
+from spsm.generate.consistency import RESIDUAL_MARGIN, admissible_assignments, consistent_assignment, layout_residual
 from spsm.generate.loop import Attempt, GenerationOptions, run_attempt
 from spsm.slots.graph import SlotGraph, part_edges_for
 
@@ -84,7 +83,7 @@ def test_layout_residual_is_zero_for_a_closed_square_and_the_gap_for_a_skewed_on
 def test_the_hand_table_lays_out_exactly():
     """Independent check of the fixture: its own contacts leave no gap."""
     edges = [tuple(map(int, e)) for e in TABLE.contact_edges]
-    assert layout_residual(TABLE.slot_part, slot_centres(TABLE.features), edges, TABLE.num_parts) == pytest.approx(0, abs=1e-12)
+    assert layout_residual(TABLE.slot_part, TABLE.slot_centres_local(), edges, TABLE.num_parts) == pytest.approx(0, abs=1e-12)
 
 
 def test_a_diagonal_map_is_replaced_by_adjacent_corners():
@@ -93,7 +92,7 @@ def test_a_diagonal_map_is_replaced_by_adjacent_corners():
     threshold = rules.edge_threshold(2, top.num_slots)
     diagonal = [(0, 0), (1, 3)]
     chosen = consistent_assignment(graph, tops, top, DIAGONAL_P, diagonal, threshold)
-    corners = slot_centres(top.features)[[c for _, c in sorted(chosen)]]
+    corners = top.slot_centres_local()[[c for _, c in sorted(chosen)]]
     assert chosen in ([(0, 0), (1, 1)], [(0, 2), (1, 3)])                       # front or back, both hold
     assert corners[0][2] == corners[1][2] and corners[0][0] < corners[1][0]     # same side, leg 1 on the -x end
 
@@ -177,7 +176,7 @@ def test_the_loop_applies_the_option_to_the_top_join(consistent):
     assert result.accepted, result.trace.end
     graph = result.graph
     top = graph.part_labels.index("top")
-    centres = slot_centres(graph.features)
+    centres = graph.slot_centres_local()
     partner = {int(a): int(b) for e in graph.contact_edges for a, b in (e, e[::-1])}
     # the corners of the top that the two apron legs (parts 1 and 2, built first) stand under
     corners = [centres[partner[int(s)]] for leg in (1, 2) for s in np.flatnonzero(graph.slot_part == leg)

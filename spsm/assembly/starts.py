@@ -23,23 +23,29 @@ def contact_core(points: np.ndarray, d_o: np.ndarray, share: float) -> np.ndarra
     return np.asarray(points, np.float64)[core].mean(0)
 
 
+def contact_translations(slot_part, anchors: np.ndarray, contacts, num_parts: int) -> tuple[np.ndarray, np.ndarray]:
+    """Least squares over contacts (a, b) of parts i, j:  anchors[a] + t_i = anchors[b] + t_j.
+
+    Returns the (N, 3) translations and the (C, 3) gap each contact is left with (zeros for a layout in
+    which every contact can hold).  ``anchors`` are per-slot points in their parts' frames."""
+    if len(contacts) == 0:
+        return np.zeros((num_parts, 3)), np.zeros((0, 3))
+    rows = np.zeros((len(contacts), num_parts))
+    rhs = np.empty((len(contacts), 3))
+    for k, (a, b) in enumerate(contacts):
+        rows[k, int(slot_part[a])], rows[k, int(slot_part[b])] = 1.0, -1.0
+        rhs[k] = anchors[b] - anchors[a]
+    # lstsq returns the minimum-norm solution: the free global translation comes out as "centred".
+    t, *_ = np.linalg.lstsq(rows, rhs, rcond=None)
+    return t, rows @ t - rhs
+
+
 def slot_centroid_start(graph: SlotGraph, core_share: float = 0.3) -> np.ndarray:
     """(N, 3) translations that best make every pair of touching slots share a contact-core centroid."""
-    n = graph.num_parts
-    rows, rhs = [], []
-    for a, b in graph.contact_edges:
-        i, j = int(graph.slot_part[a]), int(graph.slot_part[b])
-        row = np.zeros(n)
-        row[i], row[j] = 1.0, -1.0
-        rows.append(row)
-        core_a = contact_core(graph.slot_points[a], graph.slot_dists[a], core_share)
-        core_b = contact_core(graph.slot_points[b], graph.slot_dists[b], core_share)
-        rhs.append(core_b - core_a)
-    if not rows:
-        return np.zeros((n, 3))
-    # lstsq returns the minimum-norm solution: the free global translation comes out as "centred".
-    t, *_ = np.linalg.lstsq(np.array(rows), np.array(rhs, np.float64), rcond=None)
-    return t
+    cores = np.zeros((graph.num_slots, 3))
+    for v in {int(v) for v in np.asarray(graph.contact_edges).ravel()}:      # only slots that touch need one
+        cores[v] = contact_core(graph.slot_points[v], graph.slot_dists[v], core_share)
+    return contact_translations(graph.slot_part, cores, graph.contact_edges, graph.num_parts)[0]
 
 
 def random_start(num_parts: int, std: float, rng: np.random.Generator) -> np.ndarray:

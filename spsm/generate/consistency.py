@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..assembly.starts import contact_translations
+
 RESIDUAL_MARGIN = 0.05
 """Not in the paper: MAP is replaced only by a layout whose residual is smaller by more than this share of
 the median part diagonal.  Touching slots' box centres lie within about tau (supp. A: a tenth of a part's
@@ -29,12 +31,6 @@ size or less) of each other; a wrong corner leaves a gap of a part's width."""
 
 MAX_ASSIGNMENTS = 5000
 """Not in the paper: a join with more admissible assignments than this keeps MAP (never reached on toy data)."""
-
-
-def slot_centres(features: np.ndarray) -> np.ndarray:
-    """(S, 3) centre of each slot's box in its part's frame (the first 6 of the 12 features, Sec. 4.1)."""
-    f = np.asarray(features, np.float64)
-    return 0.5 * (f[:, :3] + f[:, 3:6])
 
 
 def admissible_assignments(p: np.ndarray, threshold: float, limit: int = MAX_ASSIGNMENTS):
@@ -61,17 +57,10 @@ def admissible_assignments(p: np.ndarray, threshold: float, limit: int = MAX_ASS
 
 def layout_residual(slot_part: np.ndarray, centres: np.ndarray, edges, num_parts: int) -> float:
     """RMS gap between touching slots after the least-squares translations of the slot start
-    (``c_a + t_i = c_b + t_j`` for every contact (a, b) of parts i, j)."""
+    (``c_a + t_i = c_b + t_j`` for every contact (a, b) of parts i, j; ``assembly/starts.py``)."""
     if not edges:
         return 0.0
-    rows = np.zeros((len(edges), num_parts))
-    rhs = np.empty((len(edges), 3))
-    for k, (a, b) in enumerate(edges):
-        rows[k, slot_part[a]] += 1.0
-        rows[k, slot_part[b]] -= 1.0
-        rhs[k] = centres[b] - centres[a]
-    t, *_ = np.linalg.lstsq(rows, rhs, rcond=None)
-    gap = rows @ t - rhs
+    gap = contact_translations(slot_part, centres, edges, num_parts)[1]
     return float(np.sqrt((gap ** 2).sum(1).mean()))
 
 
@@ -86,7 +75,7 @@ def consistent_assignment(graph, targets, clique, p: np.ndarray, pairs, threshol
         return pairs
     n, s = graph.num_parts, graph.num_slots
     slot_part = np.concatenate([np.asarray(graph.slot_part, np.int64), np.full(clique.num_slots, n)])
-    centres = np.concatenate([slot_centres(graph.features), slot_centres(clique.features)])
+    centres = np.concatenate([graph.slot_centres_local(), clique.slot_centres_local()])
     old = [(int(a), int(b)) for a, b in graph.contact_edges]
 
     def residual(cols):

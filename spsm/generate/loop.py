@@ -246,7 +246,7 @@ class Attempt:
                     pairs = assign_edges(p, sample_rng)
                     probs = [float(p[r, k]) for r, k in pairs]
                     reason = rules.candidate_rejection(len(v), n_c, probs)
-                    if reason is None and self.options.consistent_edges and len(v) > 1:
+                    if reason is None and self.options.consistent_edges:
                         pairs = consistent_assignment(graph, v, bank.cliques[c], p, pairs,
                                                       rules.edge_threshold(len(v), n_c))
                         probs = [float(p[r, k]) for r, k in pairs]

@@ -54,10 +54,14 @@ class SlotGraph:
     def slots_of(self, part: int) -> np.ndarray:
         return np.flatnonzero(self.slot_part == part)
 
+    def slot_centres_local(self) -> np.ndarray:
+        """(S, 3) centre of each slot's box in its part's frame (the first AABB feature, Sec. 4.1)."""
+        f = np.asarray(self.features, np.float64)
+        return 0.5 * (f[:, 0:3] + f[:, 3:6])
+
     def slot_centres_world(self) -> np.ndarray:
         """(S, 3) centre of each slot's box, in the source pose of its part (for drawing)."""
-        f = self.features
-        return self.part_centres[self.slot_part] + 0.5 * (f[:, 0:3] + f[:, 3:6])
+        return self.part_centres[self.slot_part] + self.slot_centres_local()
 
     def clique(self, part: int) -> "SlotGraph":
         """The part clique C_P (Sec. 5): one part, its slots and part edges, no contact edges."""
