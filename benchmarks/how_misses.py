@@ -9,6 +9,10 @@ ends, while Edge Acc counts only the true one as right. With two or more parts i
 placed usually say which corner is meant. Prints one JSON object per category: Edge Acc on all steps (as
 ``spsm eval-modules``), on the one-part and the multi-part steps apart, and the most frequent misses as
 "target part <- parts of the target slots" with how many steps of that kind there were.
+
+Each group also gets ``spsm.metrics.edge_symmetry``'s two figures: Edge Acc counting as right an edge set
+of a look-alike step (one whose input is the same, so the module cannot tell the two apart), and the
+ceiling on exact Edge Acc that such steps put on any model (the mean of 1/k over steps).
 """
 
 from __future__ import annotations
@@ -21,7 +25,8 @@ import torch
 
 from spsm.cli import EVAL_SEED
 from spsm.data.toy import CATEGORIES
-from spsm.nn.inspect import edge_hits, module_checkpoint
+from spsm.metrics.edge_symmetry import symmetric_edge_scores
+from spsm.nn.inspect import module_checkpoint, pair_matrix
 from spsm.slots.cache import toy_graphs
 from spsm.train.modules_io import load_modules
 from spsm.train.samples import fixed_steps
@@ -40,16 +45,24 @@ def one_part(step) -> bool:
 def category_misses(category: str, steps: int, top: int = 5) -> dict:
     how = load_modules(module_checkpoint(category))[0]["how"]
     test = fixed_steps(toy_graphs(category, "test"), steps, EVAL_SEED + 2)     # spsm eval-modules' steps
-    hits = edge_hits(how, test)
-    share = lambda rows: round(100.0 * sum(h for _, h in rows) / len(rows), 1) if rows else None
-    single = [(s, h) for s, h in zip(test, hits) if one_part(s)]
-    multi = [(s, h) for s, h in zip(test, hits) if not one_part(s)]
+    chosen = [pair_matrix(how, s) for s in test]
+    hits = [c.correct for c in chosen]
+
+    def group(rows):                       # rows: (step, its pair matrix)
+        scores = symmetric_edge_scores([s for s, _ in rows], [c.pairs for _, c in rows])
+        return {"steps": len(rows), "misses": sum(not c.correct for _, c in rows), "edge_acc": scores["edge_acc"],
+                "edge_acc_up_to_twins": scores["edge_acc_up_to_twins"], "exact_ceiling": scores["exact_ceiling"]}
+
+    rows = list(zip(test, chosen))
     kinds, missed = Counter(miss_kind(s) for s in test), Counter(miss_kind(s) for s, h in zip(test, hits) if not h)
+    everything = group(rows)
     return {
         "steps": len(test),
-        "edge_acc": share(list(zip(test, hits))),
-        "one_part": {"steps": len(single), "misses": sum(not h for _, h in single), "edge_acc": share(single)},
-        "multi_part": {"steps": len(multi), "misses": sum(not h for _, h in multi), "edge_acc": share(multi)},
+        "edge_acc": everything["edge_acc"],
+        "edge_acc_up_to_twins": everything["edge_acc_up_to_twins"],
+        "exact_ceiling": everything["exact_ceiling"],
+        "one_part": group([r for r in rows if one_part(r[0])]),
+        "multi_part": group([r for r in rows if not one_part(r[0])]),
         "top_misses": [{"kind": k, "misses": n, "steps": kinds[k]} for k, n in missed.most_common(top)],
     }
 
