@@ -1,3 +1,5 @@
-"""Scores: extraction against toy ground truth (later: module metrics, Table 1 metrics)."""
+"""Scores: extraction against toy ground truth, the module metrics of Sec. 7 (``modules``) and the
+ceiling that look-alike steps put on Edge Acc (``edge_symmetry``)."""
 
+from .edge_symmetry import equivalent_edge_sets, symmetric_edge_scores
 from .extraction import ExtractionScore, score_extraction
