@@ -102,3 +102,39 @@ def test_twin_edge_sets_are_well_formed_on_toy_steps(category):
             assert {a for a, _ in e} == v and {b for _, b in e} <= target and len({b for _, b in e}) == len(e)
         ambiguous += len(sets) > 1
     assert 0 < ambiguous < len(steps)
+
+
+def abstract_graph(contacts, slot_part, labels, features):
+    """A slot graph from its structure alone (no geometry): enough for the twin search."""
+    from spsm.slots.graph import SlotGraph, part_edges_for
+
+    slot_part = np.asarray(slot_part, np.int64)
+    n = len(labels)
+    partner = {a: b for a, b in contacts} | {b: a for a, b in contacts}
+    return SlotGraph(part_centres=np.zeros((n, 3)), part_extents=np.ones((n, 3)), part_labels=list(labels),
+                     part_meshes=[None] * n, part_sources=[("abstract", i) for i in range(n)], slot_part=slot_part,
+                     slot_other=np.array([slot_part[partner[s]] for s in range(len(slot_part))], np.int64),
+                     features=np.asarray(features, np.float32), slot_points=[], slot_dists=[],
+                     contact_edges=np.asarray(contacts, np.int64), part_edges=part_edges_for(slot_part), name="abstract")
+
+
+@pytest.mark.parametrize("extra_contact, twins", [(True, 1), (False, 2)])
+def test_a_twin_adds_no_contact_inside_the_partial_graph(extra_contact, twins):
+    # parts: 0 target T, 1 A and 2 B alike ("x"), 3 C and 4 D alike ("y"), 5 E (and 6 F).  G' = {A, C}
+    # meets T at A.  B touches T and D as A touches T and C.  A's third slot touches E, outside G'.  B's
+    # third slot touches D too when ``extra_contact`` (then {B, D} is another graph), else F, outside.
+    slot_part = [0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 4, 4, 5, 5] + ([] if extra_contact else [6, 6])
+    labels = ["t", "x", "x", "y", "y", "z"] + ([] if extra_contact else ["w"])
+    contacts = [(0, 2), (1, 5), (3, 8), (4, 12), (6, 10), (9, 13)]
+    contacts += [(7, 11)] if extra_contact else [(7, 14), (11, 15)]
+    looks = {2: 1, 5: 1, 3: 2, 6: 2, 4: 3, 7: 3, 8: 4, 10: 4, 9: 5, 11: 5}
+    features = np.zeros((len(slot_part), 12))
+    for s in range(len(slot_part)):
+        features[s, 0] = looks.get(s, 10 + s)             # slots not in ``looks`` look like no other
+    graph = abstract_graph(contacts, slot_part, labels, features)
+    step = make_step(graph, [1, 3], 0)
+    assert step.target_edges.tolist() == [[2, 0]]
+    sets = equivalent_edge_sets(step)
+    assert len(sets) == twins
+    if twins == 2:
+        assert sets[1] == frozenset({(2, 1)})            # B's contact with T, pulled back to A's slot

@@ -11,7 +11,7 @@ one input, so on such a step it is right 1 time in k at best, on average.
 Not in the paper: this module finds those look-alike steps.  For a step (G', V_target, target part T)
 of a shape, a *twin* is a map phi of G''s parts onto parts of the same shape, T excluded, that keeps
 labels, keeps every slot's 12 features (within ``FEATURE_TOLERANCE``), keeps the contact edges inside
-G', and sends V_target onto exactly the slots of the image that touch T.  The twin's own true edges,
+G' and adds none, and sends V_target onto exactly the slots of the image that touch T.  The twin's own true edges,
 pulled back through phi, {(v, partner(phi(v)))}, are an edge set the module cannot tell from E_target.
 phi = identity gives E_target itself; a symmetric G' (two legs of one apron) can be its own twin.
 
@@ -90,12 +90,23 @@ def equivalent_edge_sets(step) -> list[frozenset]:
                     return False
         return True
 
+    def same_boundary(image: set, slots: dict) -> bool:
+        # a slot whose partner lies outside G' must map to one whose partner lies outside the image:
+        # an extra contact edge inside the image would make its input another graph
+        for s, s2 in slots.items():
+            o, o2 = int(partner[s]), int(partner[s2])
+            if (o >= 0 and part_of[o] in inside) != (o2 >= 0 and part_of[o2] in image):
+                return False
+        return True
+
     def walk(k: int, phi: dict, slots: dict):
         nonlocal nodes
         nodes += 1
         if nodes > MAX_NODES:
             return
         if k == len(parts):
+            if not same_boundary(set(phi.values()), slots):
+                return
             image = frozenset((v, int(partner[slots[v]])) for v, _ in truth)
             if image not in out:
                 out.append(image)
