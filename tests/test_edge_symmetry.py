@@ -2,13 +2,14 @@
 
 import numpy as np
 import pytest
+from helpers import box
 
+import spsm
 from spsm.metrics.edge_symmetry import equivalent_edge_sets, symmetric_edge_scores
 from spsm.slots.cache import toy_graphs
 from spsm.slots.extract import extract_slot_graph
+from spsm.slots.graph import SlotGraph, part_edges_for
 from spsm.train.samples import fixed_steps, make_step
-from helpers import box
-import spsm
 
 
 LEGS = [(-0.25, -0.25), (-0.25, 0.25), (0.25, -0.25), (0.25, 0.25)]     # parts 1-4: (x, z)
@@ -106,8 +107,6 @@ def test_twin_edge_sets_are_well_formed_on_toy_steps(category):
 
 def abstract_graph(contacts, slot_part, labels, features):
     """A slot graph from its structure alone (no geometry): enough for the twin search."""
-    from spsm.slots.graph import SlotGraph, part_edges_for
-
     slot_part = np.asarray(slot_part, np.int64)
     n = len(labels)
     partner = {a: b for a, b in contacts} | {b: a for a, b in contacts}
