@@ -28,6 +28,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..train.samples import partner_of
+
 FEATURE_TOLERANCE = (0.01, 0.05)
 """Not in the paper: two slots look alike when their first 6 features (the slot box in the part's frame,
 metres) differ by at most 0.01 each and their last 6 (the same box in the part's unit box) by at most
@@ -56,20 +58,13 @@ def _slot_map(graph, p: int, q: int):
     return {int(a[r]): int(b[c]) for r, c in zip(rows, cols)}
 
 
-def _partners(graph) -> np.ndarray:
-    p = np.full(graph.num_slots, -1, np.int64)
-    e = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
-    p[e[:, 0]], p[e[:, 1]] = e[:, 1], e[:, 0]
-    return p
-
-
 def equivalent_edge_sets(step) -> list[frozenset]:
     """The distinct edge sets of the step's twins, E_target first: frozensets of (V_target slot,
     target-part slot) pairs, graph indices."""
     graph = step.graph
     truth = frozenset((int(a), int(b)) for a, b in step.target_edges)
     target = int(step.target_part)
-    partner = _partners(graph)
+    partner = partner_of(graph)
     part_of = np.asarray(graph.slot_part, np.int64)
     parts = [int(p) for p in step.partial_parts]
     inside = set(parts)
