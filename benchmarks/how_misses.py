@@ -39,7 +39,7 @@ def miss_kind(step) -> str:
 
 
 def one_part(step) -> bool:
-    return len({int(step.graph.slot_part[v]) for v in step.partial_slots}) == 1
+    return len(step.partial_parts) == 1
 
 
 def category_misses(category: str, steps: int, top: int = 5) -> dict:

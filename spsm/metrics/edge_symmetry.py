@@ -11,8 +11,9 @@ one input, so on such a step it is right 1 time in k at best, on average.
 Not in the paper: this module finds those look-alike steps.  For a step (G', V_target, target part T)
 of a shape, a *twin* is a map phi of G''s parts onto parts of the same shape, T excluded, that keeps
 labels, keeps every slot's 12 features (within ``FEATURE_TOLERANCE``), keeps the contact edges inside
-G' and adds none, and sends V_target onto exactly the slots of the image that touch T.  The twin's own true edges,
-pulled back through phi, {(v, partner(phi(v)))}, are an edge set the module cannot tell from E_target.
+G' and adds none, and sends V_target onto exactly the slots of the image that touch T.  The twin's own
+true edges, pulled back through phi, {(v, partner(phi(v)))}, are an edge set the module cannot tell
+from E_target.
 phi = identity gives E_target itself; a symmetric G' (two legs of one apron) can be its own twin.
 
 ``equivalent_edge_sets`` lists the distinct edge sets; ``symmetric_edge_scores`` gives, over steps,
@@ -74,7 +75,7 @@ def equivalent_edge_sets(step) -> list[frozenset]:
     out = [truth]
     nodes = 0
 
-    def consistent(p: int, slot_map: dict, phi: dict, slots: dict) -> bool:
+    def consistent(slot_map: dict, phi: dict, slots: dict) -> bool:
         for s, s2 in slot_map.items():
             o = int(partner[s])
             touches_t = int(partner[s2]) >= 0 and part_of[partner[s2]] == target
@@ -109,7 +110,7 @@ def equivalent_edge_sets(step) -> list[frozenset]:
         p = parts[k]
         used = set(phi.values())
         for q, slot_map in maps[p].items():
-            if q in used or not consistent(p, slot_map, phi, slots):
+            if q in used or not consistent(slot_map, phi, slots):
                 continue
             phi[p] = q
             slots.update(slot_map)
