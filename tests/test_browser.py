@@ -4,7 +4,12 @@ nbval checks what the kernel prints; this checks what the browser shows.  A modu
 JupyterLab on loopback (free port, no token, every Jupyter/IPython directory in a temp folder),
 copies the notebooks there with their outputs stripped (the committed files are never opened, so
 autosave cannot write into the repo), opens each in its own headless Chromium page and starts
-Run > Run All Cells in all of them at once; each test then waits for its notebook and asserts:
+JupyterLab's own command ``notebook:run-all-cells`` (what Run > Run All Cells calls) in all of them
+at once, through the application object the lab exposes to the page (``expose_app_in_browser``):
+commands and their ids are JupyterLab's API and stay put across 4.x releases, while the menus'
+markup does not (4.7 gives "Run All Cells" the ARIA role ``menuitemcheckbox``).  Every wait is a
+wait for a state (the kernel idle, the command's promise settled, a drawn canvas), never a fixed
+sleep.  Each test then waits for its notebook and asserts:
 every code cell ran without an error output, the pythreejs view has a canvas on which the page
 itself created a WebGL context, that canvas shows a drawn scene (not one flat colour), and no
 widget error text is on the page.  Console errors are collected for failure messages only: the
@@ -45,11 +50,13 @@ NOTEBOOKS = ["01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
 WIDGET_ERRORS = ["Error displaying widget", "Click to show javascript error"]
 CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
                   "--disable-component-update", "--disable-sync"]
-SERVER_START_S = 60
-PAGE_READY_S = 90
-RUN_S = 400           # one notebook's Run All, counted from the test's start (07 takes ~1 min here)
-STOPPED_S = 10        # no cell queued or running for this long, yet some never ran: the run has stopped
-VIEW_S = 30           # the widget view after its cell has finished
+# Limits, not sleeps: each wait ends as soon as its state is reached.  Measured with a CPU burner on the
+# second core (both notebooks side by side): server ~SERVER_S s, kernels idle ~READY_S s, Run All ~RUN s;
+# each limit is several times that.
+SERVER_START_S = 120
+PAGE_READY_S = 180
+RUN_S = 900           # one notebook's Run All, counted from the test's start
+VIEW_S = 60           # the widget view drawn, after its cell has finished
 
 # Remember which kind of context the page itself first created on each canvas, so the check below
 # reads it without creating one (getContext on a bare canvas would make a fresh, empty context).
@@ -62,14 +69,14 @@ RECORD_CONTEXTS = """(() => {
   };
 })()"""
 
+# Every code cell's execution count and error outputs, read from the notebook's model (JupyterLab's API).
 CELL_STATE = r"""() => {
-  const prompts = Array.from(document.querySelectorAll('.jp-Notebook .jp-CodeCell .jp-InputArea-prompt'))
-    .map(e => e.textContent.trim());
-  // JupyterLab renders an error output as stderr text: a traceback tells it from a warning.
-  const errors = Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea-output'))
-    .map(e => e.textContent)
-    .filter(t => /Traceback \(most recent call last\)/.test(t))
-    .map(t => t.slice(-2000));
+  const panel = window.jupyterapp.shell.currentWidget;
+  const cells = panel.content.widgets.filter(c => c.model.type === 'code');
+  const prompts = cells.map(c => c.model.executionCount === null ? '[ ]:' : `[${c.model.executionCount}]:`);
+  const errors = cells.flatMap(c => c.model.outputs.toJSON())
+    .filter(o => o.output_type === 'error')
+    .map(o => `${o.ename}: ${o.evalue}\n` + (o.traceback || []).join('\n').replace(/\x1b\[[0-9;]*m/g, '').slice(-2000));
   return {prompts, errors};
 }"""
 
@@ -81,10 +88,29 @@ WEBGL_CANVASES = """() => Array.from(document.querySelectorAll('.jp-Notebook .jp
     return {index: i, type, width: c.width, height: c.height, lost: gl ? gl.isContextLost() : null};
   })"""
 
-# The status bar's kernel item of this notebook says "Python 3 (ipykernel) | Idle" once its kernel is
-# connected (the toolbar's execution indicator reads "idle" already before a kernel exists).
-KERNEL_IDLE = """name => Array.from(document.querySelectorAll('.jp-StatusBar-TextItem'))
-  .some(e => e.getAttribute('title') === 'Change kernel for ' + name && /\\| Idle$/.test(e.textContent.trim()))"""
+# The page's current widget is this notebook and its kernel is connected and idle (read from the
+# application's shell and session context, not from the status bar's text).
+KERNEL_IDLE = """name => {
+  const app = window.jupyterapp;
+  const panel = app && app.shell.currentWidget;
+  if (!panel || !panel.context || panel.context.path !== name || !panel.sessionContext) return false;
+  const kernel = panel.sessionContext.session && panel.sessionContext.session.kernel;
+  return panel.sessionContext.isReady && !!kernel && kernel.connectionStatus === 'connected' && kernel.status === 'idle';
+}"""
+
+# Run All through JupyterLab's command registry; its promise settles when the last cell has run (true)
+# or the run stopped at an error (false).  The outcome lands on window for the waits below.
+RUN_ALL = """() => {
+  const app = window.jupyterapp;
+  if (!app.commands.hasCommand('notebook:run-all-cells')) return 'JupyterLab has no command notebook:run-all-cells';
+  if (!app.commands.isEnabled('notebook:run-all-cells')) return 'notebook:run-all-cells is disabled';
+  window.__spsmRun = null;
+  app.commands.execute('notebook:run-all-cells').then(
+    ok => { window.__spsmRun = {settled: true, ok: ok !== false}; },
+    err => { window.__spsmRun = {settled: true, ok: false, error: String(err)}; });
+  return '';
+}"""
+RUN_SETTLED = "() => !!(window.__spsmRun && window.__spsmRun.settled)"
 
 HAS_WEBGL_CANVAS = """() => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea .jupyter-threejs canvas'))
   .some(c => ['webgl', 'webgl2', 'experimental-webgl'].includes(c.__spsmContext))"""
@@ -165,7 +191,7 @@ def lab(tmp_path_factory):
     log_path = home / "lab.log"
     cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip", "127.0.0.1", "--port", str(port),
            "--ServerApp.port_retries=0", "--ServerApp.token=", "--ServerApp.password=", "--allow-root",
-           f"--ServerApp.root_dir={work}"]
+           "--LabApp.expose_app_in_browser=True", f"--ServerApp.root_dir={work}"]
     with open(log_path, "wb") as log:
         server = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
     url = f"http://127.0.0.1:{port}"
@@ -241,8 +267,9 @@ def running(browser, lab):                              # browser first: a skip 
                             f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
             if page.locator(".jp-Dialog").count():
                 pytest.fail(f"{name}: a dialog is open before Run All: {page.locator('.jp-Dialog').first.text_content()}")
-            page.get_by_role("menuitem", name="Run", exact=True).click()
-            page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+            problem = page.evaluate(RUN_ALL)
+            if problem:
+                pytest.fail(f"{name}: cannot start Run All: {problem}")
         yield pages
     finally:
         for context in contexts:
@@ -258,28 +285,24 @@ def _output_text(page) -> str:
 
 
 def _wait_for_all_cells(page, lab, name: str) -> list[str]:
-    deadline, idle_since = time.monotonic() + RUN_S, None
-    while True:
+    """Wait for Run All's promise, then read every prompt: all numbered, none with an error output."""
+    try:
+        page.wait_for_function(RUN_SETTLED, timeout=RUN_S * 1000, polling=500)
+    except PlaywrightTimeout:
         state = page.evaluate(CELL_STATE)
-        prompts, errors = state["prompts"], state["errors"]
-        busy = any("*" in p for p in prompts)
-        if errors:
-            pytest.fail(f"{name}: a cell raised in the browser:\n{errors[0]}")
-        if prompts and all(re.fullmatch(r"\[\d+\]:", p) for p in prompts):
-            return prompts
-        if not busy and page.locator(".jp-Dialog").count():
-            pytest.fail(f"{name}: Run All Cells stopped at a dialog: {page.locator('.jp-Dialog').first.text_content()}")
-        if busy:
-            idle_since = None
-        elif idle_since is None:
-            idle_since = time.monotonic()
-        if idle_since and time.monotonic() - idle_since > STOPPED_S:
-            pytest.fail(f"{name}: Run All Cells stopped before the end; prompts {prompts}\n"
-                        f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
-        if time.monotonic() > deadline:
-            pytest.fail(f"{name}: not all cells ran within {RUN_S} s; prompts {prompts}\n"
-                        f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
-        page.wait_for_timeout(500)
+        pytest.fail(f"{name}: Run All did not finish within {RUN_S} s; prompts {state['prompts']}\n"
+                    f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+    outcome = page.evaluate("() => window.__spsmRun")
+    state = page.evaluate(CELL_STATE)
+    if state["errors"]:
+        pytest.fail(f"{name}: a cell raised in the browser:\n{state['errors'][0]}")
+    if page.locator(".jp-Dialog").count():
+        pytest.fail(f"{name}: Run All Cells stopped at a dialog: {page.locator('.jp-Dialog').first.text_content()}")
+    prompts = state["prompts"]
+    if not outcome["ok"] or not all(re.fullmatch(r"\[\d+\]:", p) for p in prompts):
+        pytest.fail(f"{name}: Run All Cells stopped before the end ({outcome}); prompts {prompts}\n"
+                    f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+    return prompts
 
 
 def _distinct_colours(png: bytes) -> tuple[int, float]:
@@ -315,8 +338,11 @@ def test_notebook_runs_in_jupyterlab_and_shows_a_webgl_view(running, lab, name):
     # The scene was drawn: the canvas as composited on screen has many colours, not just the background.
     canvas = page.locator(".jp-Notebook .jp-OutputArea .jupyter-threejs canvas").nth(canvases[0]["index"])
     canvas.scroll_into_view_if_needed()
-    page.wait_for_timeout(500)
-    colours, drawn = _distinct_colours(canvas.screenshot())
+    deadline = time.monotonic() + VIEW_S                # the first frames may still be coming
+    while True:
+        colours, drawn = _distinct_colours(canvas.screenshot())
+        if (colours >= 16 and drawn >= 0.01) or time.monotonic() > deadline:
+            break
     assert colours >= 16 and drawn >= 0.01, f"{name}: the WebGL canvas looks blank ({colours} colours, {drawn:.1%} drawn)"
 
     text = _output_text(page)
