@@ -13,7 +13,7 @@ sleep.  Each test then waits for its notebook and asserts:
 every code cell ran without an error output, the pythreejs view has a canvas on which the page
 itself created a WebGL context, that canvas shows a drawn scene (not one flat colour), and no
 widget error text is on the page.  Console errors are collected for failure messages only: the
-widget stack logs harmless ones (see shared/notes/jupyter-stack.md).
+widget stack logs harmless ones (version notices, a pythreejs "nestedDiff" TypeError).
 
 Needs Debian's ``chromium`` on PATH (``.ci/run`` installs it when missing; ``SPSM_CHROMIUM`` may name
 another binary) and Python ``playwright`` (the test extra), which drives that binary: its own browser

@@ -63,3 +63,4 @@ def test_bad_input_is_refused():
         evaluate_shapes("chair", [])
     with pytest.raises(SpsmError):
         evaluate_shapes("chair", ["not a shape"])
+

@@ -12,14 +12,14 @@ from .classifiers import (CATEGORY_CHECKPOINT, Classifier, PointNetConfig, load_
 from .frechet import frechet_distance
 from .nearest import Neighbour, chamfer, distance_matrix, nearest_shapes
 from .novelty import multi_source, novelty, structure_key
-from .paper import PAPER_TABLE1, paper_row
+from .paper import PAPER_TABLE1, PAPER_TABLE2, paper_row
 from .root import RootConfig, contact_pairs, is_rooted, root_check
 from .shapes import EvalShape, as_eval_shape, as_eval_shapes
 from .stability import StabilityConfig, is_stable, stability_checks
 from .table import evaluate_shapes, ground_truth_row, markdown_table, rounded
 
 __all__ = [
-    "CATEGORY_CHECKPOINT", "Classifier", "EvalShape", "Neighbour", "PAPER_TABLE1", "PointNetConfig", "RootConfig",
+    "CATEGORY_CHECKPOINT", "Classifier", "EvalShape", "Neighbour", "PAPER_TABLE1", "PAPER_TABLE2", "PointNetConfig", "RootConfig",
     "StabilityConfig", "as_eval_shape", "as_eval_shapes", "chamfer", "contact_pairs", "distance_matrix",
     "evaluate_shapes", "frechet_distance", "ground_truth_row", "is_rooted", "is_stable", "load_category_classifier",
     "markdown_table", "multi_source", "nearest_shapes", "novelty", "paper_row", "root_check", "rounded",

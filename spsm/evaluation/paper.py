@@ -84,3 +84,12 @@ def side_by_side_markdown(results: dict) -> str:
             cells = [f"{cell(row.get(k))} / {cell(paper[k])}" for k in PAPER_COLUMNS]
             lines.append(f"| {category} | {PAPER_NAME[method]} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+PAPER_TABLE2: dict[str, dict[str, float]] = {
+    "chair": {"attach_acc": 96.70, "avg_rank": 99.05, "edge_acc": 94.79},
+    "table": {"attach_acc": 92.32, "avg_rank": 99.14, "edge_acc": 92.82},
+    "storage": {"attach_acc": 87.46, "avg_rank": 99.08, "edge_acc": 85.38},
+    "lamp": {"attach_acc": 98.87, "avg_rank": 91.36, "edge_acc": 91.89},
+}
+"""The paper's Table 2 (Sec. 7, ``\\label{tab:component_ablation}``): each module alone, per category."""
