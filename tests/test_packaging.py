@@ -13,18 +13,22 @@ def _name(spec: str) -> str:
     return re.split(r"[<>=!~ \[]", spec.strip(), maxsplit=1)[0].lower()
 
 
-def test_pyproject_and_environment_list_the_same_dependencies():
-    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    wanted = {_name(d) for d in project["dependencies"] + project["optional-dependencies"]["test"]}
-    conda = set()
+def test_environment_installs_the_same_dependencies_through_the_lock():
+    """conda gives Python and CPU torch only; everything else is spsm[test] through constraints.txt."""
     text = (ROOT / "environment.yml").read_text()
+    conda = set()
     for line in text[text.index("dependencies:"):].splitlines():
         m = re.match(r"  - ([A-Za-z][A-Za-z0-9_.-]*)", line)   # top-level conda entries, not pip's
-        if m and m.group(1) not in ("pip", "python"):
+        if m:
             conda.add(m.group(1).lower())
-    pypi_name = {"pytorch": "torch", "playwright-python": "playwright"}   # conda-forge names that differ
-    conda = {pypi_name.get(n, n) for n in conda}
-    assert conda == wanted
+    assert conda == {"python", "pip", "pytorch"}
+    pip_lines = [line.strip() for line in text.splitlines() if line.startswith("      - ")]
+    assert pip_lines == ["- -c constraints.txt", "- -e .[test]"]
+    requires = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["requires-python"]
+    python = re.search(r"- python=(\S+)", text)[1]
+    from packaging.specifiers import SpecifierSet
+
+    assert python + ".0" in SpecifierSet(requires)
 
 
 def test_torch_range_admits_the_cpu_wheel_on_disk():
