@@ -25,10 +25,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from . import rules
 from .build import GraphBuilder
+from ..nn.how import one_to_one
 from .consistency import consistent_assignment
 from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
@@ -80,8 +80,7 @@ def assign_edges(p: np.ndarray, rng: np.random.Generator | None):
     if rng is None:
         if p.shape[0] == 1:                            # one target slot: its most probable partner
             return [(0, int(np.argmax(p[0])))]
-        rows, cols = linear_sum_assignment(-np.log(np.clip(p, 1e-9, 1)))
-        return [(int(r), int(c)) for r, c in zip(rows, cols)]
+        return one_to_one(p)
     free = list(range(p.shape[1]))
     pairs = []
     for r in rng.permutation(p.shape[0]):

@@ -20,6 +20,13 @@ from .encoder import SlotGraphEncoder
 from .mlp import mlp
 
 
+def one_to_one(p: np.ndarray) -> list[tuple[int, int]]:
+    """MAP edges (Sec. 5): the one-to-one assignment of rows (V_target) to columns (C_target's slots) that
+    maximises the summed log probability (ours: the paper does not say how pairs are chosen)."""
+    rows, cols = linear_sum_assignment(-np.log(np.clip(p, 1e-9, 1)))
+    return [(int(r), int(c)) for r, c in zip(rows, cols)]
+
+
 class HowModule(nn.Module):
     def __init__(self, rounds: int = 10, clique_rounds: int = 4, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
@@ -72,5 +79,5 @@ class HowModule(nn.Module):
         if len(v_target) == 1 and clique.num_slots == 1:
             return [(int(v_target[0]), 0)], [1.0], np.ones((1, 1))
         p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique])[0]).numpy()
-        rows, cols = linear_sum_assignment(-np.log(np.clip(p, 1e-9, 1)))
-        return [(int(v_target[r]), int(c)) for r, c in zip(rows, cols)], [float(p[r, c]) for r, c in zip(rows, cols)], p
+        pairs = one_to_one(p)
+        return [(int(v_target[r]), c) for r, c in pairs], [float(p[r, c]) for r, c in pairs], p

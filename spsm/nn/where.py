@@ -33,6 +33,20 @@ def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, num_segments:
     return torch.log(total.clamp_min(1e-30)) + top
 
 
+def sequence_log_prob(p_continue, p_next) -> float:
+    """log p(V_target | G') from its factors (Eq. where-to-attach, Sec. 5).
+
+    ``p_continue[i]`` is p_continue before pick i and, last, after the final pick (so one more than
+    ``p_next``); ``p_next[i]`` is p_next of pick i: sum_i log p_cont^i + log p_next^i, plus log(1 - p_cont).
+    """
+    p_continue, p_next = [float(p) for p in p_continue], [float(p) for p in p_next]
+    if len(p_continue) != len(p_next) + 1:
+        raise ValueError(f"p_continue needs one more factor than p_next (the stop), got {len(p_continue)} and "
+                         f"{len(p_next)}.")
+    picks = sum(np.log(c) + np.log(n) for c, n in zip(p_continue, p_next))
+    return float(picks + np.log1p(-p_continue[-1]))
+
+
 class WhereModule(nn.Module):
     def __init__(self, rounds: int = 10, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
