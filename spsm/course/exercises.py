@@ -198,7 +198,9 @@ def _describe(value) -> str:
     if isinstance(value, torch.Tensor):
         value = value.detach().numpy()
     if isinstance(value, np.ndarray):
-        return np.array2string(value, precision=4, threshold=30, suppress_small=True)
+        if value.size > 12:                     # big inputs by shape and first row: the case is seeded anyway
+            return f"array{value.shape} starting {np.array2string(value.reshape(-1)[:4], precision=3)}"
+        return np.array2string(value, precision=4, suppress_small=True)
     return repr(value)
 
 
