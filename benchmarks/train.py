@@ -20,8 +20,10 @@ import torch
 
 from spsm.data.toy import CATEGORIES
 from spsm.slots.cache import toy_graphs
-from spsm.train.config import ModelConfig, TrainConfig
-from spsm.train.loop import MODULES, bank_of, build_module, train_step
+from spsm.nn.build import MODULES, build_module
+from spsm.nn.config import ModelConfig
+from spsm.train.config import TrainConfig
+from spsm.train.loop import bank_of, train_step
 from spsm.train.samples import TeacherForcingSamples
 
 WARMUP = 5

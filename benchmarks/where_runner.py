@@ -22,9 +22,10 @@ import json
 import numpy as np
 import torch
 
-from spsm.nn.inspect import module_checkpoint, where_rollout
+from spsm.nn.checkpoint_path import checkpoint_path
+from spsm.nn.inspect import where_rollout
 from spsm.slots.cache import toy_graphs
-from spsm.train.modules_io import load_modules
+from spsm.nn.modules_io import load_modules
 from spsm.train.samples import make_step, part_neighbours
 
 
@@ -94,7 +95,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--split", default="test")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
-    where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
+    where = load_modules(args.checkpoint or checkpoint_path("chair"))[0]["where"]
     out = {"split": args.split, **runner_figures(where, toy_graphs("chair", args.split))}
     print(json.dumps(out, indent=1))
     return out

@@ -25,7 +25,8 @@ import numpy as np
 import torch
 
 from spsm.slots.cache import toy_graphs
-from spsm.train.config import ModelConfig, TrainConfig
+from spsm.nn.config import ModelConfig
+from spsm.train.config import TrainConfig
 from spsm.nn.where import WhereModule
 from spsm.train.loop import train_module
 from where_runner import runner_cases, runner_figures

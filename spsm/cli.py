@@ -11,7 +11,7 @@ import json
 import sys
 import time
 
-from . import __version__
+from ._version import __version__
 from .data.toy import CATEGORIES, DEFAULT_SEED
 from .errors import SpsmError, UnknownNameError
 
@@ -65,10 +65,10 @@ def cmd_toy_data(args) -> dict:
     """Regenerate the toy dataset from its seed; check it against the shipped files or write it."""
     import numpy as np
 
-    from .data.toy_io import TOY_DATA_DIR, generate_category, read_category, write_category
-    from pathlib import Path
+    from .data.locate import data_dir
+    from .data.toy_io import generate_category, read_category, write_category
 
-    out = Path(args.out) if args.out else TOY_DATA_DIR
+    out = data_dir(args.out)[0]
     result = {}
     for category in _categories(args.category):
         arrays = generate_category(category, seed=args.seed, progress=not args.quiet)
@@ -158,10 +158,12 @@ def cmd_train(args) -> dict:
 
     matplotlib.use("Agg")
     from .slots.cache import toy_graphs
-    from .train.config import ModelConfig, TrainConfig
-    from .train.loop import MODULES, train_module
-    from .train.checkpoint import CheckpointError, round_to_stored
-    from .train.modules_io import load_modules, save_modules
+    from .train.config import TrainConfig
+    from .nn.build import MODULES
+    from .nn.checkpoint import CheckpointError, round_to_stored
+    from .nn.config import ModelConfig
+    from .nn.modules_io import load_modules, save_modules
+    from .train.loop import train_module
     from .viz.still import plot_training_curves
 
     _check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
@@ -208,8 +210,8 @@ def cmd_eval_modules(args) -> dict:
     """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
     from pathlib import Path
 
+    from .nn.modules_io import load_modules
     from .slots.cache import toy_graphs
-    from .train.modules_io import load_modules
 
     _check_positive(eval_steps=args.eval_steps)
 
@@ -228,7 +230,8 @@ def cmd_generate(args) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
-    from .generate.model import checkpoint_path, load_pretrained
+    from .generate.model import load_pretrained
+    from .nn.checkpoint_path import checkpoint_path
     from .generate.output import write_generated
     from .viz.still import gallery
 

@@ -47,3 +47,7 @@ class PartNetError(DataFormatError):
     def __init__(self, reason: str, message: str):
         super().__init__(message)
         self.reason = reason
+
+
+class DataMissing(DataFormatError):
+    """A data file (toy data, slot graphs, a shipped checkpoint) is in none of the places spsm looks."""

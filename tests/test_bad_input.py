@@ -22,9 +22,9 @@ from spsm.data.partnet import convert_partnet, load_partnet_shape, read_split_li
 from spsm.data.toy_io import generate_category, write_category
 from spsm.errors import DataFormatError, GraphError, MeshError, PartNetError, ShapeRejected, SpsmError, \
     UnknownNameError
-from spsm.train.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
-from spsm.train.config import ModelConfig
-from spsm.train.loop import build_module
+from spsm.nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
+from spsm.nn.build import build_module
+from spsm.nn.config import ModelConfig
 
 from helpers import box, shape
 from partnet_fixture import box_obj, write_chair

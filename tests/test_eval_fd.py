@@ -6,10 +6,11 @@ import torch
 
 import spsm
 from spsm.errors import SpsmError
+from spsm.data.locate import find
 from spsm.evaluation import CATEGORY_CHECKPOINT, PointNetConfig, frechet_distance, load_category_classifier
 from spsm.evaluation.classifiers import Classifier, fit_pointnet
 from spsm.evaluation.pointnet import point_cloud
-from spsm.train.checkpoint import CheckpointError
+from spsm.nn.checkpoint import CheckpointError
 
 
 def test_fd_of_a_set_with_itself_is_zero_and_grows_with_a_shift():
@@ -26,7 +27,7 @@ def test_fd_rejects_mismatched_features():
 
 
 def test_the_shipped_classifier_loads_with_weights_only_and_knows_the_categories():
-    payload = torch.load(CATEGORY_CHECKPOINT, map_location="cpu", weights_only=True)
+    payload = torch.load(find(CATEGORY_CHECKPOINT), map_location="cpu", weights_only=True)
     assert payload["config"]["kind"] == "pointnet-category"
     assert all(v.dtype == torch.float16 for v in payload["states"]["pointnet"].values() if v.is_floating_point())
     model = load_category_classifier()

@@ -18,9 +18,10 @@ from spsm.generate.output import read_generated
 from spsm.generate.scoring import View, bank_nll
 from spsm.nn.what import mixture_nll
 from spsm.slots.cache import toy_graphs
-from spsm.train.config import ModelConfig, TrainConfig
+from spsm.nn.config import ModelConfig
+from spsm.train.config import TrainConfig
 from spsm.train.loop import train_module
-from spsm.train.modules_io import save_modules
+from spsm.nn.modules_io import save_modules
 
 SMALL = ModelConfig(rounds=2, clique_rounds=2, node_dim=16, graph_dim=32)
 
@@ -227,10 +228,11 @@ def test_batched_queries_match_the_modules_own_calls(trained):
 
 
 # ------------------------------------------------------------------------------ loading, files, command
-def test_load_pretrained_errors(tmp_path):
-    if not (spsm.generate.model.checkpoint_path("lamp")).exists():
-        with pytest.raises(PretrainedMissing, match="no trained checkpoint for 'lamp'"):
-            spsm.load_pretrained("lamp")
+def test_load_pretrained_errors(tmp_path, monkeypatch):
+    monkeypatch.setenv("SPSM_DATA", str(tmp_path))          # a data folder without checkpoints
+    with pytest.raises(PretrainedMissing, match="no trained checkpoint for 'lamp'.*named by SPSM_DATA"):
+        spsm.load_pretrained("lamp")
+    monkeypatch.delenv("SPSM_DATA")
     with pytest.raises(PretrainedMissing, match="does not exist"):
         load_pretrained(tmp_path / "nothing.pt")
     (tmp_path / "weights.pt").write_bytes(b"not a checkpoint")

@@ -18,6 +18,7 @@ from spsm.errors import SpsmError  # noqa: E402
 from spsm.metrics.modules import attach_accuracy, average_rank, edge_accuracy  # noqa: E402
 from spsm.nn import SlotGraphEncoder, batch_graphs  # noqa: E402
 from spsm.nn import inspect as ins  # noqa: E402
+from spsm.nn.checkpoint_path import checkpoint_path  # noqa: E402
 from spsm.nn.how import HowModule  # noqa: E402
 from spsm.nn.what import WhatModule  # noqa: E402
 from spsm.nn.where import WhereModule  # noqa: E402
@@ -223,14 +224,15 @@ def test_retrieval_row_is_gt_then_the_fig4_ranks(modules, chairs):
     assert all(c.clique.part_meshes[0] is not None for c in row)
 
 
-def test_module_checkpoint_finds_either_layout(tmp_path):
-    (tmp_path / "checkpoints" / "chair").mkdir(parents=True)
-    (tmp_path / "checkpoints" / "chair" / "modules.pt").write_bytes(b"x")
-    (tmp_path / "checkpoints" / "lamp.pt").write_bytes(b"x")
-    assert ins.module_checkpoint("chair", tmp_path) == tmp_path / "checkpoints" / "chair" / "modules.pt"
-    assert ins.module_checkpoint("lamp", tmp_path) == tmp_path / "checkpoints" / "lamp.pt"
+def test_checkpoint_path_finds_either_layout_and_prefers_what_spsm_train_writes(tmp_path):
+    (tmp_path / "chair").mkdir(parents=True)
+    (tmp_path / "chair" / "modules.pt").write_bytes(b"x")
+    (tmp_path / "chair.pt").write_bytes(b"x")
+    (tmp_path / "lamp.pt").write_bytes(b"x")
+    assert checkpoint_path("chair", tmp_path) == tmp_path / "chair" / "modules.pt"
+    assert checkpoint_path("lamp", tmp_path) == tmp_path / "lamp.pt"
     with pytest.raises(SpsmError, match="spsm train"):
-        ins.module_checkpoint("table", tmp_path)
+        checkpoint_path("table", tmp_path)
 
 
 def test_slot_label(table):

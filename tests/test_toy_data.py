@@ -5,14 +5,15 @@ import pytest
 
 import spsm
 from spsm.data.toy import CATEGORIES, SPLIT_SIZES
-from spsm.data.toy_io import TOY_DATA_DIR, generate_category, read_category
+from spsm.data.locate import packaged_data
+from spsm.data.toy_io import generate_category, read_category
 from spsm.slots.pruning import is_connected
 
 
 @pytest.mark.parametrize("category", CATEGORIES)
 def test_regenerating_from_the_seed_gives_the_shipped_file(category):
     fresh = generate_category(category)
-    shipped = read_category(TOY_DATA_DIR / f"{category}.npz")
+    shipped = read_category(packaged_data() / f"{category}.npz")
     for key, value in fresh.items():
         if key != "meta":
             assert np.array_equal(value, shipped[key]), key
@@ -26,7 +27,7 @@ def test_a_different_seed_gives_different_shapes():
 
 
 def test_shipped_files_stay_small():
-    total = sum(p.stat().st_size for p in TOY_DATA_DIR.glob("*.npz"))
+    total = sum(p.stat().st_size for p in packaged_data().glob("*.npz"))
     assert total <= 25_000_000
 
 

@@ -6,7 +6,7 @@ import sys
 
 import torch
 
-from spsm.train.modules_io import load_modules
+from spsm.nn.modules_io import load_modules
 
 
 def run(*argv):

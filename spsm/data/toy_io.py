@@ -15,10 +15,11 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from .. import __version__
+from .._version import __version__
 from ..errors import DataFormatError, UnknownNameError
 import trimesh
 
+from .locate import find
 from .npz import offsets, read_npz, write_npz
 
 from .primitives import primitive_mesh
@@ -28,7 +29,6 @@ from .toy import CATEGORIES, DEFAULT_SEED, HIERARCHY, SPLIT_SIZES, SPLITS, gener
 FORMAT_VERSION = 1          # primitives only: the toy files
 MESH_FORMAT_VERSION = 2     # format 1 plus the mesh block; written only when some part is a mesh
 MESH = 2                    # part_kind of a part stored as its own triangle mesh (real data)
-TOY_DATA_DIR = Path(__file__).resolve().parents[2] / "toy_data"
 
 
 def check_category(category: str) -> str:
@@ -202,9 +202,10 @@ def toy_shape(category: str, index: int, seed: int = DEFAULT_SEED) -> Shape:
 def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:
     """The toy shapes of one category and split (``"train"``, ``"val"``, ``"test"``).
 
-    ``root`` is a folder of category files in the toy_data format; the shipped one by default.
+    ``root`` is a folder of category files in the toy_data format; by default the folder ``SPSM_DATA``
+    names, else the packaged data (``spsm.data.locate``).
     """
     check_category(category)
     check_split(split)
-    root = TOY_DATA_DIR if root is None else Path(root)
-    return shapes_from_arrays(read_category(root / f"{category}.npz"), split)
+    path = find(f"{category}.npz", root, "toy data file", "write it with `spsm toy-data --write` or `spsm partnet`")
+    return shapes_from_arrays(read_category(path), split)

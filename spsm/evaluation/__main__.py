@@ -1,7 +1,7 @@
 """``python -m spsm.evaluation classifier [--write]`` and ``python -m spsm.evaluation ground-truth``.
 
 - ``classifier``: retrain the category PointNet from its seed (a few minutes on one core); with
-  ``--write`` it replaces ``toy_data/checkpoints/pointnet-category.pt`` (or ``--out``).
+  ``--write`` it replaces ``checkpoints/pointnet-category.pt`` of the data folder (``spsm.data.locate``) or ``--out``.
 - ``ground-truth``: the reference row of Table 1 (the toy test split) for one category or all.
 Both print one JSON object last with ``--json``.
 """
@@ -24,7 +24,7 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("classifier", help="retrain the shipped category PointNet")
     c.add_argument("--write", action="store_true", help="write the checkpoint (default: train and report only)")
-    c.add_argument("--out", default=None, help="checkpoint path (default: toy_data/checkpoints/pointnet-category.pt)")
+    c.add_argument("--out", default=None, help="checkpoint path (default: checkpoints/pointnet-category.pt of the data folder)")
     c.add_argument("--epochs", type=int, default=None)
     c.add_argument("--seed", type=int, default=0)
     g = sub.add_parser("ground-truth", help="the ground-truth row of Table 1")
@@ -38,13 +38,14 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     try:
         if args.command == "classifier":
+            from ..data.locate import data_path
             from .classifiers import CATEGORY_CHECKPOINT, PointNetConfig, train_category_classifier
 
             config = PointNetConfig(seed=args.seed, **({"epochs": args.epochs} if args.epochs else {}))
             model = train_category_classifier(config, progress=not args.quiet)
             info = {k: v for k, v in model.info.items() if k != "history"}
             if args.write:
-                info["written"] = str(model.save(args.out or CATEGORY_CHECKPOINT))
+                info["written"] = str(model.save(args.out or data_path(CATEGORY_CHECKPOINT)))
             result = info
         else:
             from .table import ground_truth_row, rounded

@@ -26,13 +26,14 @@ import torch.nn.functional as F
 from tqdm.auto import tqdm
 
 from ..data.toy import CATEGORIES
-from ..data.toy_io import TOY_DATA_DIR
+from ..data.locate import data_path, find
 from ..errors import SpsmError
-from ..train.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
+from ..nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
 from .pointnet import PointNet, point_clouds
 from .shapes import as_eval_shapes
 
-CATEGORY_CHECKPOINT = TOY_DATA_DIR / "checkpoints" / "pointnet-category.pt"
+CATEGORY_CHECKPOINT = Path("checkpoints") / "pointnet-category.pt"
+"""The category classifier's file, relative to a data folder (``spsm.data.locate``)."""
 REAL, GENERATED = 0, 1
 
 
@@ -211,16 +212,20 @@ def train_category_classifier(config: PointNetConfig = PointNetConfig(), root=No
     return model
 
 
-def write_category_classifier(path=CATEGORY_CHECKPOINT, config: PointNetConfig = PointNetConfig(),
+def write_category_classifier(path=None, config: PointNetConfig = PointNetConfig(),
                               progress: bool = True) -> tuple[Path, dict]:
-    """Retrain the shipped category classifier from its seed and write it; returns (path, info)."""
+    """Retrain the shipped category classifier from its seed and write it (by default over the data
+    folder's ``checkpoints/pointnet-category.pt``); returns (path, info)."""
     model = train_category_classifier(config, progress=progress)
-    return model.save(path), model.info
+    return model.save(data_path(CATEGORY_CHECKPOINT) if path is None else path), model.info
 
 
 def load_category_classifier(path=None) -> Classifier:
-    """The shipped category classifier (or the one at ``path``)."""
-    return Classifier.load(CATEGORY_CHECKPOINT if path is None else path, "pointnet-category")
+    """The shipped category classifier (found by ``spsm.data.locate``), or the one at ``path``."""
+    if path is None:
+        path = find(CATEGORY_CHECKPOINT, what="category classifier",
+                    make="retrain it with `python -m spsm.evaluation classifier --write`")
+    return Classifier.load(path, "pointnet-category")
 
 
 def train_realism_classifier(real_shapes, generated_shapes, config: PointNetConfig = PointNetConfig(),

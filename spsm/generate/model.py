@@ -1,6 +1,6 @@
 """``spsm.load_pretrained``: trained where / what / how modules + bank + outlier models, ready to generate.
 
-    model = spsm.load_pretrained("chair")          # toy_data/checkpoints/chair.pt, or a path
+    model = spsm.load_pretrained("chair")          # the shipped chair checkpoint, or a path
     shapes = model.generate(n=8, seed=0)           # accepted shapes: .graph, .assembled, .trace
     report = model.run(n=8, seed=0)                # the same, with attempts and rejections by reason
 
@@ -22,10 +22,12 @@ from tqdm.auto import tqdm
 from ..assembly.optimize import one_thread   # module queries are small tensors: one thread is faster
 from ..config import AssemblyConfig
 from ..data.toy import CATEGORIES
-from ..data.toy_io import TOY_DATA_DIR, check_category
+from ..data.toy_io import check_category
 from ..errors import SpsmError
+from ..nn.checkpoint import CheckpointError, PretrainedMissing
+from ..nn.checkpoint_path import checkpoint_path
+from ..nn.modules_io import load_modules
 from ..slots.cache import toy_graphs
-from ..train.checkpoint import CheckpointError
 from .bank import RetrievalBank
 from .driver import run_lockstep
 from .loop import Attempt, GenerationOptions
@@ -33,8 +35,6 @@ from .outliers import OutlierModel
 from .scoring import BankScorer
 from .sources import SourceStore
 from .symmetry import ApproxSymmetry
-
-CHECKPOINT_DIR = TOY_DATA_DIR / "checkpoints"
 
 WAVE = 8
 """Not in the paper: attempts run in lockstep per wave (``driver.py``); part of what a seed means."""
@@ -45,10 +45,6 @@ MAX_ATTEMPTS_PER_SHAPE = 25
 ASSEMBLY = AssemblyConfig(restarts=0)
 """Generated graphs mix parts of several shapes, so no pose makes every slot touch exactly and the
 restart test of the assembly optimizer (RMS residual) would always fire: one attempt each."""
-
-
-class PretrainedMissing(CheckpointError):
-    """No trained checkpoint exists (yet) where ``load_pretrained`` looked."""
 
 
 @dataclass
@@ -184,14 +180,6 @@ class GenerationModel:
 
 
 # ------------------------------------------------------------------------------------ loading
-def checkpoint_path(category: str, folder=None) -> Path:
-    """A category's checkpoint in ``folder`` (default ``toy_data/checkpoints``): ``<category>.pt``, or
-    ``<category>/modules.pt`` as ``spsm train --out`` writes it; the first when neither exists."""
-    folder = CHECKPOINT_DIR if folder is None else Path(folder)
-    flat, nested = folder / f"{check_category(category)}.pt", folder / category / "modules.pt"
-    return nested if nested.exists() and not flat.exists() else flat
-
-
 def _category_of(path: Path, category: str | None) -> str:
     if category is not None:
         return check_category(category)
@@ -206,16 +194,12 @@ def load_pretrained(category_or_path, category: str | None = None, data=None) ->
     """A ``GenerationModel`` from a shipped category checkpoint ("chair") or a checkpoint file.
 
     ``data``: a folder in the toy_data format whose ``graphs/<category>.npz`` train split is the
-    bank (default: the shipped toy data).  A missing checkpoint raises ``PretrainedMissing``.
+    bank (default: the shipped toy data).  A category's checkpoint is found by
+    ``spsm.nn.checkpoint_path.checkpoint_path``; a missing checkpoint raises ``PretrainedMissing``.
     """
-    from ..train.modules_io import load_modules
-
     if str(category_or_path) in CATEGORIES:
         category = str(category_or_path)
         path = checkpoint_path(category)
-        if not path.exists():
-            raise PretrainedMissing(f"no trained checkpoint for {category!r} at {path} yet; train one with "
-                                    f"`spsm train --category {category}` and pass its path.")
     else:
         path = Path(category_or_path)
         if not path.exists():

@@ -11,8 +11,7 @@ in the open so that a picture can show it:
   with the full p_next distribution at every step, and the factors of p(V_target | G');
 - ``rank_bank``: the what module's ranking of the whole bank for one step (Sec. 7 Avg Rank, Fig. 4);
 - ``with_meshes`` / ``retrieval_row``: meshes for point-free graphs (``toy_data/graphs``) and the
-  Fig. 4 row of candidates at ranks 1 / 2 / 5 / 25 / 50 %;
-- ``module_checkpoint``: where a category's trained modules are shipped.
+  Fig. 4 row of candidates at ranks 1 / 2 / 5 / 25 / 50 %.
 """
 
 from __future__ import annotations
@@ -24,29 +23,12 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..data.toy_io import TOY_DATA_DIR, check_category
 from ..errors import SpsmError
 from .batch import GraphBatch, batch_graphs
 from .what import mixture_nll
 
 FIG4_RANKS = (1, 2, 5, 25, "50%")
 """The candidates of the paper's Fig. 4: ranked 1st, 2nd, 5th, 25th and at the 50th percentile."""
-
-
-# ------------------------------------------------------------------------------ checkpoints
-def module_checkpoint(category: str, root=None) -> Path:
-    """The shipped where / what / how checkpoint of a category.
-
-    ``toy_data/checkpoints/<category>/modules.pt`` (what ``spsm train --out toy_data/checkpoints``
-    writes) or ``toy_data/checkpoints/<category>.pt``; the first that exists.
-    """
-    base = (TOY_DATA_DIR if root is None else Path(root)) / "checkpoints"
-    check_category(category)
-    for path in (base / category / "modules.pt", base / f"{category}.pt"):
-        if path.exists():
-            return path
-    raise SpsmError(f"no trained modules for {category!r} in {base}; train them with "
-                    f"`spsm train --category {category} --out {base}`.")
 
 
 # ------------------------------------------------------------------------------ encoder (Sec. 4.3)
@@ -413,7 +395,7 @@ def retrieval_row(ranking: Ranking, bank, shapes, ranks=FIG4_RANKS) -> list[Cand
     return out
 
 
-__all__ = ["FIG4_RANKS", "EncoderTrace", "Ranking", "WhereStep", "Candidate", "module_checkpoint", "trace_encoder",
+__all__ = ["FIG4_RANKS", "EncoderTrace", "Ranking", "WhereStep", "Candidate", "trace_encoder",
            "permute_slots", "reachable", "rounds_to_reach_all", "receptive_field", "where_distribution", "where_rollout", "where_factors", "rank_bank",
            "rank_label", "slot_label", "bank_embeddings", "attach_hits", "pca_2d", "PairMatrix", "pair_matrix",
            "edge_hits", "with_meshes", "retrieval_row"]

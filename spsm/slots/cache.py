@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from .. import __version__
+from .._version import __version__
 from ..data.npz import offsets, read_npz, write_npz
 from ..data.toy import SPLITS
-from ..data.toy_io import TOY_DATA_DIR, check_category, check_split, load_toy
+from ..data.locate import data_path, find
+from ..data.toy_io import check_category, check_split, load_toy
 from ..errors import ShapeRejected
 from .extract import extract_slot_graph
 from .graph import SlotGraph
@@ -82,7 +83,8 @@ def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
 
 
 def graphs_path(category: str, root=None) -> Path:
-    return (TOY_DATA_DIR if root is None else Path(root)) / "graphs" / f"{check_category(category)}.npz"
+    """Where ``write_toy_graphs`` writes a category's graphs: ``graphs/<category>.npz`` of the data folder."""
+    return data_path(Path("graphs") / f"{check_category(category)}.npz", root)
 
 
 def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
@@ -101,4 +103,6 @@ def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
 def toy_graphs(category: str, split: str, root=None) -> list[SlotGraph]:
     """The shipped slot graphs (without points) of one toy split."""
     check_split(split)
-    return load_graphs(graphs_path(category, root), split)
+    path = find(Path("graphs") / f"{check_category(category)}.npz", root, "slot-graph file",
+                "write it with `spsm graphs`")
+    return load_graphs(path, split)

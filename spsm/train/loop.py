@@ -16,24 +16,30 @@ import torch
 from tqdm.auto import tqdm
 
 from ..metrics.modules import attach_accuracy, average_rank, edge_accuracy
-from ..nn.how import HowModule
-from ..nn.what import WhatModule
-from ..nn.where import WhereModule
-from .config import ModelConfig, TrainConfig
+from ..nn.build import build_module
+from ..nn.config import ModelConfig
+from .config import TrainConfig
 from .samples import TeacherForcingSamples, fixed_steps
 
-MODULES = ("where", "what", "how")
-METRIC = {"where": "attach_acc", "what": "avg_rank", "how": "edge_acc"}
+
+@dataclass(frozen=True)
+class Objective:
+    """How one module trains and is scored: its Sec. 7 metric and its teacher-forcing loss."""
+
+    metric: str                  # the metric's key in checkpoints and command output
+    score: object                # (module, steps, bank) -> the metric, 0-100
+    loss: object                 # (module, steps, bank, rng, tc) -> the loss tensor
 
 
-def build_module(name: str, mc: ModelConfig) -> torch.nn.Module:
-    if name == "where":
-        return WhereModule(mc.rounds, mc.node_dim, mc.graph_dim)
-    if name == "what":
-        return WhatModule(mc.rounds, mc.clique_rounds, mc.emb_dim, mc.components, mc.margin, mc.node_dim, mc.graph_dim)
-    if name == "how":
-        return HowModule(mc.rounds, mc.clique_rounds, mc.node_dim, mc.graph_dim)
-    raise ValueError(f"unknown module {name!r}; choose one of {', '.join(MODULES)}.")
+OBJECTIVES = {
+    "where": Objective("attach_acc", lambda m, steps, bank: attach_accuracy(m, steps),
+                       lambda m, steps, bank, rng, tc: m.loss(steps, rng)),
+    "what": Objective("avg_rank", lambda m, steps, bank: average_rank(m, steps, bank),
+                      lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard)),
+    "how": Objective("edge_acc", lambda m, steps, bank: edge_accuracy(m, steps),
+                     lambda m, steps, bank, rng, tc: m.loss(steps, rng, tc.how_extra_slots)),
+}
+METRIC = {name: o.metric for name, o in OBJECTIVES.items()}
 
 
 def bank_of(graphs) -> list:
@@ -42,25 +48,13 @@ def bank_of(graphs) -> list:
 
 
 def score_module(name: str, module, steps, bank=None) -> float:
-    if name == "where":
-        return attach_accuracy(module, steps)
-    if name == "what":
-        return average_rank(module, steps, bank)
-    return edge_accuracy(module, steps)
-
-
-def _loss(name, module, steps, bank, rng, tc: TrainConfig):
-    if name == "where":
-        return module.loss(steps, rng)
-    if name == "what":
-        return module.loss(steps, bank, rng, tc.negatives, tc.semi_hard)
-    return module.loss(steps, rng, tc.how_extra_slots)
+    return OBJECTIVES[name].score(module, steps, bank)
 
 
 def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConfig) -> float:
     """Optimisation step ``k``: batch k of ``samples``, the module's loss, backward, clipping, Adam; the loss."""
     steps = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
-    loss = _loss(name, module, steps, bank, rng, tc)
+    loss = OBJECTIVES[name].loss(module, steps, bank, rng, tc)
     opt.zero_grad()
     loss.backward()
     torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)

@@ -6,13 +6,17 @@ from pathlib import Path
 
 import torch
 
-from .. import __version__
+from .._version import __version__
 from ..data.atomic import atomic_path
 from ..errors import SpsmError
 
 
 class CheckpointError(SpsmError):
     """A checkpoint is missing, corrupt, unsafe or made for another configuration."""
+
+
+class PretrainedMissing(CheckpointError):
+    """No trained checkpoint exists (yet) where spsm looked."""
 
 
 def save_checkpoint(path, states: dict, config: dict, extra: dict | None = None, half: bool = True) -> Path:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .build import MODULES, build_module
 from .checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
 from .config import ModelConfig
-from .loop import MODULES, build_module
 
 
 def save_modules(path, modules: dict, model_config: ModelConfig, metrics: dict | None = None) -> Path:

@@ -1,0 +1,72 @@
+"""Where spsm finds its data: the toy dataset, slot graphs, shipped checkpoints and notebooks.
+
+One rule for every file: an explicit folder (``data=`` in Python, ``--data`` on the command line)
+first, then the folder the environment variable ``SPSM_DATA`` names, then the data packaged with
+spsm.  A folder, wherever it comes from, has the ``toy_data`` layout: ``<category>.npz``,
+``graphs/<category>.npz`` and ``checkpoints/``.
+
+The packaged data is ``spsm/toy_data`` inside an installed wheel (pyproject.toml maps the
+repository's ``toy_data/`` there) and ``toy_data/`` beside the package in a clone or an editable
+install; the notebooks likewise.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..errors import DataMissing
+
+ENV = "SPSM_DATA"
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def _packaged(name: str) -> Path:
+    """``spsm/<name>`` when installed from a wheel, else ``<name>/`` of the source tree."""
+    for path in (_PACKAGE / name, _PACKAGE.parent / name):
+        if path.is_dir():
+            return path
+    return _PACKAGE / name
+
+
+def packaged_data() -> Path:
+    """The toy data shipped with spsm."""
+    return _packaged("toy_data")
+
+
+def packaged_notebooks() -> Path:
+    """The course notebooks shipped with spsm (with their outputs and ``sanitize.cfg``)."""
+    return _packaged("notebooks")
+
+
+def data_dir(data=None) -> tuple[Path, str]:
+    """(folder, how it was chosen): ``data``, else ``$SPSM_DATA``, else the packaged data."""
+    if data is not None:
+        return Path(data), "given by data= / --data"
+    if os.environ.get(ENV):
+        return Path(os.environ[ENV]), f"named by {ENV}"
+    return packaged_data(), "the packaged data"
+
+
+def data_path(relative, data=None) -> Path:
+    """The path of ``relative`` in the chosen data folder (which need not exist: files to write)."""
+    return data_dir(data)[0] / relative
+
+
+def find(relative, data=None, what: str = "data file", make: str | None = None) -> Path:
+    """The existing file ``relative`` of the chosen data folder, or one sentence naming all three places.
+
+    ``what`` names the kind of file, ``make`` how to make it (both for the error).
+    """
+    folder, why = data_dir(data)
+    path = folder / relative
+    if path.exists():
+        return path
+    raise DataMissing(missing_message(f"{what} {relative}", folder, why, make))
+
+
+def missing_message(thing: str, folder: Path, why: str, make: str | None = None) -> str:
+    """"<thing> does not exist in <folder> (<why>); ..." with the lookup order and the fix."""
+    fix = f"; or {make}" if make else ""
+    return (f"{thing} does not exist in {folder} ({why}); spsm looks in data= / --data DIR first, "
+            f"then in the folder {ENV} names, then in its packaged data ({packaged_data()}){fix}.")

@@ -1,0 +1,30 @@
+"""The one rule for where a category's where / what / how checkpoint lies in a folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..data.locate import data_dir, missing_message
+from ..data.toy_io import check_category
+from .checkpoint import PretrainedMissing
+
+
+def checkpoint_path(category: str, folder=None) -> Path:
+    """The checkpoint of ``category`` in ``folder``: ``<category>/modules.pt`` (what ``spsm train`` writes
+    and the package ships) if it exists, else ``<category>.pt``.
+
+    Without ``folder``: the ``checkpoints/`` folder of the data folder (``$SPSM_DATA``, else the
+    packaged data; ``spsm.data.locate``).  Neither file there raises ``PretrainedMissing``.
+    """
+    check_category(category)
+    if folder is None:
+        base, why = data_dir()
+        base, why = base / "checkpoints", f"the checkpoints of {why}"
+    else:
+        base, why = Path(folder), "given as the checkpoint folder"
+    for path in (base / category / "modules.pt", base / f"{category}.pt"):
+        if path.exists():
+            return path
+    raise PretrainedMissing("no trained checkpoint for " + repr(category) + ": " + missing_message(
+        f"{category}/modules.pt or {category}.pt", base, why,
+        f"train one with `spsm train --category {category} --out {base}`"))
