@@ -22,6 +22,7 @@ dependencies:
   - nbval>=0.11
   - jupyterlab>=4
   - nbstripout>=0.7
+  - setuptools>=77
   - playwright-python>=1.44    # PyPI's playwright; the browser test also needs a system chromium on PATH
   - pip:
       - -e .[test]

@@ -23,14 +23,13 @@ from collections import Counter
 
 import torch
 
-from spsm.cli import EVAL_SEED
 from spsm.data.toy import CATEGORIES
 from spsm.metrics.edge_symmetry import symmetric_edge_scores
+from spsm.metrics.protocol import test_steps
 from spsm.nn.checkpoint_path import checkpoint_path
 from spsm.nn.inspect import pair_matrix
 from spsm.slots.cache import toy_graphs
 from spsm.nn.modules_io import load_modules
-from spsm.train.samples import fixed_steps
 
 
 def miss_kind(step) -> str:
@@ -45,7 +44,7 @@ def one_part(step) -> bool:
 
 def category_misses(category: str, steps: int, top: int = 5) -> dict:
     how = load_modules(checkpoint_path(category))[0]["how"]
-    test = fixed_steps(toy_graphs(category, "test"), steps, EVAL_SEED + 2)     # spsm eval-modules' steps
+    test = test_steps(toy_graphs(category, "test"), steps)     # spsm eval-modules' steps
     chosen = [pair_matrix(how, s) for s in test]
     hits = [c.correct for c in chosen]
 

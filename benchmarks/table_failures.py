@@ -28,7 +28,6 @@ from spsm.evaluation.shapes import as_eval_shapes
 from spsm.evaluation.stability import stability_checks
 from spsm.generate.model import load_pretrained
 from spsm.slots.cache import toy_graphs
-from spsm.train.samples import partner_of
 
 
 def star_type(graph, part: int) -> str:
@@ -46,7 +45,7 @@ def source_star_type(sources, entry, bank) -> str:
 def diagonal_aprons(graph) -> int:
     """Aprons whose two legs touch top slots that differ in the sign of both x and z (in the top's frame)."""
     labels = graph.part_labels
-    partner = partner_of(graph)                      # -1 for a slot with no contact edge
+    partner = graph.partners                         # -1 for a slot with no contact edge
     part_of = lambda v: int(graph.slot_part[v])
     centres = graph.slot_centres_local()
     count = 0

@@ -18,7 +18,8 @@ import trimesh
 
 import spsm
 from spsm.cli import main
-from spsm.data.partnet import convert_partnet, load_partnet_shape, read_split_lists
+from spsm.data.partnet import load_partnet_shape, read_split_lists
+from spsm.slots.partnet import convert_partnet
 from spsm.data.toy_io import generate_category, write_category
 from spsm.errors import DataFormatError, GraphError, MeshError, PartNetError, ShapeRejected, SpsmError, \
     UnknownNameError

@@ -8,13 +8,13 @@ import torch
 from spsm.nn.how import HowModule
 from spsm.nn.what import WhatModule, mixture_nll, triplet_loss
 from spsm.nn.where import WhereModule, segment_logsumexp
-from spsm.train.samples import TeacherForcingSamples, partner_of
+from spsm.train.samples import TeacherForcingSamples
 
 
 def test_samples_really_attach_the_target_clique_at_v_target(toy_graphs):
     _, graphs = toy_graphs("chair", 6)
     samples = TeacherForcingSamples(graphs, seed=3, length=60)
-    partner = {g.name: partner_of(g) for g in graphs}
+    partner = {g.name: g.partners for g in graphs}
     for i in range(len(samples)):
         s = samples[i]
         g = s.graph

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import spsm
-from spsm.data.partnet import convert_partnet, finest_parts, load_partnet_shape, read_split_lists
+from spsm.data.partnet import finest_parts, load_partnet_shape, read_split_lists
+from spsm.slots.partnet import convert_partnet
 from spsm.cli import main
 from spsm.data.toy_io import MESH, _record_arrays, generate_category, read_category, shapes_from_arrays
 from spsm.errors import PartNetError

@@ -23,7 +23,8 @@ def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
     payload = torch.load(trained["checkpoint"], weights_only=True)      # data, not code
     assert set(payload["states"]) == {"where", "what", "how"} and payload["config"]["model"]["rounds"] == 10
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
-    assert evaluated == {k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
+    assert evaluated == {**{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
+                         "checkpoint": trained["checkpoint"], "checkpoints": str(tmp_path)}
     modules, config, metrics = load_modules(trained["checkpoint"])
     assert metrics["edge_acc"] == trained["edge_acc"] and not any(m.training for m in modules.values())
 
@@ -50,7 +51,8 @@ def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
     # the stored metrics describe the merged file: eval-modules reproduces them
     # (at eval-modules' default seed, whichever seed trained)
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
-    assert evaluated == {k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
+    assert {k: evaluated[k] for k in ("attach_acc", "avg_rank", "edge_acc")} == \
+        {k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
 
 
 def test_update_without_a_checkpoint_says_so(tmp_path):
@@ -77,3 +79,14 @@ def test_resume_needs_one_named_module(tmp_path):
     out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--resume", "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert out.returncode == 2 and "--resume continues one module" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_eval_modules_without_a_trained_checkpoint_scores_the_shipped_one(tmp_path):
+    from spsm.nn.checkpoint_path import checkpoint_path
+
+    out = subprocess.run([sys.executable, "-m", "spsm", "eval-modules", "--category", "lamp", "--eval-steps", "4",
+                          "--json", "--quiet"], capture_output=True, text=True, cwd=tmp_path)     # no out/checkpoints here
+    assert out.returncode == 0, out.stderr
+    evaluated = json.loads(out.stdout.strip().splitlines()[-1])
+    assert evaluated["checkpoints"] == "shipped" and evaluated["checkpoint"] == str(checkpoint_path("lamp"))
+    assert 0 <= evaluated["edge_acc"] <= 100

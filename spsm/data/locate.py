@@ -7,7 +7,7 @@ spsm.  A folder, wherever it comes from, has the ``toy_data`` layout: ``<categor
 
 The packaged data is ``spsm/toy_data`` inside an installed wheel (pyproject.toml maps the
 repository's ``toy_data/`` there) and ``toy_data/`` beside the package in a clone or an editable
-install; the notebooks likewise.
+install; the notebooks (``notebooks/``) and the committed Table 1 (``benchmarks/results/``) likewise.
 """
 
 from __future__ import annotations
@@ -21,22 +21,27 @@ ENV = "SPSM_DATA"
 _PACKAGE = Path(__file__).resolve().parents[1]
 
 
-def _packaged(name: str) -> Path:
-    """``spsm/<name>`` when installed from a wheel, else ``<name>/`` of the source tree."""
-    for path in (_PACKAGE / name, _PACKAGE.parent / name):
+def _packaged(installed: str, source: str) -> Path:
+    """``spsm/<installed>`` when installed from a wheel, else ``<source>`` of the source tree."""
+    for path in (_PACKAGE / installed, _PACKAGE.parent / source):
         if path.is_dir():
             return path
-    return _PACKAGE / name
+    return _PACKAGE / installed
 
 
 def packaged_data() -> Path:
     """The toy data shipped with spsm."""
-    return _packaged("toy_data")
+    return _packaged("toy_data", "toy_data")
 
 
 def packaged_notebooks() -> Path:
     """The course notebooks shipped with spsm (with their outputs and ``sanitize.cfg``)."""
-    return _packaged("notebooks")
+    return _packaged("notebooks", "notebooks")
+
+
+def packaged_results() -> Path:
+    """The committed benchmark results (``table.json``: Table 1 on the toy data)."""
+    return _packaged("results", "benchmarks/results")
 
 
 def data_dir(data=None) -> tuple[Path, str]:

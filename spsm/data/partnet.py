@@ -2,9 +2,10 @@
 
 A PartNet shape folder ``<root>/<anno_id>/`` holds ``result_after_merging.json`` (a list with one
 root node; a node has ``"text"``, ``"id"``, optional ``"objs"`` and optional ``"children"``) and
-``objs/<name>.obj``.  ``load_partnet_shape`` reads one folder; ``convert_partnet`` turns a whole
-category into one file of the toy_data format (parts stored as meshes), so that every command that
-takes ``--data DIR`` runs on it unchanged.
+``objs/<name>.obj``.  ``load_partnet_shape`` reads one folder; ``spsm.slots.partnet.convert_partnet``
+runs the geometric filters (slot-graph extraction) on each and writes a whole category as one file of
+the toy_data format (parts stored as meshes), so that every command that takes ``--data DIR`` runs on
+it unchanged.
 
 The filters of supp. A, in the order they run:
 
@@ -14,7 +15,8 @@ The filters of supp. A, in the order they run:
 - "too-few-parts" / "too-many-parts" (supp. A: "only 1 part or more than 30 parts"), counted on
   the finest level after the rule above, before any mesh is read;
 - "floating-geometry" (DBSCAN) and "disconnected" (adjacency), by running slot-graph extraction
-  itself (``spsm.slots.filters``), so a converted shape is one that extraction accepts.
+  itself (``spsm.slots.filters``, in ``spsm.slots.partnet``), so a converted shape is one that
+  extraction accepts.
 
 Shapes keep PartNet's orientation (y up) and size; they are moved to stand on y = 0, centred in x
 and z (the ``Shape`` convention).  Hierarchy nodes are named by their semantic path
@@ -24,22 +26,18 @@ and z (the ``Shape`` convention).  Hierarchy nodes are named by their semantic p
 from __future__ import annotations
 
 import json
-import tempfile
-from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import trimesh
-from tqdm.auto import tqdm
 
 from ..config import ExtractionConfig
-from ..errors import MeshError, PartNetError, ShapeRejected, SpsmError, UnknownNameError
-from ..slots.extract import extract_slot_graph
+from ..errors import MeshError, PartNetError, ShapeRejected, UnknownNameError
 from ..slots.filters import check_part_count
 from .shape import Shape
 from .toy import SPLITS
-from .toy_io import MESH, _record_arrays, hierarchy_tree, write_category
+from .toy_io import hierarchy_tree
 
 HIERARCHY_FILE = "result_after_merging.json"
 # PartNet category -> (spsm category, text of PartNet's root node)
@@ -47,7 +45,6 @@ CATEGORIES = {"Chair": ("chair", "chair"), "Table": ("table", "table"),
               "StorageFurniture": ("storage", "storage_furniture"), "Lamp": ("lamp", "lamp")}
 # Supp. A: "For the chairs and tables dataset, we reject these inconsistent shapes."
 REJECT_INCONSISTENT = {"chair", "table"}
-SKIPPED = {"other-category"}   # not rejections: folders of other PartNet categories
 
 
 def partnet_category(name: str) -> tuple[str, str, str]:
@@ -227,71 +224,3 @@ def read_split_lists(folder, category: str) -> dict[str, str]:
                 raise PartNetError("malformed-json", f"split list {path}: shape {a} is also in the {out[a]} list.")
             out[a] = split
     return out
-
-
-# -------------------------------------------------------------------------------- conversion
-def _check_writable(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=out):
-            pass
-    except OSError as exc:
-        raise SpsmError(f"cannot write to {out}: {exc.strerror or exc}.") from None
-
-
-def _record(shape: Shape) -> dict:
-    n = shape.num_parts
-    return {"family": "partnet", "kinds": np.full(n, MESH, np.int8), "params": np.zeros((n, 8)),
-            "labels": [p.label for p in shape.parts], "parents": [p.parent for p in shape.parts],
-            "contacts": [], "groups": [], "truth": False,
-            "meshes": [(p.mesh.vertices, p.mesh.faces) for p in shape.parts]}
-
-
-def convert_partnet(root, category: str, out, splits=None, config: ExtractionConfig | None = None,
-                    limit: int | None = None, progress: bool = True) -> dict:
-    """Convert the PartNet shapes of one category under ``root`` to ``out/<category>.npz``.
-
-    ``splits`` is a folder of PartNet split lists (``Chair.train.json`` ...); without it every
-    shape of the category goes to train.  Returns the counts: shapes per split, rejections by
-    reason (supp. A filters and unreadable folders) and skipped folders (other categories).
-    """
-    pn, ours, _ = partnet_category(category)
-    root, out = Path(root), Path(out)
-    config = config or ExtractionConfig()
-    if not root.is_dir():
-        raise PartNetError("missing-folder", f"PartNet folder {root} does not exist or is not a folder.")
-    _check_writable(out)
-    listed = read_split_lists(splits, pn) if splits is not None else None
-    if listed is not None:
-        jobs = list(listed.items())
-    else:
-        folders = sorted((p.name for p in root.iterdir() if p.is_dir()), key=lambda n: (len(n), n))
-        jobs = [(a, "train") for a in folders]
-    jobs = jobs[:limit]
-    records, split_of, names, parents = [], [], [], {}
-    rejected, skipped = Counter(), Counter()
-    inconsistent_kept = 0
-    for anno_id, split in tqdm(jobs, desc=f"PartNet {pn}", disable=not progress):
-        try:
-            details = {}
-            shape = load_partnet_shape(root / anno_id, pn, config=config, details=details)
-            extract_slot_graph(shape, config)       # floating geometry, disconnected (supp. A)
-        except (ShapeRejected, PartNetError) as exc:
-            (skipped if exc.reason in SKIPPED else rejected)[exc.reason] += 1
-            continue
-        records.append(_record(shape))
-        split_of.append(SPLITS.index(split))
-        names.append(shape.name)
-        parents.update((node, parent) for node, parent in shape.hierarchy if parent)
-        inconsistent_kept += details["inconsistent_kept"]
-    summary = {"category": ours, "shapes": len(records),
-               "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
-               "rejected": dict(sorted(rejected.items())), "skipped": dict(sorted(skipped.items())),
-               "inconsistent_parts_kept": inconsistent_kept}
-    if not records:
-        raise PartNetError("no-shapes", f"no {pn} shape under {root} passed the filters "
-                           f"(rejected: {summary['rejected'] or 'none'}, skipped: {summary['skipped'] or 'none'}).")
-    arrays = _record_arrays(ours, records, seed=None, splits=np.array(split_of, np.int8),
-                            hierarchy=dict(sorted(parents.items())), names=names)
-    summary["out"] = str(write_category(arrays, out / f"{ours}.npz"))
-    return summary

@@ -28,6 +28,7 @@ from tqdm.auto import tqdm
 from ..data.toy import CATEGORIES
 from ..data.locate import data_path, find
 from ..errors import SpsmError
+from ..metrics.protocol import split_seed
 from ..nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
 from .pointnet import PointNet, point_clouds
 from .shapes import as_eval_shapes
@@ -202,10 +203,10 @@ def train_category_classifier(config: PointNetConfig = PointNetConfig(), root=No
             labels += [c] * len(shapes)
         return np.concatenate(clouds), np.array(labels)
 
-    x, y = split("train", config.seed)
-    xv, yv = split("val", config.seed + 1)
+    x, y = split("train", split_seed(config.seed, "train"))
+    xv, yv = split("val", split_seed(config.seed, "val"))
     model = fit_pointnet(x, y, list(CATEGORIES), config, xv, yv, "pointnet-category", progress, "category PointNet")
-    xt, yt = split("test", config.seed + 2)
+    xt, yt = split("test", split_seed(config.seed, "test"))
     with torch.no_grad():
         pred = model._batched(torch.from_numpy(xt), model.model).argmax(1).numpy()
     model.info["test_accuracy"] = round(float(100.0 * (pred == yt).mean()), 2)

@@ -29,7 +29,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..train.samples import partner_of
 
 FEATURE_TOLERANCE = (0.01, 0.05)
 """Not in the paper: two slots look alike when their first 6 features (the slot box in the part's frame,
@@ -65,7 +64,7 @@ def equivalent_edge_sets(step) -> list[frozenset]:
     graph = step.graph
     truth = frozenset((int(a), int(b)) for a, b in step.target_edges)
     target = int(step.target_part)
-    partner = partner_of(graph)
+    partner = graph.partners
     part_of = np.asarray(graph.slot_part, np.int64)
     parts = [int(p) for p in step.partial_parts]
     inside = set(parts)

@@ -51,6 +51,14 @@ class SlotGraph:
         pairs = {tuple(sorted((int(self.slot_part[a]), int(self.slot_part[b])))) for a, b in self.contact_edges}
         return sorted(pairs)
 
+    @property
+    def partners(self) -> np.ndarray:
+        """(S,) the slot each slot is joined to by its contact edge; -1 for a slot without one."""
+        p = np.full(self.num_slots, -1, np.int64)
+        e = np.asarray(self.contact_edges, np.int64).reshape(-1, 2)
+        p[e[:, 0]], p[e[:, 1]] = e[:, 1], e[:, 0]
+        return p
+
     def slots_of(self, part: int) -> np.ndarray:
         return np.flatnonzero(self.slot_part == part)
 

@@ -16,6 +16,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..metrics.modules import attach_accuracy, average_rank, edge_accuracy
+from ..metrics.protocol import split_seed
 from ..nn.build import build_module
 from ..nn.config import ModelConfig
 from .config import TrainConfig
@@ -88,7 +89,7 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     schedule = torch.optim.lr_scheduler.LambdaLR(
         opt, lambda k: tc.lr_floor + (1 - tc.lr_floor) * 0.5 * (1 + math.cos(math.pi * min(k, total) / total)))
     samples = TeacherForcingSamples(train_graphs, seed=tc.seed, length=10**9)
-    val_steps = fixed_steps(val_graphs, tc.val_steps, tc.seed + 1)
+    val_steps = fixed_steps(val_graphs, tc.val_steps, split_seed(tc.seed, "val"))
     bank = bank_of(train_graphs) if name == "what" else None
     val_bank = bank_of(val_graphs) if name == "what" else None
     hist, best, best_state = History(), -1.0, None

@@ -23,20 +23,12 @@ class Step:
     target_slots: np.ndarray      # V_target: slots of G' whose partner is on the target part
     clique_slots: np.ndarray      # slots of the target part (indices into graph)
     target_edges: np.ndarray      # E_target as (slot in V_target, slot of C_target) pairs
-    partners: np.ndarray          # (S,) the slot each slot of the graph touches (partner_of)
+    partners: np.ndarray          # (S,) the slot each slot of the graph touches (SlotGraph.partners)
 
     def unattached(self) -> np.ndarray:
         """Slots of G' with no contact edge inside G' (their partner is not in G')."""
         inside = np.isin(self.graph.slot_part[self.partners[self.partial_slots]], self.partial_parts)
         return self.partial_slots[~inside]
-
-
-def partner_of(graph: SlotGraph) -> np.ndarray:
-    """(S,) the slot each slot is joined to by its contact edge."""
-    p = np.full(graph.num_slots, -1, np.int64)
-    e = np.asarray(graph.contact_edges, np.int64)
-    p[e[:, 0]], p[e[:, 1]] = e[:, 1], e[:, 0]
-    return p
 
 
 def part_neighbours(graph: SlotGraph) -> list[set[int]]:
@@ -67,7 +59,7 @@ def sample_step(graph: SlotGraph, rng: np.random.Generator) -> Step:
 def make_step(graph: SlotGraph, partial_parts, target: int) -> Step:
     partial_parts = np.array(sorted(partial_parts), np.int64)
     partial_slots = np.flatnonzero(np.isin(graph.slot_part, partial_parts))
-    partner = partner_of(graph)
+    partner = graph.partners
     v_target = partial_slots[graph.slot_part[partner[partial_slots]] == target]
     clique = graph.slots_of(target)
     return Step(graph, partial_parts, partial_slots, target, v_target, clique,

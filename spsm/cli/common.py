@@ -1,0 +1,42 @@
+"""What every command shares: category lists, count checks, ``--json`` / ``--quiet``, the table output."""
+
+from __future__ import annotations
+
+from ..data.toy import CATEGORIES
+from ..errors import SpsmError, UnknownNameError
+
+
+def categories(name: str) -> list[str]:
+    if name == "all":
+        return list(CATEGORIES)
+    if name not in CATEGORIES:
+        raise UnknownNameError(f"unknown category {name!r}; choose one of {', '.join(CATEGORIES)} or all.")
+    return [name]
+
+
+def per_category(name: str, run) -> dict:
+    """``run(category)`` for one category, or a map category -> result for ``all``."""
+    cats = categories(name)
+    results = {c: run(c) for c in cats}
+    return results if name == "all" else results[cats[0]]
+
+
+def check_positive(**counts) -> None:
+    for name, value in counts.items():
+        if value is not None and value <= 0:
+            raise SpsmError(f"--{name.replace('_', '-')} must be a positive number, got {value}.")
+
+
+def common(sp) -> None:
+    sp.add_argument("--json", action="store_true", help="print one JSON object last")
+    sp.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def print_table(result: dict) -> None:
+    """Human-readable output: one line per category when the result maps categories to objects."""
+    if result and all(isinstance(v, dict) for v in result.values()):
+        for cat, obj in result.items():
+            print(f"{cat:8s} " + ", ".join(f"{k} {v}" for k, v in obj.items()))
+    else:
+        for k, v in result.items():
+            print(f"{k}: {v}")

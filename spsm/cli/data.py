@@ -1,0 +1,111 @@
+"""``spsm data``, ``toy-data``, ``graphs`` and ``partnet``: the datasets and their slot graphs."""
+
+from __future__ import annotations
+
+import json
+
+from ..data.toy import DEFAULT_SEED
+from ..errors import SpsmError
+from .common import categories, common, per_category
+
+
+def cmd_data(args) -> dict:
+    """Load toy data, extract slot graphs, score extraction against the ground truth."""
+    from ..config import ExtractionConfig
+    from ..data.toy_io import check_split, load_toy
+    from ..metrics.extraction import score_extraction
+
+    check_split(args.split)
+    if args.limit is not None and args.limit <= 0:
+        raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
+
+    def run(category):
+        shapes = load_toy(category, args.split, root=args.data)[: args.limit]
+        return score_extraction(shapes, config, progress=not args.quiet, desc=f"{category}/{args.split}").summary()
+
+    return per_category(args.category, run)
+
+
+def cmd_toy_data(args) -> dict:
+    """Regenerate the toy dataset from its seed; check it against the shipped files or write it."""
+    import numpy as np
+
+    from ..data.locate import data_dir
+    from ..data.toy_io import generate_category, read_category, write_category
+
+    out = data_dir(args.out)[0]
+    result = {}
+    for category in categories(args.category):
+        arrays = generate_category(category, seed=args.seed, progress=not args.quiet)
+        path = out / f"{category}.npz"
+        if args.write:
+            write_category(arrays, path)
+            result[category] = {"written": str(path), "shapes": int(len(arrays["split"]))}
+        else:
+            shipped = read_category(path)
+            same = all(np.array_equal(arrays[k], shipped[k]) for k in arrays if k != "meta")
+            same = same and json.loads(str(arrays["meta"])) == shipped["meta"]
+            result[category] = {"matches_shipped": bool(same), "shapes": int(len(arrays["split"]))}
+    return result
+
+
+def cmd_graphs(args) -> dict:
+    """Extract every toy shape and write the slot-graph files the networks train on."""
+    from ..slots.cache import write_toy_graphs
+
+    return {c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
+            for c in categories(args.category)}
+
+
+def cmd_partnet(args) -> dict:
+    """Convert PartNet shape folders to the toy_data format (supp. A filters), for ``--data DIR``."""
+    from ..config import ExtractionConfig
+    from ..slots.partnet import convert_partnet
+
+    if args.limit is not None and args.limit <= 0:
+        raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
+    return convert_partnet(args.root, args.category, args.out, splits=args.splits, config=config,
+                           limit=args.limit, progress=not args.quiet)
+
+
+def add_data(sub) -> None:
+    sp = sub.add_parser("data", help="extract slot graphs and score them against the toy ground truth")
+    sp.add_argument("--category", default="all", help="chair, table, storage, lamp or all (default)")
+    sp.add_argument("--split", default="test", help="train, val or test (default)")
+    sp.add_argument("--limit", type=int, default=None, help="only the first N shapes of each split")
+    sp.add_argument("--points", type=int, default=None, help="points per part (default: the paper's 3000)")
+    sp.add_argument("--data", default=None, help="folder of category files in the toy_data format")
+    common(sp)
+    sp.set_defaults(run=cmd_data)
+
+
+def add_graphs_and_toy_data(sub) -> None:
+    sp = sub.add_parser("graphs", help="extract all toy shapes and write toy_data/graphs/ (what training reads)")
+    sp.add_argument("--category", default="all")
+    sp.add_argument("--data", default=None, help="folder of category files (default: the shipped toy_data)")
+    sp.add_argument("--write", action="store_true", help="accepted for clarity; the command always writes")
+    common(sp)
+    sp.set_defaults(run=cmd_graphs)
+
+    sp = sub.add_parser("toy-data", help="regenerate the toy dataset from its seed (check or --write)")
+    sp.add_argument("--category", default="all")
+    sp.add_argument("--seed", type=int, default=DEFAULT_SEED)
+    sp.add_argument("--write", action="store_true", help="write the files instead of checking them")
+    sp.add_argument("--out", default=None, help="folder to write to or check (default: the shipped toy_data)")
+    common(sp)
+    sp.set_defaults(run=cmd_toy_data)
+
+
+def add_partnet(sub) -> None:
+    sp = sub.add_parser("partnet", help="convert PartNet shape folders to the toy_data format (supp. A filters)")
+    sp.add_argument("--root", required=True, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)")
+    sp.add_argument("--category", required=True, help="Chair, Table, StorageFurniture or Lamp")
+    sp.add_argument("--out", required=True, help="folder to write <category>.npz to (then --data DIR reads it)")
+    sp.add_argument("--splits", default=None, help="folder of PartNet split lists <Category>.<split>.json "
+                    "(default: every shape goes to train)")
+    sp.add_argument("--limit", type=int, default=None, help="only the first N shape folders")
+    sp.add_argument("--points", type=int, default=None, help="points per part for the filters (default: 3000)")
+    common(sp)
+    sp.set_defaults(run=cmd_partnet)
