@@ -27,7 +27,7 @@ from spsm.data.toy import CATEGORIES
 from spsm.metrics.edge_symmetry import symmetric_edge_scores
 from spsm.metrics.protocol import test_steps
 from spsm.nn.checkpoint_path import checkpoint_path
-from spsm.nn.inspect import pair_matrix
+from spsm.nn.inspect_how import pair_matrix
 from spsm.slots.cache import toy_graphs
 from spsm.nn.modules_io import load_modules
 

@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from spsm.nn.checkpoint_path import checkpoint_path
-from spsm.nn.inspect import where_rollout
+from spsm.nn.inspect_where import where_rollout
 from spsm.slots.cache import toy_graphs
 from spsm.nn.modules_io import load_modules
 from spsm.train.samples import make_step, part_neighbours

@@ -1,4 +1,4 @@
-"""spsm.nn.inspect (what notebooks 02-05 show) and the pictures drawn from it."""
+"""spsm.nn.inspect_* (what notebooks 02-05 show) and the pictures drawn from it."""
 
 from __future__ import annotations
 
@@ -17,7 +17,11 @@ import spsm  # noqa: E402
 from spsm.errors import SpsmError  # noqa: E402
 from spsm.metrics.modules import attach_accuracy, average_rank, edge_accuracy  # noqa: E402
 from spsm.nn import SlotGraphEncoder, batch_graphs  # noqa: E402
-from spsm.nn import inspect as ins  # noqa: E402
+from spsm.nn import inspect_encoder  # noqa: E402
+from spsm.nn import inspect_graph  # noqa: E402
+from spsm.nn import inspect_how  # noqa: E402
+from spsm.nn import inspect_what  # noqa: E402
+from spsm.nn import inspect_where  # noqa: E402
 from spsm.nn.checkpoint_path import checkpoint_path  # noqa: E402
 from spsm.nn.how import HowModule  # noqa: E402
 from spsm.nn.what import WhatModule  # noqa: E402
@@ -65,7 +69,7 @@ def test_trace_equals_the_encoders_forward(table, chairs):
     subset = np.concatenate([h[:, 0] > 0 for h in hl])
     b = batch_graphs(graphs, highlights=hl)
     nodes, graph, sub = enc(b, subset=torch.from_numpy(subset))
-    tr = ins.trace_encoder(enc, b, subset=subset)
+    tr = inspect_encoder.trace_encoder(enc, b, subset=subset)
     assert torch.allclose(tr.nodes, nodes, atol=1e-6) and torch.allclose(tr.graph, graph, atol=1e-6)
     assert torch.allclose(tr.subset, sub, atol=1e-6)
     assert tr.kinds == ["part", "contact", "part", "contact"] and len(tr.h) == 5 and len(tr.readouts) == 3
@@ -80,7 +84,7 @@ def test_trace_equals_the_encoders_forward(table, chairs):
 
 def test_trace_of_the_tiny_table_has_readable_shapes(table):
     torch.manual_seed(0)
-    tr = ins.trace_encoder(SlotGraphEncoder(4).eval(), table)
+    tr = inspect_encoder.trace_encoder(SlotGraphEncoder(4).eval(), table)
     shapes = dict(tr.shapes())
     assert shapes["x"] == (4, 12) and shapes["h^0 = f_init(x)"] == (4, 64)
     assert shapes["round 1 (part edges) messages"] == (2, 64)        # one part edge, both ways
@@ -92,41 +96,41 @@ def test_receptive_field_is_what_the_alternating_edges_predict(table, chairs):
     torch.manual_seed(0)
     enc = SlotGraphEncoder(6).eval()
     # the chain 0 -c- 1 -p- 2 -c- 3: slot 0's news reaches slot k after round k
-    want = ins.reachable(table, 0, 4)
+    want = inspect_encoder.reachable(table, 0, 4)
     assert want.astype(int).tolist() == [[1, 0, 0, 0], [1, 0, 0, 0], [1, 1, 0, 0], [1, 1, 1, 0], [1, 1, 1, 1]]
-    assert np.array_equal(ins.receptive_field(SlotGraphEncoder(4).eval(), table, 0), want)
+    assert np.array_equal(inspect_encoder.receptive_field(SlotGraphEncoder(4).eval(), table, 0), want)
     chair = chairs[0][0]
     for slot in (0, chair.num_slots - 1):
-        assert np.array_equal(ins.receptive_field(enc, chair, slot), ins.reachable(chair, slot, 6))
+        assert np.array_equal(inspect_encoder.receptive_field(enc, chair, slot), inspect_encoder.reachable(chair, slot, 6))
 
 
 def test_rounds_to_reach_all(table, chairs):
-    assert ins.rounds_to_reach_all(table).tolist() == [4, 2, 2, 4]
+    assert inspect_encoder.rounds_to_reach_all(table).tolist() == [4, 2, 2, 4]
     g = chairs[0][0]
-    need = ins.rounds_to_reach_all(g)
+    need = inspect_encoder.rounds_to_reach_all(g)
     for s in (0, 5):
-        r = ins.reachable(g, s, int(need[s]))
+        r = inspect_encoder.reachable(g, s, int(need[s]))
         assert r[-1].all() and not r[-2].all()
-    lonely = ins.permute_slots(table, [0, 1, 2, 3])
+    lonely = inspect_encoder.permute_slots(table, [0, 1, 2, 3])
     lonely.contact_edges = lonely.contact_edges[:1]                    # the foot falls off
-    assert ins.rounds_to_reach_all(lonely, max_rounds=8).tolist() == [-1, -1, -1, -1]
+    assert inspect_encoder.rounds_to_reach_all(lonely, max_rounds=8).tolist() == [-1, -1, -1, -1]
 
 
 def test_permute_slots_keeps_the_graph_and_its_feature(table):
     perm = [2, 0, 3, 1]
-    g = ins.permute_slots(table, perm)
+    g = inspect_encoder.permute_slots(table, perm)
     assert np.array_equal(g.features, table.features[perm]) and g.num_slots == table.num_slots
     old = {tuple(sorted(perm[v] for v in e)) for e in g.contact_edges.tolist()}
     assert old == {tuple(sorted(e)) for e in table.contact_edges.tolist()}
     assert all(a < b for a, b in g.part_edges)
-    assert np.array_equal(ins.permute_slots(g, np.argsort(perm)).features, table.features)
+    assert np.array_equal(inspect_encoder.permute_slots(g, np.argsort(perm)).features, table.features)
     torch.manual_seed(0)
     enc = SlotGraphEncoder(4).eval()
     n1, f1, _ = enc(batch_graphs([table]))
     n2, f2, _ = enc(batch_graphs([g]))
     assert torch.allclose(f1, f2, atol=1e-5) and torch.allclose(n1[perm], n2, atol=1e-5)
     with pytest.raises(SpsmError):
-        ins.permute_slots(table, [0, 0, 1, 2])
+        inspect_encoder.permute_slots(table, [0, 0, 1, 2])
 
 
 # ------------------------------------------------------------------------------ where
@@ -135,7 +139,7 @@ def test_rollout_chooses_what_select_chooses(modules, chairs):
     for s in chairs[1]:
         for first in (None, int(s.target_slots[0])):
             chosen, conts, nexts = where.select(s.graph, s.partial_slots, s.unattached(), first=first)
-            ro = ins.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=first)
+            ro = inspect_where.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=first)
             assert [r.pick for r in ro[:-1]] == chosen[(first is not None):] and ro[-1].pick is None
             assert ro[-1].chosen == chosen
             assert np.allclose([r.p_continue for r in ro], conts, atol=1e-6)
@@ -148,17 +152,17 @@ def test_rollout_chooses_what_select_chooses(modules, chairs):
 
 def test_rollout_agrees_with_attach_accuracy(modules, chairs):
     where, steps = modules["where"], chairs[1]
-    hits = [set(ins.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])[-1].chosen)
+    hits = [set(inspect_where.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])[-1].chosen)
             == set(map(int, s.target_slots)) for s in steps]
     assert 100.0 * np.mean(hits) == pytest.approx(attach_accuracy(where, steps))
-    assert ins.attach_hits(where, steps) == hits
+    assert inspect_where.attach_hits(where, steps) == hits
 
 
 def test_where_factors_multiply_to_the_training_likelihood(modules, chairs):
     where = modules["where"]
     for s in chairs[1]:
         order = np.random.default_rng(5).permutation(s.target_slots)       # the order WhereModule.loss draws
-        factors = ins.where_factors(where, s, order)
+        factors = inspect_where.where_factors(where, s, order)
         assert len(factors) == 2 * len(s.target_slots) + 1
         assert factors[-1][0].startswith("1 - p_cont")
         nll = -sum(math.log(v) for _, v in factors)
@@ -168,15 +172,15 @@ def test_where_factors_multiply_to_the_training_likelihood(modules, chairs):
 # ------------------------------------------------------------------------------ what
 def test_rank_bank_agrees_with_average_rank(modules, chairs):
     what, (_, steps, bank) = modules["what"], chairs
-    x = ins.bank_embeddings(what, bank)
+    x = inspect_what.bank_embeddings(what, bank)
     for s in steps:
-        r = ins.rank_bank(what, s, bank, embeddings=x)
+        r = inspect_what.rank_bank(what, s, bank, embeddings=x)
         assert 100.0 * r.percentile == pytest.approx(average_rank(what, [s], bank), abs=1e-4)   # float32 mean
         assert bank[r.true_index].name == f"{s.graph.name}[{s.target_part}]"
         assert r.order[r.true_position] == r.true_index
         assert np.all(np.diff(r.nll[r.order]) >= 0)                       # best (lowest NLL) first
         assert sorted(r.order.tolist()) == list(range(len(bank)))
-    per_step = [ins.rank_bank(what, s, bank).percentile for s in steps]
+    per_step = [inspect_what.rank_bank(what, s, bank).percentile for s in steps]
     assert 100.0 * np.mean(per_step) == pytest.approx(average_rank(what, steps, bank), abs=1e-4)
 
 
@@ -184,42 +188,42 @@ def test_rank_bank_without_the_target_in_the_bank(modules, chairs):
     _, steps, bank = chairs
     s = steps[0]
     name = f"{s.graph.name}[{s.target_part}]"
-    r = ins.rank_bank(modules["what"], s, [c for c in bank if c.name != name])
+    r = inspect_what.rank_bank(modules["what"], s, [c for c in bank if c.name != name])
     assert r.true_index == -1 and r.true_position == -1 and math.isnan(r.percentile)
 
 
 def test_fig4_positions_and_labels():
-    r = ins.Ranking(np.arange(200), np.zeros(200), 0, 0, 1.0)
-    assert [r.position_of(k) for k in ins.FIG4_RANKS] == [0, 1, 4, 24, 100]
-    assert [ins.rank_label(k) for k in ins.FIG4_RANKS] == ["1st", "2nd", "5th", "25th", "50%"]
-    assert [ins.rank_label(k) for k in (3, 11, 12, 21, 22, 101)] == ["3rd", "11th", "12th", "21st", "22nd", "101st"]
-    assert ins.Ranking(np.arange(3), np.zeros(3), 0, 0, 1.0).position_of(25) == 2    # clipped to the bank
+    r = inspect_what.Ranking(np.arange(200), np.zeros(200), 0, 0, 1.0)
+    assert [r.position_of(k) for k in inspect_what.FIG4_RANKS] == [0, 1, 4, 24, 100]
+    assert [inspect_what.rank_label(k) for k in inspect_what.FIG4_RANKS] == ["1st", "2nd", "5th", "25th", "50%"]
+    assert [inspect_what.rank_label(k) for k in (3, 11, 12, 21, 22, 101)] == ["3rd", "11th", "12th", "21st", "22nd", "101st"]
+    assert inspect_what.Ranking(np.arange(3), np.zeros(3), 0, 0, 1.0).position_of(25) == 2    # clipped to the bank
 
 
 def test_with_meshes_fills_point_free_graphs_from_the_toy_shapes(chairs):
     graphs, steps, bank = chairs
     shapes = spsm.load_toy("chair", "test")
-    g = ins.with_meshes(graphs[0], shapes)
+    g = inspect_graph.with_meshes(graphs[0], shapes)
     assert all(m is not None for m in g.part_meshes) and graphs[0].part_meshes[0] is None
     assert g.part_meshes[3] is shapes[0].parts[3].mesh
-    c = ins.with_meshes(bank[5], shapes)
+    c = inspect_graph.with_meshes(bank[5], shapes)
     name, part = bank[5].part_sources[0]
     assert c.part_meshes[0] is {s.name: s for s in shapes}[name].parts[part].mesh
-    s = ins.with_meshes(steps[0], shapes)
+    s = inspect_graph.with_meshes(steps[0], shapes)
     assert s.graph.part_meshes[0] is not None and np.array_equal(s.target_slots, steps[0].target_slots)
     with pytest.raises(SpsmError):
-        ins.with_meshes(graphs[0], spsm.load_toy("chair", "train")[:2])
+        inspect_graph.with_meshes(graphs[0], spsm.load_toy("chair", "train")[:2])
 
 
 def test_retrieval_row_is_gt_then_the_fig4_ranks(modules, chairs):
     _, steps, bank = chairs
     shapes = spsm.load_toy("chair", "test")
-    r = ins.rank_bank(modules["what"], steps[0], bank)
-    row = ins.retrieval_row(r, bank, shapes)
+    r = inspect_what.rank_bank(modules["what"], steps[0], bank)
+    row = inspect_what.retrieval_row(r, bank, shapes)
     assert [c.title for c in row][1:] == ["1st", "2nd", "5th", "25th", "50%"]
     assert row[0].is_target and row[0].position == r.true_position
     assert row[0].clique.name == bank[r.true_index].name
-    assert [c.position for c in row[1:]] == [r.position_of(k) for k in ins.FIG4_RANKS]
+    assert [c.position for c in row[1:]] == [r.position_of(k) for k in inspect_what.FIG4_RANKS]
     assert row[1].nll <= row[2].nll <= row[3].nll <= row[4].nll <= row[5].nll
     assert all(c.clique.part_meshes[0] is not None for c in row)
 
@@ -236,7 +240,7 @@ def test_checkpoint_path_finds_either_layout_and_prefers_what_spsm_train_writes(
 
 
 def test_slot_label(table):
-    assert ins.slot_label(table, 0) == "0 top>column" and ins.slot_label(table, 3) == "3 foot>column"
+    assert inspect_graph.slot_label(table, 0) == "0 top>column" and inspect_graph.slot_label(table, 3) == "3 foot>column"
 
 
 # ------------------------------------------------------------------------------ pictures
@@ -245,7 +249,7 @@ def _gid(ax, gid):
 
 
 def test_message_rounds_picture_highlights_each_rounds_edges(table):
-    known = ins.reachable(table, 0, 4)
+    known = inspect_encoder.reachable(table, 0, 4)
     fig, axes = still.plot_message_rounds(table, 4, source=0, known=known)
     panels = [ax for row in axes for ax in row][:5]
     assert not [a for a in panels[0].get_children() if (a.get_gid() or "").startswith("active")]
@@ -280,8 +284,8 @@ def test_pair_matrix_plot_has_the_matrix_shape_and_marks():
 
 def test_where_rollout_picture(modules, chairs):
     shapes = spsm.load_toy("chair", "test")
-    s = ins.with_meshes(chairs[1][2], shapes)
-    ro = ins.where_rollout(modules["where"], s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])
+    s = inspect_graph.with_meshes(chairs[1][2], shapes)
+    ro = inspect_where.where_rollout(modules["where"], s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])
     fig, axes = still.plot_where_rollout(s, ro)
     assert len(axes) == len(ro)
     for k, (ax, st) in enumerate(zip(axes, ro)):
@@ -301,8 +305,8 @@ def test_retrieval_still_and_widget(modules, chairs):
     shapes = spsm.load_toy("chair", "test")
     rows = []
     for s in steps[:2]:
-        r = ins.rank_bank(modules["what"], s, bank)
-        rows.append((ins.with_meshes(s, shapes), ins.retrieval_row(r, bank, shapes)))
+        r = inspect_what.rank_bank(modules["what"], s, bank)
+        rows.append((inspect_graph.with_meshes(s, shapes), inspect_what.retrieval_row(r, bank, shapes)))
     fig = still.plot_retrieval(rows)
     assert len(fig.axes) == 2 * 8
     assert [a.get_title() for a in fig.axes[:3]][:2] == ["Input", "Input + GT"]
@@ -330,7 +334,7 @@ def test_retrieval_still_and_widget(modules, chairs):
 
 def test_attachment_picture_splits_right_and_wrong_pairs(chairs):
     shapes = spsm.load_toy("chair", "test")
-    s = ins.with_meshes(next(t for t in chairs[1] if len(t.target_slots) >= 2), shapes)
+    s = inspect_graph.with_meshes(next(t for t in chairs[1] if len(t.target_slots) >= 2), shapes)
     truth = [(int(a), int(b)) for a, b in s.target_edges]
     wrong = [(truth[0][0], truth[1][1]), (truth[1][0], truth[0][1])]
     fig, ax = still.plot_attachment(s, truth[:1] + wrong)
@@ -350,7 +354,7 @@ def test_how_attach_matrix_matches_the_plot(modules, chairs):
 def test_pair_matrix_is_attach_with_marked_cells(modules, chairs):
     how, steps = modules["how"], chairs[1]
     for s in steps:
-        pm = ins.pair_matrix(how, s)
+        pm = inspect_how.pair_matrix(how, s)
         pairs, probs, m = how.attach(s.graph, s.partial_slots, s.target_slots, s.graph.clique(s.target_part))
         assert np.allclose(pm.probs, m) and pm.probs.shape == (len(s.target_slots), len(s.clique_slots))
         assert np.array_equal(pm.rows, np.sort(s.target_slots)) and np.array_equal(pm.cols, s.clique_slots)
@@ -358,22 +362,22 @@ def test_pair_matrix_is_attach_with_marked_cells(modules, chairs):
         for (r, c), (a, b) in zip(pm.chosen, pm.pairs):
             assert pm.rows[r] == a and pm.cols[c] == b
         assert {(int(pm.rows[r]), int(pm.cols[c])) for r, c in pm.truth} == {(int(a), int(b)) for a, b in s.target_edges}
-    hits = ins.edge_hits(how, steps)
+    hits = inspect_how.edge_hits(how, steps)
     assert 100.0 * np.mean(hits) == pytest.approx(edge_accuracy(how, steps))
     s = next(t for t in steps if len(np.setdiff1d(t.unattached(), t.target_slots)))
     extra = np.setdiff1d(s.unattached(), s.target_slots)[:2]
-    pm = ins.pair_matrix(how, s, extra=extra)
+    pm = inspect_how.pair_matrix(how, s, extra=extra)
     assert len(pm.rows) == len(s.target_slots) + len(extra) and set(extra) <= set(pm.rows.tolist())
 
 
 def test_pca_2d_is_the_top_two_components():
     rng = np.random.default_rng(0)
     x = rng.normal(size=(200, 5)) * [5.0, 2.0, 0.1, 0.1, 0.1]
-    p = ins.pca_2d(x)
+    p = inspect_what.pca_2d(x)
     assert p.shape == (200, 2)
     assert np.var(p[:, 0]) > np.var(p[:, 1]) > 10 * np.var(x[:, 2])
-    assert np.allclose(ins.pca_2d(-x), -p)                              # the axes keep their sign
-    assert np.allclose(ins.pca_2d(x[::-1]), p[::-1])                    # rows in another order: same points
+    assert np.allclose(inspect_what.pca_2d(-x), -p)                              # the axes keep their sign
+    assert np.allclose(inspect_what.pca_2d(x[::-1]), p[::-1])                    # rows in another order: same points
 
 
 def test_embedding_picture_colours_by_label_and_marks_the_ranking():

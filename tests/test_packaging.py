@@ -40,3 +40,22 @@ def test_python_dash_m_and_console_script_agree():
     import spsm
 
     assert out.stdout.strip() == f"spsm {spsm.__version__}"
+
+
+def test_pyproject_lists_every_code_package_and_maps_the_data_into_the_package():
+    setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    code = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "spsm").rglob("*.py")
+            if "__pycache__" not in p.parts}
+    mapped = setuptools["package-dir"]
+    assert set(setuptools["packages"]) == code | set(mapped)
+    assert mapped == {"spsm.toy_data": "toy_data", "spsm.notebooks": "notebooks", "spsm.results": "benchmarks/results"}
+    # every file the locator hands out at run time is matched by package-data
+    from fnmatch import fnmatch
+
+    data = setuptools["package-data"]
+    for package, folder in mapped.items():
+        needed = {"spsm.toy_data": ["chair.npz", "graphs/chair.npz", "checkpoints/pointnet-category.pt",
+                                    "checkpoints/chair/modules.pt"],
+                  "spsm.notebooks": ["00_tour.ipynb", "sanitize.cfg"], "spsm.results": ["table.json"]}[package]
+        for name in needed:
+            assert (ROOT / folder / name).is_file() and any(fnmatch(name, g) for g in data[package]), name

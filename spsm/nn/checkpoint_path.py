@@ -14,17 +14,19 @@ def checkpoint_path(category: str, folder=None) -> Path:
     and the package ships) if it exists, else ``<category>.pt``.
 
     Without ``folder``: the ``checkpoints/`` folder of the data folder (``$SPSM_DATA``, else the
-    packaged data; ``spsm.data.locate``).  Neither file there raises ``PretrainedMissing``.
+    packaged data; ``spsm.data.locate``).  When neither file exists, ``PretrainedMissing`` names the
+    places spsm looks.
     """
     check_category(category)
     if folder is None:
         base, why = data_dir()
-        base, why = base / "checkpoints", f"the checkpoints of {why}"
+        base, why = base / "checkpoints", f"checkpoints/ of {why}" if why.startswith("the ") else \
+            f"checkpoints/ of the data folder {why}"
     else:
-        base, why = Path(folder), "given as the checkpoint folder"
+        base, why = Path(folder), "given by --checkpoints / folder="
     for path in (base / category / "modules.pt", base / f"{category}.pt"):
         if path.exists():
             return path
     raise PretrainedMissing("no trained checkpoint for " + repr(category) + ": " + missing_message(
         f"{category}/modules.pt or {category}.pt", base, why,
-        f"train one with `spsm train --category {category} --out {base}`"))
+        f"train one with `spsm train --category {category} --out {base}`", first="--checkpoints DIR"))
