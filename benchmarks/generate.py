@@ -23,7 +23,8 @@ import numpy as np
 import torch
 
 from spsm.data.toy import CATEGORIES
-from spsm.generate.model import WAVE, PretrainedMissing, checkpoint_path, load_pretrained
+from spsm.generate.model import WAVE, PretrainedMissing, load_pretrained
+from spsm.nn.checkpoint_path import checkpoint_path
 
 
 def measure(model, n: int, seed: int, wave: int, max_attempts: int, **options) -> dict:
@@ -47,7 +48,7 @@ def main() -> None:
     p.add_argument("--category", default="all")
     p.add_argument("-n", type=int, default=32, help="accepted shapes to generate per category and setting")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--checkpoints", default=None, help="folder of <category>.pt (default: toy_data/checkpoints)")
+    p.add_argument("--checkpoints", default=None, help="folder of <category>/modules.pt or <category>.pt (default: the shipped checkpoints)")
     p.add_argument("--max-attempts", type=int, default=None, help="attempts per setting at most (default 4 n)")
     p.add_argument("--sequential", type=int, default=8, help="shapes for the one-attempt-at-a-time timing (0: skip)")
     args = p.parse_args()

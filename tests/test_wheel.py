@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOK = "03_where_to_attach.ipynb"      # the fastest notebook under nbval here (about 30 s)
+NOTEBOOK = "04_what_to_attach.ipynb"     # measured under nbval: 04 82 s, 02 84 s, 05 138 s, 03 286 s (a busy machine)
 SOURCES = ("pyproject.toml", "README.md", "spsm", "toy_data", "notebooks", "benchmarks/results")
 
 

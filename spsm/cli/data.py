@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 from ..data.toy import DEFAULT_SEED
 from ..errors import SpsmError
 from .common import categories, common, per_category
@@ -29,25 +27,12 @@ def cmd_data(args) -> dict:
 
 def cmd_toy_data(args) -> dict:
     """Regenerate the toy dataset from its seed; check it against the shipped files or write it."""
-    import numpy as np
-
     from ..data.locate import data_dir
-    from ..data.toy_io import generate_category, read_category, write_category
+    from ..data.toy_io import regenerate_category
 
     out = data_dir(args.out)[0]
-    result = {}
-    for category in categories(args.category):
-        arrays = generate_category(category, seed=args.seed, progress=not args.quiet)
-        path = out / f"{category}.npz"
-        if args.write:
-            write_category(arrays, path)
-            result[category] = {"written": str(path), "shapes": int(len(arrays["split"]))}
-        else:
-            shipped = read_category(path)
-            same = all(np.array_equal(arrays[k], shipped[k]) for k in arrays if k != "meta")
-            same = same and json.loads(str(arrays["meta"])) == shipped["meta"]
-            result[category] = {"matches_shipped": bool(same), "shapes": int(len(arrays["split"]))}
-    return result
+    return {category: regenerate_category(category, out, args.seed, args.write, progress=not args.quiet)
+            for category in categories(args.category)}
 
 
 def cmd_graphs(args) -> dict:

@@ -134,6 +134,20 @@ def write_category(arrays: dict[str, np.ndarray], path) -> Path:
     return write_npz(arrays, path)
 
 
+def regenerate_category(category: str, folder, seed: int = DEFAULT_SEED, write: bool = False,
+                        progress: bool = False) -> dict:
+    """Generate a category from ``seed``; write it to ``folder`` or check it against the file there."""
+    arrays = generate_category(category, seed=seed, progress=progress)
+    path = Path(folder) / f"{category}.npz"
+    if write:
+        write_category(arrays, path)
+        return {"written": str(path), "shapes": int(len(arrays["split"]))}
+    shipped = read_category(path)
+    same = all(np.array_equal(arrays[k], shipped[k]) for k in arrays if k != "meta")
+    same = same and json.loads(str(arrays["meta"])) == shipped["meta"]
+    return {"matches_shipped": bool(same), "shapes": int(len(arrays["split"]))}
+
+
 def read_category(path) -> dict[str, np.ndarray]:
     """The arrays of one category file, with a clear error when it is missing or damaged."""
     arrays = read_npz(path, "data file", "write it with `spsm toy-data --write` or `spsm partnet`")
