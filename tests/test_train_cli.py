@@ -90,3 +90,11 @@ def test_eval_modules_without_a_trained_checkpoint_scores_the_shipped_one(tmp_pa
     evaluated = json.loads(out.stdout.strip().splitlines()[-1])
     assert evaluated["checkpoints"] == "shipped" and evaluated["checkpoint"] == str(checkpoint_path("lamp"))
     assert 0 <= evaluated["edge_acc"] <= 100
+
+
+def test_merging_runs_name_their_curves_so_the_earlier_ones_stay():
+    from spsm.train.workflow import curves_name
+
+    assert curves_name(["where", "what", "how"], merged=False, resume=False) == "loss_curves.png"
+    assert curves_name(["where"], merged=True, resume=False) == "loss_curves_where.png"
+    assert curves_name(["how"], merged=True, resume=True) == "loss_curves_how_resumed.png"

@@ -6,12 +6,10 @@ from .common import common
 
 
 def cmd_course(args) -> dict:
-    """Copy the course into DIR, print the line that opens it, and with ``--open`` run that line."""
+    """Copy the course into DIR; the output's ``open`` is the line that opens it, which ``--open`` runs."""
     from ..course.install import install_course
 
     result = install_course(args.dir, force=args.force)
-    if not args.json:
-        print(f"open the course with:\n  {result['open']}")
     if args.open:
         import shlex
         import subprocess

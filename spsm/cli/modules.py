@@ -13,6 +13,7 @@ def cmd_train(args) -> dict:
     matplotlib.use("Agg")
     from ..train.config import TrainConfig
     from ..train.workflow import module_names, train_category
+    from ..viz.still import plot_training_curves
 
     check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
     module_names(args.module)            # an unknown module fails before anything loads
@@ -20,7 +21,7 @@ def cmd_train(args) -> dict:
                      **({"lr": args.lr} if args.lr is not None else {}))
     return per_category(args.category, lambda category: train_category(
         category, args.out, args.module, tc, update=args.update, resume=args.resume, eval_steps=args.eval_steps,
-        data=args.data, progress=not args.quiet))
+        data=args.data, progress=not args.quiet, plot_curves=plot_training_curves))
 
 
 def cmd_eval_modules(args) -> dict:

@@ -47,14 +47,15 @@ def curves_name(names: list[str], merged: bool, resume: bool) -> str:
 
 def train_category(category: str, out, module: str = "all", tc: TrainConfig = TrainConfig(),
                    mc: ModelConfig = ModelConfig(), update: bool = False, resume: bool = False,
-                   eval_steps: int = EVAL_STEPS, data=None, progress: bool = True) -> dict:
+                   eval_steps: int = EVAL_STEPS, data=None, progress: bool = True, plot_curves=None) -> dict:
     """Train ``module`` ("where", "what", "how" or "all") of ``category``; write ``<out>/<category>/modules.pt``.
 
     ``update`` replaces only the trained module(s) of the existing checkpoint; ``resume`` does the same
-    but continues from their stored weights.  Returns the metrics, timings and the files written.
+    but continues from their stored weights.  ``plot_curves``: a drawing function with
+    ``spsm.viz.still.plot_training_curves``'s signature; when given, the loss curves are drawn beside
+    the checkpoint (passed in, so that training never imports the picture layer).  Returns the metrics,
+    timings and the files written.
     """
-    from ..viz.still import plot_training_curves
-
     names = module_names(module)
     if resume and module == "all":
         raise SpsmError("--resume continues one module of an existing checkpoint; name it with --module.")
@@ -76,11 +77,12 @@ def train_category(category: str, out, module: str = "all", tc: TrainConfig = Tr
     # also for one continued with --resume --seed 1
     metrics = module_metrics(modules, test, eval_steps)
     path = save_modules(folder / "modules.pt", modules, mc, metrics)
-    curves = folder / curves_name(names, update or resume, resume)
-    plot_training_curves(histories, path=curves)
+    curves = folder / curves_name(names, update or resume, resume) if plot_curves is not None else None
+    if curves is not None:
+        plot_curves(histories, path=curves)
     return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
             "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
-            "checkpoint": str(path), "curves": str(curves)}
+            "checkpoint": str(path), "curves": None if curves is None else str(curves)}
 
 
 TRAINED = Path("out/checkpoints")
