@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ..errors import SpsmError
 from .common import categories, check_positive, common, per_category
 
@@ -28,27 +26,16 @@ def cmd_generate(args) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..generate.model import load_pretrained
-    from ..generate.output import write_generated
-    from ..nn.checkpoint_path import checkpoint_path
+    from ..generate.to_folder import generate_to_folder
     from ..viz.still import gallery
 
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
-
-    def run(category):
-        source = category if args.checkpoints is None else checkpoint_path(category, args.checkpoints)
-        model = load_pretrained(source, category=category, data=args.data)
-        report = model.run(args.n, args.seed, sample=args.sample, symmetry=not args.no_symmetry,
-                           duplicates=not args.no_duplicate, assemble=not args.no_assemble,
-                           consistent_edges=args.consistent_edges,
-                           max_attempts=args.max_attempts, progress=not args.quiet)
-        out = Path(args.out) / category
-        files = write_generated(report.shapes, out, category, gallery=gallery)
-        return {**report.summary(), "out": str(out), "gallery": files["gallery"], "shapes": len(report.shapes)}
-
-    return per_category(args.category, run)
+    return per_category(args.category, lambda category: generate_to_folder(
+        category, args.n, args.seed, args.out, args.checkpoints, args.data, gallery, progress=not args.quiet,
+        sample=args.sample, symmetry=not args.no_symmetry, duplicates=not args.no_duplicate,
+        assemble=not args.no_assemble, consistent_edges=args.consistent_edges, max_attempts=args.max_attempts))
 
 
 def cmd_evaluate(args) -> dict:

@@ -1,0 +1,25 @@
+"""``spsm generate``: one category's generated shapes, from the shipped or a given checkpoint, into a folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..nn.checkpoint_path import checkpoint_path
+from .model import load_pretrained
+from .output import write_generated
+
+
+def generate_to_folder(category: str, n: int, seed: int, out, checkpoints=None, data=None, gallery=None,
+                       progress: bool = True, **options) -> dict:
+    """Generate ``n`` accepted shapes (``GenerationModel.run`` options), write them to ``<out>/<category>/``.
+
+    ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule), default the shipped checkpoints;
+    ``data``: the folder whose training graphs are the bank; ``gallery`` as ``write_generated`` takes it.
+    Returns the run's summary with the folder, the gallery and the number of shapes.
+    """
+    source = category if checkpoints is None else checkpoint_path(category, checkpoints)
+    model = load_pretrained(source, category=category, data=data)
+    report = model.run(n, seed, progress=progress, **options)
+    folder = Path(out) / category
+    files = write_generated(report.shapes, folder, category, gallery=gallery)
+    return {**report.summary(), "out": str(folder), "gallery": files["gallery"], "shapes": len(report.shapes)}
