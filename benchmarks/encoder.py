@@ -1,4 +1,4 @@
-"""Encoder throughput (issue 3 section 5): slot graphs per second, batched vs one at a time.
+"""Encoder throughput: slot graphs per second, batched vs one at a time.
 
     .venv/bin/python benchmarks/encoder.py                  # chair test graphs, T = 10, 1 thread
     .venv/bin/python benchmarks/encoder.py --category storage --graphs 128

@@ -1,4 +1,4 @@
-"""Memory of a long run (issue 7 section 5): generate and assemble many shapes in one process.
+"""Memory of a long run: generate and assemble many shapes in one process.
 
     .venv/bin/python benchmarks/memory.py                      # 500 shapes of chair, ~10 min on one core
     .venv/bin/python benchmarks/memory.py --shapes 100 --category table

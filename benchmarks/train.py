@@ -1,4 +1,4 @@
-"""Training cost (issue 3 section 5): seconds per optimisation step of each module, and the default run.
+"""Training cost: seconds per optimisation step of each module, and the default run.
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py                  # every category, 40 steps per module
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py --category chair --steps 100 --threads 2

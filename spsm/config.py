@@ -51,15 +51,13 @@ class ExtractionConfig:
         return replace(self, **changes)
 
 
-PAPER = ExtractionConfig()
-
 
 @dataclass(frozen=True)
 class AssemblyConfig:
     """Parameters of the assembly optimizer (Sec. 6, "Optimization Process").
 
     The schedule numbers are the paper's.  The rest are ours or the official code's; each comment
-    says why (the measurements are in the project's assembly-findings note).
+    says why (``benchmarks/assembly.py`` measures the options).
     """
 
     # Sec. 6: "we optimize for translation only for the first 1000 iterations, and then alternate

@@ -1,4 +1,5 @@
-"""Small geometric helpers shared by extraction and (later) assembly: spheres, boxes, chamfer."""
+"""Small geometric helpers shared by extraction, generation and evaluation: spheres, boxes, chamfer,
+mirrors and quarter turns."""
 
 from __future__ import annotations
 
@@ -17,9 +18,28 @@ def box_gap(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.sqrt((d ** 2).sum()))
 
 
-def one_way_chamfer(points: np.ndarray, tree: cKDTree) -> float:
-    """Mean distance from each of ``points`` to its nearest neighbour in ``tree``."""
-    return float(tree.query(points, k=1)[0].mean())
+def chamfer(a: np.ndarray, b: np.ndarray, *, tree_a: cKDTree | None = None, tree_b: cKDTree | None = None,
+            dense: bool = False):
+    """Symmetric chamfer distance: the mean of the two directions' mean nearest-neighbour distances,
+    0.5 * (mean_a d(a, B) + mean_b d(b, A)).
+
+    ``a`` and ``b`` are the query points of each direction.  With k-d trees (the default), ``b`` is
+    searched for in ``tree_a`` and ``a`` in ``tree_b`` (default: trees over ``a`` and ``b``); a given
+    tree may hold more points than its query side (a probe subsample searched against every point)
+    or sit in the frame the other side was moved into.  Returns a float.
+
+    ``dense=True`` compares batches (..., k, 3) and (..., m, 3) by every pairwise distance,
+    broadcasting the leading axes, and returns an array of them; it is faster than trees for many
+    small samples at once.
+    """
+    if dense:
+        sq = ((a ** 2).sum(-1)[..., :, None] + (b ** 2).sum(-1)[..., None, :]
+              - 2 * np.einsum("...kd,...md->...km", a, b))
+        d = np.sqrt(np.maximum(sq, 0.0))                                   # (..., k, m)
+        return 0.5 * (d.min(-1).mean(-1) + d.min(-2).mean(-1))
+    tree_a = cKDTree(a) if tree_a is None else tree_a
+    tree_b = cKDTree(b) if tree_b is None else tree_b
+    return float(0.5 * (tree_b.query(a)[0].mean() + tree_a.query(b)[0].mean()))
 
 
 def reflect(points: np.ndarray, axis: int, plane: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Bad input gets one clear sentence naming what and where (issue 2, section 7)."""
+"""Bad input gets one clear sentence naming what and where."""
 
 import subprocess
 import sys

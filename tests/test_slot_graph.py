@@ -57,7 +57,7 @@ def test_invariants_on_toy_shapes(category, toy_graphs):
 
 @pytest.mark.parametrize("category", CATEGORIES)
 def test_extraction_recovers_the_ground_truth_on_the_test_split(category):
-    """The issue's target: >= 0.95 symmetry and adjacency precision and recall, every category."""
+    """The target: >= 0.95 symmetry and adjacency precision and recall, every category."""
     summary = score_extraction(spsm.load_toy(category, "test"), progress=False).summary()
     for key in ("symmetry_precision", "symmetry_recall", "adjacency_precision", "adjacency_recall"):
         assert summary[key] >= 0.95, (key, summary)

@@ -1,4 +1,4 @@
-"""Scoring a reassembly against the source pose (issue 4's "in place" test).
+"""Scoring a reassembly against the source pose: the "in place" test of the assembly benchmark.
 
 A shape is in place when every part centre lies within 1 % of the shape's bounding-box diagonal
 of its true position, after removing the one global translation the objective cannot see (the

@@ -12,7 +12,6 @@ import numpy as np
 import trimesh
 
 BOX, FRUSTUM = 0, 1
-KIND_NAMES = {BOX: "box", FRUSTUM: "frustum"}
 SEGMENTS = 24  # divisible by 4, so a quarter turn maps a frustum's vertices onto themselves
 
 

@@ -1,4 +1,4 @@
-"""The metrics of Table 1 (Sec. 7): Root, Stab, Fool, FD, Parts, and novelty (issue 6).
+"""The metrics of Table 1 (Sec. 7): Root, Stab, Fool, FD, Parts, and novelty (ours).
 
 One file per idea: ``root.py`` (contact path to the ground), ``stability.py`` (pybullet push test),
 ``pointnet.py`` + ``classifiers.py`` (the PointNets behind Fool and FD), ``frechet.py`` (FD),
@@ -10,7 +10,8 @@ method's row), ``nearest.py`` (nearest dataset shape, Fig. 8), ``paper.py`` (the
 from .classifiers import (CATEGORY_CHECKPOINT, Classifier, PointNetConfig, load_category_classifier,
                           train_category_classifier, train_realism_classifier, write_category_classifier)
 from .frechet import frechet_distance
-from .nearest import Neighbour, chamfer, distance_matrix, nearest_shapes
+from ..geometry import chamfer
+from .nearest import Neighbour, distance_matrix, nearest_shapes
 from .novelty import multi_source, novelty, structure_key
 from .paper import PAPER_TABLE1, paper_row
 from .root import RootConfig, contact_pairs, is_rooted, root_check

@@ -19,6 +19,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..errors import SpsmError
+from ..geometry import chamfer
 from .pointnet import point_clouds
 from .shapes import as_eval_shapes
 
@@ -34,13 +35,6 @@ class Neighbour:
     name: str
     distance: float
     rank: int = 0
-
-
-def chamfer(a: np.ndarray, b: np.ndarray, tree_b: cKDTree | None = None) -> float:
-    """Symmetric Chamfer distance between point sets a (n, 3) and b (m, 3): mean of both directions'
-    mean nearest-neighbour distance."""
-    tree_b = cKDTree(b) if tree_b is None else tree_b
-    return float(0.5 * (tree_b.query(a)[0].mean() + cKDTree(a).query(b)[0].mean()))
 
 
 def distance_matrix(shapes, candidates, by: str = "chamfer", classifier=None, points: int = 1024,
@@ -64,7 +58,7 @@ def distance_matrix(shapes, candidates, by: str = "chamfer", classifier=None, po
     for j, c in enumerate(pc):
         tree_c = cKDTree(c)
         for i, q in enumerate(pq):
-            out[i, j] = 0.5 * (tree_c.query(q)[0].mean() + trees_q[i].query(c)[0].mean())
+            out[i, j] = chamfer(q, c, tree_a=trees_q[i], tree_b=tree_c)
     return out
 
 

@@ -1,4 +1,4 @@
-"""Novelty (issue 6, after Sec. 7 "Generalization Capacity"): new structures, parts from several shapes.
+"""Novelty (not in Table 1; after Sec. 7 "Generalization Capacity"): new structures, parts from several shapes.
 
 - A shape's *structure* is its contact graph with part labels on the nodes (part order forgotten).
   Two structures are equal when their Weisfeiler-Lehman keys are: colours start as the part labels,

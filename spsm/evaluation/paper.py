@@ -9,8 +9,6 @@ from __future__ import annotations
 
 PAPER_COLUMNS = ("root", "stab", "fool", "fd", "parts")
 
-_CATEGORY = {"Chair": "chair", "Table": "table", "Storage": "storage", "Lamp": "lamp"}
-
 # (category, method, Root, Stab, Fool, FD, Parts) in the paper's row order.
 _ROWS = [
     ("chair", "Ours", 98.1, 70.1, 6.4, 61.1, 7.8),

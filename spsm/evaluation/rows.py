@@ -1,6 +1,6 @@
 """Rows of Table 1 for generators: generate ``n`` shapes with a method, then score them (Sec. 7).
 
-Methods (issue 6 section 2):
+Methods:
 
     ours           the shipped where / what / how modules, symmetry re-ranking on
     no-symmetry    the same without the symmetry re-ranking of Sec. 5

@@ -10,11 +10,15 @@ unless its graph is passed in.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
 
 from ..errors import SpsmError
+
+if TYPE_CHECKING:
+    from ..data.shape import Shape
 
 
 @dataclass
@@ -26,7 +30,7 @@ class EvalShape:
     contacts: list[tuple[int, int]] | None = None     # sorted (i, j), i < j; None = not known
     sources: list[tuple[str, int]] | None = None      # (source shape name, part index there)
     name: str = ""
-    _shape: object = field(default=None, repr=False)  # the dataset Shape, to extract contacts lazily
+    _shape: Shape | None = field(default=None, repr=False)  # to extract contacts lazily
 
     @property
     def num_parts(self) -> int:

@@ -23,6 +23,7 @@ batch.  ``run_attempt`` drives a single attempt directly.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -32,6 +33,9 @@ from .build import GraphBuilder
 from .consistency import consistent_assignment
 from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
+
+if TYPE_CHECKING:
+    from ..slots.graph import SlotGraph
 
 HOW_CHUNK = 16
 """Not in the paper: candidates the how module scores in its first query of a step (MAP usually keeps
@@ -56,7 +60,7 @@ class GenerationOptions:
 
 @dataclass
 class AttemptResult:
-    graph: object                  # the (partial or complete) SlotGraph, point-free
+    graph: SlotGraph               # partial or complete, point-free
     builder: GraphBuilder          # provenance of every part and slot
     trace: Trace
 

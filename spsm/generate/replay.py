@@ -17,19 +17,24 @@ its meshes are copied onto the first parts.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import SpsmError
 from .build import GraphBuilder
 
+if TYPE_CHECKING:
+    from ..slots.graph import SlotGraph
+    from .trace import StepTrace
+
 
 @dataclass
 class Frame:
     step: int | None          # index into trace.steps, None for the end state
-    graph: object             # SlotGraph: G' before the step (after the last step for the end state)
+    graph: SlotGraph          # G' before the step (after the last step for the end state)
     part_bank: list           # bank entry of each part of ``graph``
-    trace: object | None      # the StepTrace (None for the end state)
+    trace: StepTrace | None   # None for the end state
     new_part: int | None      # part index the step added (in the next frame), None if it attached nothing
     new_slots: np.ndarray     # slot ids of that part in the next frame (empty if none)
 

@@ -18,6 +18,7 @@ The maths is the modules' own (``spsm.nn``); this file only re-groups the calls:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import math
 
@@ -26,6 +27,9 @@ import torch
 
 from ..nn.batch import batch_graphs
 from .bank import RetrievalBank
+
+if TYPE_CHECKING:
+    from ..slots.graph import SlotGraph
 
 BANK_CHUNK = 512          # cliques per encoder pass while the bank is encoded (memory only)
 TARGET_CACHE = 256        # how-encoder features of recent (G', V_target) kept for the next candidate chunk
@@ -50,7 +54,7 @@ def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma:
 class View:
     """What ``WhatModule.mixture`` reads of a step: G', its slots, V_target."""
 
-    graph: object
+    graph: SlotGraph
     partial_slots: np.ndarray
     target_slots: np.ndarray
 

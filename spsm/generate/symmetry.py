@@ -5,7 +5,7 @@ shape, we alter the rank order of parts returned by our "what" module to priorit
 occurred in symmetry groups in the dataset, followed by (b) parts that are approximately
 symmetrical according to chamfer distance" (Sec. 5).
 
-Our reading, where the paper leaves room (the closing note of issue 5 explains it):
+Our reading, where the paper leaves room:
 
 - A target slot u_ij "was part of a symmetry group" when the part j it touched in its source shape
   was in a symmetry group there (a seat's slot where a leg of four symmetric legs sat).
@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry import reflect, rotate_y
+from ..geometry import chamfer, reflect, rotate_y
 
 APPROX_SYMMETRY_TOLERANCE = 0.05
 """Not in the paper (Sec. 5 "(b) approximately symmetrical according to chamfer distance"): two parts
@@ -101,10 +101,7 @@ def best_chamfer(candidates: np.ndarray, images: np.ndarray) -> np.ndarray:
     """(L,) symmetric chamfer distance of each candidate sample (L, k, 3) to the best of ``images``
     (I, m, 3), every set already centred.  The image set is closed under inversion, so moving the
     sibling instead of the candidate gives the same minimum."""
-    sq = ((candidates ** 2).sum(-1)[:, None, :, None] + (images ** 2).sum(-1)[None, :, None, :]
-          - 2 * np.einsum("lkd,imd->likm", candidates, images))
-    d = np.sqrt(np.maximum(sq, 0.0))                                   # (L, I, k, m)
-    return (0.5 * (d.min(3).mean(2) + d.min(2).mean(2))).min(1)
+    return chamfer(candidates[:, None], images[None], dense=True).min(1)
 
 
 def symmetric_chamfer(a: np.ndarray, b: np.ndarray) -> float:

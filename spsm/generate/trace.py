@@ -1,4 +1,4 @@
-"""What one generation attempt did, step by step (issue 5 section 5), as plain data.
+"""What one generation attempt did, step by step, as plain data.
 
 A ``Trace`` holds the start part, one ``StepTrace`` per where -> what -> how step, and how the
 attempt ended.  Each step keeps the selected slots with their probabilities, the ranked candidates

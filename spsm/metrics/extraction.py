@@ -64,7 +64,7 @@ class ExtractionScore:
                 "extra_groups": sorted(found_groups - true_groups)}))
 
     def summary(self) -> dict:
-        """The JSON object of ``spsm data`` (DESIGN section 4)."""
+        """The JSON object ``spsm data`` prints for one category."""
         def score(hit, total):
             return round(_ratio(hit, total), 4) if self.scored else None
 

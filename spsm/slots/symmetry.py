@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import quarter_turn_axis, reflect, rotate_y
+from ..geometry import chamfer, quarter_turn_axis, reflect, rotate_y
 
 # Pruning priority among groups of equal size (supp. A): translation > rotational > reflectional.
 KIND_PRIORITY = {"translation": 0, "rotation-y4": 1, "reflection-x": 2, "reflection-y": 3, "reflection-z": 4}
@@ -37,9 +37,10 @@ def _close(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
     return bool(np.all(np.abs(a - b) <= tol))
 
 
-def _chamfer(a_moved: np.ndarray, b: PartCloud, b_moved_back: np.ndarray, a: PartCloud) -> float:
-    """Symmetric chamfer of T(A) and B, computed as d(T A -> B) and d(T^-1 B -> A) on the stored trees."""
-    return 0.5 * (b.tree.query(a_moved)[0].mean() + a.tree.query(b_moved_back)[0].mean())
+def _moved_chamfer(a: PartCloud, b: PartCloud, a_moved: np.ndarray, b_moved_back: np.ndarray) -> float:
+    """Symmetric chamfer of T(A) and B as d(T A -> B) and d(T^-1 B -> A): each side's probe is moved
+    into the other's frame, so the stored trees serve."""
+    return chamfer(a_moved, b_moved_back, tree_a=a.tree, tree_b=b.tree)
 
 
 def _extent_tol(a: PartCloud, b: PartCloud, rel: float) -> float:
@@ -51,7 +52,7 @@ def is_translation(a: PartCloud, b: PartCloud, tol: float) -> bool:
     t = b.centre - a.centre
     if np.linalg.norm(t) < 1e-6 or not _close(a.extent, b.extent, _extent_tol(a, b, tol) / 2):
         return False
-    return _chamfer(a.probe + t, b, b.probe - t, a) < tol * 0.5 * (a.radius + b.radius)
+    return _moved_chamfer(a, b, a.probe + t, b.probe - t) < tol * 0.5 * (a.radius + b.radius)
 
 
 def is_reflection(a: PartCloud, b: PartCloud, axis: int, tol: float) -> bool:
@@ -63,7 +64,7 @@ def is_reflection(a: PartCloud, b: PartCloud, axis: int, tol: float) -> bool:
     if not _close(a.centre[other], b.centre[other], tol * scale):
         return False
     plane = 0.5 * (a.centre[axis] + b.centre[axis])
-    return _chamfer(reflect(a.probe, axis, plane), b, reflect(b.probe, axis, plane), a) < tol * scale
+    return _moved_chamfer(a, b, reflect(a.probe, axis, plane), reflect(b.probe, axis, plane)) < tol * scale
 
 
 def _quarter_turn_matches(a: PartCloud, b: PartCloud, k: int, axis: np.ndarray, tol: float) -> bool:
@@ -74,7 +75,7 @@ def _quarter_turn_matches(a: PartCloud, b: PartCloud, k: int, axis: np.ndarray, 
     centre = rotate_y(a.centre[None], k, axis)[0]
     if not _close(centre, b.centre, tol * scale):
         return False
-    return _chamfer(rotate_y(a.probe, k, axis), b, rotate_y(b.probe, -k, axis), a) < tol * scale
+    return _moved_chamfer(a, b, rotate_y(a.probe, k, axis), rotate_y(b.probe, -k, axis)) < tol * scale
 
 
 def rotation_partners(a_index: int, clouds: list[PartCloud], tol: float) -> set[int]:

@@ -317,7 +317,6 @@ def plot_training_curves(histories: dict, path=None, dpi=100):
 
 
 # ------------------------------------------------------------------------------ encoder (Sec. 4.3)
-PART_EDGE_COLOUR = (0.35, 0.35, 0.35)
 ACTIVE = (0.84, 0.15, 0.16)          # the edges a round passes messages along (Tableau red)
 
 
