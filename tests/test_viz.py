@@ -251,5 +251,5 @@ def test_nothing_upstream_imports_viz_and_pythreejs_stays_in_widgets():
         rel = path.relative_to(root).as_posix()
         if not rel.startswith("viz/") and rel not in consumers:
             assert not re.search(r"^\s*(from|import)\s+(spsm\.viz|\.+viz)\b", text, re.M), rel
-        if rel != "viz/widgets.py":
+        if not rel.startswith("viz/widgets/"):
             assert not re.search(r"^\s*(from|import)\s+pythreejs\b", text, re.M), rel

@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from .palette import part_colour
-from .still import AZIM, ELEV, draw_meshes, finish_axes, new_axes, plot_shape
+from .still.axes import AZIM, ELEV, draw_meshes, finish_axes, new_axes
+from .still.shape import plot_shape
 
 
 def _meshes_and_sources(shape):

@@ -20,7 +20,8 @@ import numpy as np
 
 from .palette import part_colour
 from .scene import edge_segments, slot_centres
-from .still import BLACK, ELEV, AZIM, GREEN, RED, draw_meshes, draw_segments, finish_axes
+from .still.axes import AZIM, BLACK, ELEV, draw_meshes, draw_segments, finish_axes
+from .still.modules import GREEN, RED
 
 REASON_SHORT = {"fewer-slots-than-targets": "|V|>|C|", "weak-edge": "weak edge"}
 

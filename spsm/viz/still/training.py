@@ -1,0 +1,39 @@
+"""The still of a training run: loss per step and validation metric per epoch, per module."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..palette import part_colour
+from .axes import save_png
+
+
+def plot_training_curves(histories: dict, path=None, dpi=100):
+    """Training loss per step and the validation metric per epoch, one panel per module.
+
+    ``histories`` maps a module name to its ``spsm.train.loop.History``; with ``path`` the figure is
+    also written as a PNG (atomically).  Returns the figure.
+    """
+    names = list(histories)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 3.2), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        h = histories[name]
+        losses = np.asarray(h.losses, float)
+        ax.plot(losses, color=part_colour(0), alpha=0.35, linewidth=0.8)
+        if len(losses) >= 10:
+            k = max(1, len(losses) // 20)
+            smooth = np.convolve(losses, np.ones(k) / k, mode="valid")
+            ax.plot(np.arange(k - 1, len(losses)), smooth, color=part_colour(0), linewidth=1.5)
+        ax.set_xlabel("step")
+        ax.set_ylabel("loss", color=part_colour(0))
+        ax.set_title(name)
+        if h.val:
+            per_epoch = len(losses) / len(h.val)
+            twin = ax.twinx()
+            twin.plot((np.arange(len(h.val)) + 1) * per_epoch, h.val, "o-", color=part_colour(1))
+            twin.set_ylabel("validation metric (0-100)", color=part_colour(1))
+    fig.tight_layout()
+    if path is not None:
+        save_png(fig, path, dpi=dpi)
+    return fig

@@ -1,0 +1,26 @@
+"""Interactive 3D views (pythreejs + ipywidgets): one display function per object kind, one file per subject.
+
+- ``show_shape(shape)``: the parts in the paper's colours (blue = part 0), an explode slider.
+- ``show_slot_graph(graph)``: the parts, slot boxes, contact edges and part edges (Sec. 4.1), with
+  check boxes for each kind, an explode slider and a part picker that shows that part's clique
+  (Sec. 5): its slots are filled and drawn thick, its part edges drawn, everything else dimmed.
+- ``show_assembly(assembled)``: a slider over the Sec. 6 optimizer's trajectory.
+- ``show_retrieval(step, candidates)``: the paper's Fig. 4 as one 3D row.
+- ``show_generation(frames)``: a generation trace step by step.
+
+Every pythreejs call of the package lives in this package (pythreejs is unmaintained: another back
+end may replace it); ``pieces`` holds the reusable parts.  Display functions return a ``View``
+with ``.renderer``, ``.scene``, ``.camera``, ``.objects`` (name -> pythreejs objects) and
+``.controls`` (name -> ipywidgets) for tests and for code that drives the view.
+"""
+
+from .assembly import AssemblyView, show_assembly
+from .generation import GenerationView, show_generation
+from .pieces import (View, box_fill, box_wireframe, line_segments, make_renderer, mesh_object, set_segment_colours,
+                     set_segments)
+from .retrieval import RetrievalView, show_retrieval
+from .shape import ShapeView, SlotGraphView, show_shape, show_slot_graph
+
+__all__ = ["AssemblyView", "GenerationView", "RetrievalView", "ShapeView", "SlotGraphView", "View", "box_fill",
+           "box_wireframe", "line_segments", "make_renderer", "mesh_object", "set_segment_colours", "set_segments",
+           "show_assembly", "show_generation", "show_retrieval", "show_shape", "show_slot_graph"]
