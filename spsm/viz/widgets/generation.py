@@ -32,8 +32,6 @@ def show_generation(frames, candidate_meshes=None, top: int = 3, width: int = 76
     Objects: ``parts``, ``slot_dots``, ``contacts``, ``chosen``, ``candidates`` (entry -> Group).
     Controls: ``step``.
     """
-    from ..generation import candidate_lines, step_title
-
     steps = [f for f in frames if f.step is not None]
     final = frames[-1].graph
     if any(m is None for m in final.part_meshes):
@@ -48,8 +46,28 @@ def show_generation(frames, candidate_meshes=None, top: int = 3, width: int = 76
     ce_all = np.asarray(final.contact_edges, np.int64).reshape(-1, 2)
     contacts = line_segments(np.zeros((0, 2, 3)), BLACK, 2.0)
     chosen = line_segments(np.zeros((0, 2, 3)), GREEN, 4.0)
+    cand_groups, column_x, allb = _candidate_row(steps, candidate_meshes, top, bounds, diag)
+    renderer = make_renderer([*parts, *dots, contacts, chosen, *cand_groups.values()], allb, width, height)
+    slider = ipw.IntSlider(value=0, min=0, max=len(steps), description="step", continuous_update=True)
+    info = ipw.HTML()
+    objects = {"parts": parts, "slot_dots": dots, "contacts": contacts, "chosen": chosen, "candidates": cand_groups}
 
-    # the candidates' row, to the right of the shape
+    def apply(_=None):
+        _show_step(slider.value, frames, steps, objects, (mid, ce_all, column_x, bounds), top, info)
+
+    slider.observe(apply, "value")
+    apply()
+    legend = ipw.HTML('<div style="font-size:12px">red spheres: target slots &nbsp; green: the part attached '
+                      'at this step (and its edges) &nbsp; right: the first candidates tried '
+                      '(green kept, red rejected, grey not tried)</div>')
+    summary = f"{final.name!r}: {len(steps)} steps, {final.num_parts} parts, {len(cand_groups)} candidate meshes"
+    return GenerationView([ipw.HBox([slider, info]), renderer, legend], summary=summary, renderer=renderer,
+                          objects=objects, controls={"step": slider})
+
+
+def _candidate_row(steps, candidate_meshes, top, bounds, diag):
+    """The candidates' row, to the right of the shape: ``(entry -> hidden Group, column x positions,
+    bounds of the shape and the row)``."""
     cand_groups, everything, x = {}, [bounds], float(bounds[1, 0]) + 0.3 * diag
     entries = sorted({int(c.entry) for f in steps for c in f.trace.candidates[:top]}) if candidate_meshes else []
     slots_per_row = max([min(top, len(f.trace.candidates)) for f in steps] or [0])
@@ -70,55 +88,47 @@ def show_generation(frames, candidate_meshes=None, top: int = 3, width: int = 76
         everything.append(np.array([[column_x[0] - half, mid_y - half, mid_z - half],
                                     [column_x[-1] + half, mid_y + half, mid_z + half]]))
     allb = np.stack([np.min([b[0] for b in everything], 0), np.max([b[1] for b in everything], 0)])
-    renderer = make_renderer([*parts, *dots, contacts, chosen, *cand_groups.values()], allb, width, height)
-    slider = ipw.IntSlider(value=0, min=0, max=len(steps), description="step", continuous_update=True)
-    info = ipw.HTML()
-    colour_of = {None: GREEN}
+    return cand_groups, column_x, allb
 
-    def apply(_=None):
-        k = slider.value
-        end = k >= len(steps)
-        frame = frames[-1] if end else steps[k]
-        st = frame.trace
-        n_before = frame.graph.num_parts
-        shown = n_before + (1 if not end and frame.new_part is not None else 0)
-        for i, obj in enumerate(parts):
-            obj.visible = i < shown
-            obj.material.color = hex_colour(GREEN if (not end and i == frame.new_part) else part_colour(i))
-        target = set() if end else {int(s) for s in st.v_target}
-        for s, dot in enumerate(dots):
-            dot.visible = s in target
-        n_edges = len(frame.graph.contact_edges)
-        set_segments(contacts, edge_segments(mid, ce_all[:n_edges]))
-        contacts.visible = bool(n_edges)
-        mine = [] if end or st.chosen is None else [(a, b) for a, b, _ in st.edges]
-        set_segments(chosen, edge_segments(mid, np.asarray(mine, np.int64).reshape(-1, 2)))
-        chosen.visible = bool(mine)
-        for g in cand_groups.values():
-            g.visible = False
-        if not end:
-            for j, c in enumerate(st.candidates[:top]):
-                g = cand_groups.get(int(c.entry))
-                if g is None:
-                    continue
-                g.visible = True
-                g.position = (float(column_x[j]), float(bounds.mean(0)[1]), float(bounds.mean(0)[2]))
-                colour = GREY if not c.evaluated else colour_of.get(c.reason, RED)
-                g.children[0].material.color = hex_colour(colour)
-        if end:
-            info.value = f"<b>end</b>: {n_before} parts, {n_edges} contact edges"
-        else:
-            lines = "<br>".join(candidate_lines(st, top))
-            picks = ", ".join(f"{w.slot} (p_next {w.p_next:.2f})" for w in st.where)
-            info.value = (f"<b>{step_title(st)}</b><br>V_target: {picks or 'none'}<br>"
-                          f"<span style='font-family:monospace;font-size:11px'>{lines}</span>")
 
-    slider.observe(apply, "value")
-    apply()
-    legend = ipw.HTML('<div style="font-size:12px">red spheres: target slots &nbsp; green: the part attached '
-                      'at this step (and its edges) &nbsp; right: the first candidates tried '
-                      '(green kept, red rejected, grey not tried)</div>')
-    summary = f"{final.name!r}: {len(steps)} steps, {final.num_parts} parts, {len(entries)} candidate meshes"
-    return GenerationView([ipw.HBox([slider, info]), renderer, legend], summary=summary, renderer=renderer,
-                          objects={"parts": parts, "slot_dots": dots, "contacts": contacts, "chosen": chosen,
-                                   "candidates": cand_groups}, controls={"step": slider})
+def _show_step(k, frames, steps, objects, layout, top, info):
+    """Show step ``k`` (``len(steps)``: the end state) of ``show_generation``'s view."""
+    from ..generation import candidate_lines, step_title
+
+    mid, ce_all, column_x, bounds = layout
+    end = k >= len(steps)
+    frame = frames[-1] if end else steps[k]
+    st = frame.trace
+    n_before = frame.graph.num_parts
+    shown = n_before + (1 if not end and frame.new_part is not None else 0)
+    for i, obj in enumerate(objects["parts"]):
+        obj.visible = i < shown
+        obj.material.color = hex_colour(GREEN if (not end and i == frame.new_part) else part_colour(i))
+    target = set() if end else {int(s) for s in st.v_target}
+    for s, dot in enumerate(objects["slot_dots"]):
+        dot.visible = s in target
+    n_edges = len(frame.graph.contact_edges)
+    set_segments(objects["contacts"], edge_segments(mid, ce_all[:n_edges]))
+    objects["contacts"].visible = bool(n_edges)
+    mine = [] if end or st.chosen is None else [(a, b) for a, b, _ in st.edges]
+    set_segments(objects["chosen"], edge_segments(mid, np.asarray(mine, np.int64).reshape(-1, 2)))
+    objects["chosen"].visible = bool(mine)
+    for g in objects["candidates"].values():
+        g.visible = False
+    if not end:
+        for j, c in enumerate(st.candidates[:top]):
+            g = objects["candidates"].get(int(c.entry))
+            if g is None:
+                continue
+            g.visible = True
+            g.position = (float(column_x[j]), float(bounds.mean(0)[1]), float(bounds.mean(0)[2]))
+            # kept candidates (no rejection reason) green, rejected red, untried grey
+            colour = GREY if not c.evaluated else (GREEN if c.reason is None else RED)
+            g.children[0].material.color = hex_colour(colour)
+    if end:
+        info.value = f"<b>end</b>: {n_before} parts, {n_edges} contact edges"
+    else:
+        lines = "<br>".join(candidate_lines(st, top))
+        picks = ", ".join(f"{w.slot} (p_next {w.p_next:.2f})" for w in st.where)
+        info.value = (f"<b>{step_title(st)}</b><br>V_target: {picks or 'none'}<br>"
+                      f"<span style='font-family:monospace;font-size:11px'>{lines}</span>")

@@ -57,18 +57,59 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
     (one line object per part), ``contact_edges`` (one line object, coloured per edge).
     """
     n, s = graph.num_parts, graph.num_slots
-    meshes = list(graph.part_meshes)
     centres = np.asarray(graph.part_centres, float)
     slot_part = np.asarray(graph.slot_part, np.int64)
     lo, hi = slot_boxes_world(graph)
+    slot_mid = 0.5 * (lo + hi)
+    pe = np.asarray(graph.part_edges, np.int64).reshape(-1, 2)
+    ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
+    objects, edge_count = _slot_graph_objects(graph, lo, hi)
+    groups, contact = objects["groups"], objects["contact_edges"]
+
+    renderer = make_renderer([*groups, contact], bounds_of(list(graph.part_meshes)), width, height)
+    controls = {"slots": ipw.Checkbox(value=True, description="slot boxes", indent=False),
+                "contacts": ipw.Checkbox(value=True, description="contact edges", indent=False),
+                "part_edges": ipw.Checkbox(value=False, description="part edges", indent=False),
+                "explode": explode_slider(),
+                "part": ipw.Dropdown(options=[("none", -1)] + [(f"{i}: {graph.part_labels[i]}", i) for i in range(n)],
+                                     value=-1, description="clique of", layout=ipw.Layout(width="220px"))}
+    info = ipw.HTML()
+    legend = ipw.HTML(legend_html(graph.part_labels))
+
+    def on_explode(_=None):
+        off = explode_offsets(centres, controls["explode"].value)
+        for g, c, o in zip(groups, centres, off):
+            g.position = tuple(map(float, c + o))
+        set_segments(contact, edge_segments(slot_mid + off[slot_part], ce))
+
+    def apply(_=None):
+        _restyle_slot_graph(graph, objects, controls, edge_count, info, legend)
+
+    for name in ("slots", "contacts", "part_edges", "part"):
+        controls[name].observe(apply, "value")
+    controls["explode"].observe(on_explode, "value")
+    apply()
+
+    bar = ipw.HBox([controls["slots"], controls["contacts"], controls["part_edges"], controls["part"]])
+    summary = (f"{graph.name!r}: {n} parts, {s} slots, {len(ce)} contact edges, {len(pe)} part edges")
+    return SlotGraphView([bar, ipw.HBox([controls["explode"], info]), renderer, legend], summary=summary,
+                         renderer=renderer, objects=objects, controls=controls)
+
+
+def _slot_graph_objects(graph, lo, hi) -> tuple[dict, list[int]]:
+    """The pythreejs objects of ``show_slot_graph`` (its ``objects``) and the part-edge count per part.
+
+    Everything of part i sits in a Group placed at its centre, so explode moves the group only.
+    """
+    meshes = list(graph.part_meshes)
+    centres = np.asarray(graph.part_centres, float)
+    slot_part = np.asarray(graph.slot_part, np.int64)
     local_lo, local_hi = lo - centres[slot_part], hi - centres[slot_part]   # relative to the part centre
     slot_mid = 0.5 * (lo + hi)
     pe = np.asarray(graph.part_edges, np.int64).reshape(-1, 2)
     ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
-
-    # Everything of part i sits in a Group placed at its centre, so explode moves the group only.
     parts, wires, fills, part_lines, groups, edge_count = [], [], [], [], [], []
-    for i in range(n):
+    for i in range(graph.num_parts):
         mesh = meshes[i].copy()
         mesh.apply_translation(-centres[i])
         parts.append(mesh_object(mesh, part_colour(i), PART_OPACITY, transparent=True))
@@ -86,59 +127,34 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
     wires = [w for _, w in sorted(wires, key=lambda t: t[0])]
     fills = [f for _, f in sorted(fills, key=lambda t: t[0])]
     contact = line_segments(edge_segments(slot_mid, ce), colours=np.zeros((len(ce), 3)), linewidth=2.5)
-
-    renderer = make_renderer([*groups, contact], bounds_of(meshes), width, height)
-    show_slots = ipw.Checkbox(value=True, description="slot boxes", indent=False)
-    show_contacts = ipw.Checkbox(value=True, description="contact edges", indent=False)
-    show_part_edges = ipw.Checkbox(value=False, description="part edges", indent=False)
-    explode = explode_slider()
-    picker = ipw.Dropdown(options=[("none", -1)] + [(f"{i}: {graph.part_labels[i]}", i) for i in range(n)],
-                          value=-1, description="clique of", layout=ipw.Layout(width="220px"))
-    info = ipw.HTML()
-    legend = ipw.HTML(legend_html(graph.part_labels))
-
-    def offsets():
-        return explode_offsets(centres, explode.value)
-
-    def on_explode(_=None):
-        off = offsets()
-        for g, c, o in zip(groups, centres, off):
-            g.position = tuple(map(float, c + o))
-        set_segments(contact, edge_segments(slot_mid + off[slot_part], ce))
-
-    def apply(_=None):
-        picked = picker.value
-        mine = np.ones(s, bool) if picked < 0 else (slot_part == picked)
-        for i, obj in enumerate(parts):
-            obj.material.opacity = PART_OPACITY if picked < 0 or i == picked else DIM_OPACITY
-        for k, (wire, fill) in enumerate(zip(wires, fills)):
-            base = part_colour(int(slot_part[k]))
-            wire.visible = bool(show_slots.value)
-            wire.material.color = hex_colour(mix(base, BLACK, 0.3) if mine[k] else mix(base, WHITE, DIM))
-            wire.material.linewidth = 3.0 if picked >= 0 and mine[k] else 1.5
-            fill.visible = bool(show_slots.value and picked >= 0 and mine[k])
-        for i, line in enumerate(part_lines):
-            line.visible = bool(edge_count[i]) and (show_part_edges.value or picked == i)
-            line.material.color = hex_colour((0.15, 0.15, 0.15) if picked in (-1, i) else mix((0.3, 0.3, 0.3), WHITE, DIM))
-        contact.visible = bool(show_contacts.value and len(ce))
-        touching = mine[ce].any(1) if len(ce) else np.zeros(0, bool)
-        set_segment_colours(contact, [BLACK if t else mix(BLACK, WHITE, DIM) for t in touching])
-        info.value = _clique_html(graph, picked)
-        legend.value = legend_html(graph.part_labels, picked if picked >= 0 else None)
-
-    for w in (show_slots, show_contacts, show_part_edges, picker):
-        w.observe(apply, "value")
-    explode.observe(on_explode, "value")
-    apply()
-
-    controls = {"slots": show_slots, "contacts": show_contacts, "part_edges": show_part_edges,
-                "explode": explode, "part": picker}
     objects = {"groups": groups, "parts": parts, "slot_boxes": wires, "slot_fills": fills,
                "part_edges": part_lines, "contact_edges": contact}
-    bar = ipw.HBox([show_slots, show_contacts, show_part_edges, picker])
-    summary = (f"{graph.name!r}: {n} parts, {s} slots, {len(ce)} contact edges, {len(pe)} part edges")
-    return SlotGraphView([bar, ipw.HBox([explode, info]), renderer, legend], summary=summary,
-                         renderer=renderer, objects=objects, controls=controls)
+    return objects, edge_count
+
+
+def _restyle_slot_graph(graph, objects, controls, edge_count, info, legend):
+    """Apply the check boxes and the picked clique of ``show_slot_graph`` to its objects."""
+    slot_part = np.asarray(graph.slot_part, np.int64)
+    ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
+    picked = controls["part"].value
+    mine = np.ones(graph.num_slots, bool) if picked < 0 else (slot_part == picked)
+    for i, obj in enumerate(objects["parts"]):
+        obj.material.opacity = PART_OPACITY if picked < 0 or i == picked else DIM_OPACITY
+    for k, (wire, fill) in enumerate(zip(objects["slot_boxes"], objects["slot_fills"])):
+        base = part_colour(int(slot_part[k]))
+        wire.visible = bool(controls["slots"].value)
+        wire.material.color = hex_colour(mix(base, BLACK, 0.3) if mine[k] else mix(base, WHITE, DIM))
+        wire.material.linewidth = 3.0 if picked >= 0 and mine[k] else 1.5
+        fill.visible = bool(controls["slots"].value and picked >= 0 and mine[k])
+    for i, line in enumerate(objects["part_edges"]):
+        line.visible = bool(edge_count[i]) and (controls["part_edges"].value or picked == i)
+        line.material.color = hex_colour((0.15, 0.15, 0.15) if picked in (-1, i) else mix((0.3, 0.3, 0.3), WHITE, DIM))
+    contact = objects["contact_edges"]
+    contact.visible = bool(controls["contacts"].value and len(ce))
+    touching = mine[ce].any(1) if len(ce) else np.zeros(0, bool)
+    set_segment_colours(contact, [BLACK if t else mix(BLACK, WHITE, DIM) for t in touching])
+    info.value = _clique_html(graph, picked)
+    legend.value = legend_html(graph.part_labels, picked if picked >= 0 else None)
 
 
 def _clique_html(graph, picked) -> str:
