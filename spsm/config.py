@@ -1,7 +1,9 @@
-"""Configuration of slot-graph extraction.
+"""Configuration of slot-graph extraction (``ExtractionConfig``) and of the assembly optimizer
+(``AssemblyConfig`` and its faster option ``FAST_ASSEMBLY``).
 
 Defaults are the paper's numbers; where the toy scale or an unstated detail needs a number of our
-own, the field's comment says so.  Every field is read by exactly one stage of ``spsm.slots``.
+own, the field's comment says so.  Every field of ``ExtractionConfig`` is read by exactly one stage
+of ``spsm.slots``; ``AssemblyConfig`` is read by ``spsm.assembly``.
 """
 
 from __future__ import annotations
