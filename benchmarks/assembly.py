@@ -24,8 +24,6 @@ one shape per call and for the four shapes in one vectorised batch.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 
 import numpy as np
@@ -39,6 +37,8 @@ from spsm.assembly.reference import reference_optimize
 from spsm.assembly.starts import start
 from spsm.assembly.truth import worst_error
 from spsm.slots import extract_split
+
+from _common import finish, parser
 
 AGREE = 0.05            # "equal final loss": within 5 %
 SAME_CURVE = 1e-6       # two loss curves are "the same run" while they agree to this relative error
@@ -136,12 +136,11 @@ def reference_comparison(graphs, config, self_check: bool):
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = parser(__doc__, __file__)
     ap.add_argument("--limit", type=int, default=100, help="test shapes per category (100 = all)")
     ap.add_argument("--reference", type=int, default=1, help="shapes per category for the reference loop")
     ap.add_argument("--self-check", type=int, default=1, help="1: also rerun the reference from a start moved by 1e-12")
     ap.add_argument("--batch", type=int, default=20, help="shapes per category in the batched timing")
-    ap.add_argument("--json", action="store_true", help="accepted for symmetry with the CLI; output is JSON")
     args = ap.parse_args()
     config = spsm.AssemblyConfig()
     setups = {"paper_schedule": config, "early_stop": config.replace(early_stop_tol=0.01),
@@ -171,7 +170,7 @@ def main() -> None:
         with one_thread():
             report["reference"] = reference_comparison(reference_graphs, config.replace(restarts=0),
                                                        bool(args.self_check))
-    print(json.dumps(report, indent=1))
+    finish(report, args.out)
 
 
 if __name__ == "__main__":

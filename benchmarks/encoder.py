@@ -9,8 +9,6 @@ does not depend on the weights), forward only under ``torch.no_grad``.  Prints o
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 
 import numpy as np
@@ -19,6 +17,8 @@ import torch
 from spsm.nn.batch import batch_graphs
 from spsm.nn.encoder import SlotGraphEncoder
 from spsm.slots.cache import toy_graphs
+
+from _common import finish, parser
 
 
 def per_second(fn, count: int, repeats: int = 3) -> float:
@@ -31,7 +31,7 @@ def per_second(fn, count: int, repeats: int = 3) -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__)
     p.add_argument("--category", default="chair")
     p.add_argument("--graphs", type=int, default=64)
     p.add_argument("--rounds", type=int, default=10)
@@ -52,10 +52,10 @@ def main() -> None:
 
     with torch.no_grad():
         fast, slow = per_second(batched, len(graphs)), per_second(one_at_a_time, len(graphs))
-    print(json.dumps({"category": args.category, "graphs": len(graphs), "rounds": args.rounds,
-                      "slots_mean": round(float(np.mean([g.num_slots for g in graphs])), 1),
-                      "batch": args.batch, "graphs_per_s_batched": round(fast, 1),
-                      "graphs_per_s_one_at_a_time": round(slow, 1), "speedup": round(fast / slow, 1)}))
+    finish({"category": args.category, "graphs": len(graphs), "rounds": args.rounds,
+            "slots_mean": round(float(np.mean([g.num_slots for g in graphs])), 1),
+            "batch": args.batch, "graphs_per_s_batched": round(fast, 1),
+            "graphs_per_s_one_at_a_time": round(slow, 1), "speedup": round(fast / slow, 1)}, args.out)
 
 
 if __name__ == "__main__":

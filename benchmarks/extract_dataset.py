@@ -5,8 +5,6 @@
 
 from __future__ import annotations
 
-import argparse
-import json
 import platform
 import time
 
@@ -15,9 +13,11 @@ from spsm.config import ExtractionConfig
 from spsm.data.toy import SPLITS
 from spsm.metrics.extraction import score_extraction
 
+from _common import finish, parser
+
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
+    ap = parser(__doc__, __file__)
     ap.add_argument("--points", type=int, default=ExtractionConfig().points_per_part)
     ap.add_argument("--limit", type=int, default=None, help="shapes per split (default: all)")
     args = ap.parse_args()
@@ -41,7 +41,7 @@ def main() -> None:
         total_seconds += summary["seconds"]
     result["shapes"] = total_shapes
     result["extract_seconds"] = round(total_seconds, 1)
-    print(json.dumps(result, indent=1))
+    finish(result, args.out)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,6 @@ thread for its module queries anyway).
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
@@ -24,6 +23,8 @@ import torch
 
 from spsm.data.toy import CATEGORIES
 from spsm.generate.model import WAVE, PretrainedMissing, checkpoint_path, load_pretrained
+
+from _common import finish, parser
 
 
 def measure(model, n: int, seed: int, wave: int, max_attempts: int, **options) -> dict:
@@ -43,7 +44,7 @@ def measure(model, n: int, seed: int, wave: int, max_attempts: int, **options) -
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__)
     p.add_argument("--category", default="all")
     p.add_argument("-n", type=int, default=32, help="accepted shapes to generate per category and setting")
     p.add_argument("--seed", type=int, default=0)
@@ -67,7 +68,7 @@ def main() -> None:
             row["map_one_at_a_time"] = measure(model, args.sequential, args.seed, 1, 4 * args.sequential)
         out[category] = row
         print(json.dumps({category: row}), file=sys.stderr, flush=True)
-    print(json.dumps(out))
+    finish(out, args.out)
 
 
 if __name__ == "__main__":

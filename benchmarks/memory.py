@@ -10,14 +10,14 @@ batch; growth is measured from the end of the warm-up batches to the end.  Print
 
 from __future__ import annotations
 
-import argparse
 import gc
-import json
 import time
 
 import torch
 
 import spsm
+
+from _common import finish, parser
 
 
 def rss_mb() -> float:
@@ -30,7 +30,7 @@ def rss_mb() -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__)
     p.add_argument("--category", default="chair")
     p.add_argument("--shapes", type=int, default=500)
     p.add_argument("--batch", type=int, default=25)
@@ -50,10 +50,10 @@ def main() -> None:
         samples.append({"shapes": done, "rss_mb": round(rss_mb(), 1)})
     base = samples[min(args.warmup, len(samples)) - 1]["rss_mb"]
     end = samples[-1]["rss_mb"]
-    print(json.dumps({"category": args.category, "shapes": done, "batches": batch,
-                      "rss_after_warmup_mb": base, "rss_end_mb": end,
-                      "growth_after_warmup_pct": round(100 * (end - base) / base, 2),
-                      "seconds": round(time.perf_counter() - t0, 1), "samples": samples}))
+    finish({"category": args.category, "shapes": done, "batches": batch,
+            "rss_after_warmup_mb": base, "rss_end_mb": end,
+            "growth_after_warmup_pct": round(100 * (end - base) / base, 2),
+            "seconds": round(time.perf_counter() - t0, 1), "samples": samples}, args.out)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,6 @@ merged file with the paper's Table 1 beside ours.
 
 from __future__ import annotations
 
-import argparse
 import fcntl
 import json
 import os
@@ -37,7 +36,7 @@ from spsm.evaluation.rows import METHODS, evaluate_method
 from spsm.evaluation.table import KEYS, ground_truth_row, markdown_table, rounded
 from spsm.generate.model import PretrainedMissing, load_pretrained
 
-RESULTS = Path(__file__).resolve().parent / "results"
+from _common import finish, parser, results_dir, write_json
 
 
 def _commit() -> str:
@@ -97,8 +96,7 @@ def merge(results: dict, meta: dict, path: Path, replace_run: bool = False) -> d
             else:
                 runs.append(meta)
         merged["table"] = {c: {m: table[c][m] for m in ROWS if m in table[c]} for c in CATEGORIES if c in table}
-        with atomic_path(path, suffix=".json") as tmp:
-            Path(tmp).write_text(json.dumps(merged, indent=1) + "\n")
+        write_json(merged, path)
         write_markdown(merged, path.with_suffix(".md"))
     return merged
 
@@ -158,13 +156,13 @@ random-retrieval row and no Novel column, and reports no Stab for lamps.
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__, out=False)
     p.add_argument("--category", default="all", help="chair, table, storage, lamp or all (default)")
     p.add_argument("-n", type=int, default=32, help="generated shapes per row (default 32)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--method", default="all", help=f"one of {', '.join(ROWS)}, or all (default)")
     p.add_argument("--no-fool", action="store_true", help="skip the real-vs-generated PointNets (fool = null)")
-    p.add_argument("--out", default=str(RESULTS / "table.json"), help="JSON to merge into (the .md is written beside it)")
+    p.add_argument("--out", default=str(results_dir(__file__) / "table.json"), help="JSON to merge into (the .md is written beside it)")
     p.add_argument("--markdown", action="store_true", help="only rewrite the .md from the JSON, run nothing")
     args = p.parse_args(argv)
     if args.markdown:
@@ -197,7 +195,7 @@ def main(argv=None) -> None:
                     "seconds": round(time.perf_counter() - t0, 1), "threads": os.environ.get("OMP_NUM_THREADS"),
                     "python": platform.python_version(), "torch": torch.__version__, "commit": COMMIT}
             merge({category: {method: rows[method]}}, meta, Path(args.out), replace_run=method != methods[0])
-    print(json.dumps(results))
+    finish(results)
 
 
 if __name__ == "__main__":

@@ -11,8 +11,6 @@ validation is not included), per module and for all three.  Wall clock: run it o
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 
 import numpy as np
@@ -23,6 +21,8 @@ from spsm.slots.cache import toy_graphs
 from spsm.train.config import ModelConfig, TrainConfig
 from spsm.train.loop import MODULES, bank_of, build_module, train_step
 from spsm.train.samples import TeacherForcingSamples
+
+from _common import finish, parser
 
 WARMUP = 5
 
@@ -45,7 +45,7 @@ def seconds_per_step(name: str, train, steps: int) -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__)
     p.add_argument("--category", default="all")
     p.add_argument("--steps", type=int, default=40)
     p.add_argument("--threads", type=int, default=1)
@@ -60,7 +60,7 @@ def main() -> None:
         out[category] = {"s_per_step": {k: round(v, 4) for k, v in per.items()},
                          "projected_s": {k: round(v * total_steps, 1) for k, v in per.items()},
                          "projected_s_all": round(sum(per.values()) * total_steps, 1)}
-    print(json.dumps(out))
+    finish(out, args.out)
 
 
 if __name__ == "__main__":

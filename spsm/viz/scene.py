@@ -1,6 +1,6 @@
 """What the pictures draw, with no drawing library: part meshes, slot boxes, edges as segments.
 
-Both back ends (``still.py`` with matplotlib, ``widgets.py`` with pythreejs) read the objects of the
+Both back ends (``still/`` with matplotlib, ``widgets/`` with pythreejs) read the objects of the
 pipeline through these helpers, so a still and a widget of one thing show the same geometry.
 Segments are arrays of shape (k, 2, 3): k pairs of 3D end points, world pose, y up.
 """

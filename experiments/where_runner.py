@@ -1,6 +1,6 @@
 """Why runner chairs fall over: the where module on one teacher-forcing case, counted on true toy chairs.
 
-    .venv/bin/python benchmarks/where_runner.py            # shipped chair checkpoint, test split
+    .venv/bin/python experiments/where_runner.py            # shipped chair checkpoint, test split
 
 A runner chair has two floor runners, each joined to the front and back upright of its side. Take a true
 chair, a partial graph G' = {seat, one upright u1, u1's runner r}, and an upright u2 as the next part:
@@ -16,8 +16,8 @@ a runner to uprights on opposite sides of the seat, and the assembly then pulls 
 
 from __future__ import annotations
 
-import argparse
-import json
+import sys
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -26,6 +26,9 @@ from spsm.nn.inspect import module_checkpoint, where_rollout
 from spsm.slots.cache import toy_graphs
 from spsm.train.modules_io import load_modules
 from spsm.train.samples import make_step, part_neighbours
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+from _common import finish, parser  # noqa: E402
 
 
 def runner_cases(graph):
@@ -89,15 +92,14 @@ def runner_figures(where, graphs) -> dict:
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = parser(__doc__, __file__)
     ap.add_argument("--checkpoint", default=None, help="modules.pt (default: the shipped chair checkpoint)")
     ap.add_argument("--split", default="test")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     where = load_modules(args.checkpoint or module_checkpoint("chair"))[0]["where"]
     out = {"split": args.split, **runner_figures(where, toy_graphs("chair", args.split))}
-    print(json.dumps(out, indent=1))
-    return out
+    return finish(out, args.out)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Why generated tables fall over: Table 1's "ours" table row regenerated, each unstable shape put in a class.
 
-    .venv/bin/python benchmarks/table_failures.py            # -n 32 --seed 0, as benchmarks/table.py; about 3 min
-    .venv/bin/python benchmarks/table_failures.py --consistent-edges      # the consistent-edges row instead
+    .venv/bin/python experiments/table_failures.py            # -n 32 --seed 0, as benchmarks/table.py; about 3 min
+    .venv/bin/python experiments/table_failures.py --consistent-edges      # the consistent-edges row instead
 
 Two ways a table fails that the modules cannot avoid and the assembly (Sec. 6: it moves and scales parts, never
 turns them) cannot repair:
@@ -17,9 +17,9 @@ fell (a class is a cause of failure only if its shapes fall more often than the 
 
 from __future__ import annotations
 
-import argparse
-import json
+import sys
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -29,6 +29,9 @@ from spsm.evaluation.stability import stability_checks
 from spsm.generate.model import load_pretrained
 from spsm.slots.cache import toy_graphs
 from spsm.train.samples import partner_of
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+from _common import finish, parser  # noqa: E402
 
 
 def star_type(graph, part: int) -> str:
@@ -75,7 +78,7 @@ def failure_class(shape, bank, sources) -> str:
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = parser(__doc__, __file__)
     ap.add_argument("-n", type=int, default=32)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--consistent-edges", action="store_true", help="generate as Table 1's consistent-edges row")
@@ -92,8 +95,7 @@ def main(argv=None) -> dict:
     out = {"consistent_edges": args.consistent_edges, "shapes": len(shapes), "stable": len(shapes) - len(failures),
            "classes": {c: {"stable": stood[c], "unstable": fell[c]} for c in sorted(set(classes))},
            "failures": failures}
-    print(json.dumps(out, indent=1))
-    return out
+    return finish(out, args.out)
 
 
 if __name__ == "__main__":

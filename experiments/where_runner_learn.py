@@ -1,7 +1,7 @@
 """Can the where module learn the runner rule at all?  Train it on runner chairs only, then ask where_runner.py's cases.
 
-    .venv/bin/python benchmarks/where_runner_learn.py              # 1500 steps, about 8 min on one thread
-    .venv/bin/python benchmarks/where_runner_learn.py --cases-only --lr 3e-4    # about 5 min
+    .venv/bin/python experiments/where_runner_learn.py              # 1500 steps, about 8 min on one thread
+    .venv/bin/python experiments/where_runner_learn.py --cases-only --lr 3e-4    # about 5 min
 
 ``where_runner.py`` shows the shipped chair where module stopping after the seat slot whether or not the next
 upright shares the runner already in G'. Here every training shape is a runner chair, so these cases are common in
@@ -18,17 +18,20 @@ its later p_continue are never trained, so only the p_continue figures speak for
 
 from __future__ import annotations
 
-import argparse
-import json
+import sys
+from pathlib import Path
 
 import numpy as np
 import torch
 
+from spsm.nn.where import WhereModule
 from spsm.slots.cache import toy_graphs
 from spsm.train.config import ModelConfig, TrainConfig
-from spsm.nn.where import WhereModule
 from spsm.train.loop import train_module
 from where_runner import runner_cases, runner_figures
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+from _common import finish, parser  # noqa: E402
 
 
 def runner_chairs(split: str) -> list:
@@ -69,7 +72,7 @@ def train_on_cases(steps: int, lr: float, seed: int) -> tuple[WhereModule, list]
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = parser(__doc__, __file__)
     ap.add_argument("--steps", type=int, default=1500, help="training steps, in epochs of 100 (default 1500)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--lr", type=float, default=TrainConfig.lr, help="Adam's rate (default: spsm train's)")
@@ -86,8 +89,7 @@ def main(argv=None) -> dict:
         trained = {"training": "teacher forcing on runner chairs", "val_attach_acc_per_epoch": hist.val}
     out = {"train_shapes": len(runner_chairs("train")), "steps": tc.epochs * tc.steps_per_epoch, "lr": tc.lr,
            **trained, **runner_figures(where, runner_chairs("test"))}
-    print(json.dumps(out, indent=1))
-    return out
+    return finish(out, args.out)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Where the how module's Edge Acc (Sec. 7) is lost: its misses split by the size of the partial graph.
 
-    .venv/bin/python benchmarks/how_misses.py                 # shipped checkpoints, 1000 test steps, about 1 min
-    .venv/bin/python benchmarks/how_misses.py --steps 200     # the steps `spsm eval-modules` scores
+    .venv/bin/python experiments/how_misses.py                 # shipped checkpoints, 1000 test steps, about 1 min
+    .venv/bin/python experiments/how_misses.py --steps 200     # the steps `spsm eval-modules` scores
 
 A teacher-forcing step whose partial graph G' is one part often does not decide the answer: a seat meeting
 a single leg fits at any of the corners that take a leg, and a shelf meeting one side panel at either of its
@@ -17,9 +17,9 @@ ceiling on exact Edge Acc that such steps put on any model (the mean of 1/k over
 
 from __future__ import annotations
 
-import argparse
-import json
+import sys
 from collections import Counter
+from pathlib import Path
 
 import torch
 
@@ -28,6 +28,9 @@ from spsm.data.toy import CATEGORIES
 from spsm.metrics.edge_symmetry import symmetric_edge_scores
 from spsm.nn.inspect import module_checkpoint, pair_matrix
 from spsm.slots.cache import toy_graphs
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+from _common import finish, parser  # noqa: E402
 from spsm.train.modules_io import load_modules
 from spsm.train.samples import fixed_steps
 
@@ -68,15 +71,14 @@ def category_misses(category: str, steps: int, top: int = 5) -> dict:
 
 
 def main(argv=None) -> dict:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = parser(__doc__, __file__)
     ap.add_argument("--category", default="all", help="chair, table, storage, lamp or all")
     ap.add_argument("--steps", type=int, default=1000, help="teacher-forcing test steps (seed as spsm eval-modules)")
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     categories = CATEGORIES if args.category == "all" else (args.category,)
     out = {"steps": args.steps, "categories": {c: category_misses(c, args.steps) for c in categories}}
-    print(json.dumps(out, indent=1))
-    return out
+    return finish(out, args.out)
 
 
 if __name__ == "__main__":
