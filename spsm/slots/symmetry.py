@@ -37,12 +37,6 @@ def _close(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
     return bool(np.all(np.abs(a - b) <= tol))
 
 
-def _moved_chamfer(a: PartCloud, b: PartCloud, a_moved: np.ndarray, b_moved_back: np.ndarray) -> float:
-    """Symmetric chamfer of T(A) and B as d(T A -> B) and d(T^-1 B -> A): each side's probe is moved
-    into the other's frame, so the stored trees serve."""
-    return chamfer(a_moved, b_moved_back, tree_a=a.tree, tree_b=b.tree)
-
-
 def _extent_tol(a: PartCloud, b: PartCloud, rel: float) -> float:
     return rel * 0.5 * (a.radius + b.radius)
 
@@ -52,7 +46,8 @@ def is_translation(a: PartCloud, b: PartCloud, tol: float) -> bool:
     t = b.centre - a.centre
     if np.linalg.norm(t) < 1e-6 or not _close(a.extent, b.extent, _extent_tol(a, b, tol) / 2):
         return False
-    return _moved_chamfer(a, b, a.probe + t, b.probe - t) < tol * 0.5 * (a.radius + b.radius)
+    # symmetric chamfer of T(A) and B as d(T A -> B) and d(T^-1 B -> A), so the stored trees serve
+    return chamfer(a.probe + t, b.probe - t, tree_a=a.tree, tree_b=b.tree) < tol * 0.5 * (a.radius + b.radius)
 
 
 def is_reflection(a: PartCloud, b: PartCloud, axis: int, tol: float) -> bool:
@@ -64,7 +59,8 @@ def is_reflection(a: PartCloud, b: PartCloud, axis: int, tol: float) -> bool:
     if not _close(a.centre[other], b.centre[other], tol * scale):
         return False
     plane = 0.5 * (a.centre[axis] + b.centre[axis])
-    return _moved_chamfer(a, b, reflect(a.probe, axis, plane), reflect(b.probe, axis, plane)) < tol * scale
+    mirrored = chamfer(reflect(a.probe, axis, plane), reflect(b.probe, axis, plane), tree_a=a.tree, tree_b=b.tree)
+    return mirrored < tol * scale
 
 
 def _quarter_turn_matches(a: PartCloud, b: PartCloud, k: int, axis: np.ndarray, tol: float) -> bool:
@@ -75,7 +71,8 @@ def _quarter_turn_matches(a: PartCloud, b: PartCloud, k: int, axis: np.ndarray, 
     centre = rotate_y(a.centre[None], k, axis)[0]
     if not _close(centre, b.centre, tol * scale):
         return False
-    return _moved_chamfer(a, b, rotate_y(a.probe, k, axis), rotate_y(b.probe, -k, axis)) < tol * scale
+    turned = chamfer(rotate_y(a.probe, k, axis), rotate_y(b.probe, -k, axis), tree_a=a.tree, tree_b=b.tree)
+    return turned < tol * scale
 
 
 def rotation_partners(a_index: int, clouds: list[PartCloud], tol: float) -> set[int]:
