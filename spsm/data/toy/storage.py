@@ -25,7 +25,7 @@ class Body:
     bottom: int
     width: float
     depth: float
-    thickness: float    # of every board
+    board: float        # the thickness of every board
     y0: float           # height of the body's bottom (the base's height)
     y1: float           # height of its top
     inner_x: float      # |x| of the sides' inner faces
@@ -36,10 +36,10 @@ def build(b: Builder) -> str:
     width = b.uniform(0.5, 1.0)
     body_height = b.uniform(0.6, 1.3)                     # height of the body (sides)
     depth = b.uniform(0.3, 0.5)
-    thickness = b.uniform(0.02, 0.03)
+    board = b.uniform(0.02, 0.03)                         # the thickness of every board
     base = BASES[b.rng.integers(3)]
     base_height = 0.0 if base == "none" else b.uniform(0.06, 0.14)
-    body = _body(b, width, depth, thickness, base_height, base_height + body_height)
+    body = _body(b, width, depth, board, base_height, base_height + body_height)
     count = int(b.rng.integers(1, 5))
     doors = b.rng.random() < 0.4
     _shelves(b, body, count, doors)
@@ -52,32 +52,31 @@ def build(b: Builder) -> str:
     return f"{base}/{count}shelves" + ("/doors" if doors else "")
 
 
-def _body(b: Builder, width, depth, thickness, y0, y1) -> Body:
+def _body(b: Builder, width, depth, board, y0, y1) -> Body:
     """Two sides, a top over them, and a bottom and a back between them."""
-    t = thickness
-    sides = [b.box((x * width / 2 - (t if x > 0 else 0), y0, -depth / 2), (x * width / 2 + (t if x < 0 else 0), y1, depth / 2),
-                   "side", "storage_frame")
+    sides = [b.box((x * width / 2 - (board if x > 0 else 0), y0, -depth / 2),
+                   (x * width / 2 + (board if x < 0 else 0), y1, depth / 2), "side", "storage_frame")
              for x in (-1, 1)]
     b.group("translation", sides)
-    inner_x = width / 2 - t                          # inner faces of the sides
-    top = b.box((-width / 2, y1 - OVERLAP, -depth / 2), (width / 2, y1 + t, depth / 2), "top", "storage_frame")
-    bottom = b.box((-inner_x - OVERLAP, y0, -depth / 2), (inner_x + OVERLAP, y0 + t, depth / 2), "bottom", "storage_frame")
-    back = b.box((-inner_x - OVERLAP, y0 + t + GAP, -depth / 2), (inner_x + OVERLAP, y1 - GAP, -depth / 2 + t),
+    inner_x = width / 2 - board                      # inner faces of the sides
+    top = b.box((-width / 2, y1 - OVERLAP, -depth / 2), (width / 2, y1 + board, depth / 2), "top", "storage_frame")
+    bottom = b.box((-inner_x - OVERLAP, y0, -depth / 2), (inner_x + OVERLAP, y0 + board, depth / 2), "bottom", "storage_frame")
+    back = b.box((-inner_x - OVERLAP, y0 + board + GAP, -depth / 2), (inner_x + OVERLAP, y1 - GAP, -depth / 2 + board),
                  "back", "storage_frame")
     b.touch((top, sides[0]), (top, sides[1]), (bottom, sides[0]), (bottom, sides[1]),
             (back, sides[0]), (back, sides[1]))
-    return Body(sides, bottom, width, depth, t, y0, y1, inner_x)
+    return Body(sides, bottom, width, depth, board, y0, y1, inner_x)
 
 
 def _shelves(b: Builder, body: Body, count: int, doors: bool):
     """``count`` evenly spaced shelves between the sides, set back behind doors."""
-    t = body.thickness
-    z_back = -body.depth / 2 + t + GAP
-    z_front = body.depth / 2 - (t + GAP if doors else 0.0)
-    ys = np.linspace(body.y0 + t, body.y1, count + 2)[1:-1]
+    board = body.board
+    z_back = -body.depth / 2 + board + GAP
+    z_front = body.depth / 2 - (board + GAP if doors else 0.0)
+    ys = np.linspace(body.y0 + board, body.y1, count + 2)[1:-1]
     shelves = []
     for y in ys:
-        i = b.box((-body.inner_x - OVERLAP, y - t / 2, z_back), (body.inner_x + OVERLAP, y + t / 2, z_front),
+        i = b.box((-body.inner_x - OVERLAP, y - board / 2, z_back), (body.inner_x + OVERLAP, y + board / 2, z_front),
                   "shelf", "storage_shelves")
         b.touch((i, body.sides[0]), (i, body.sides[1]))
         shelves.append(i)
@@ -86,11 +85,11 @@ def _shelves(b: Builder, body: Body, count: int, doors: bool):
 
 def _doors(b: Builder, body: Body):
     """Two doors across the front, each touching only its own side (its hinge)."""
-    t = body.thickness
+    board = body.board
     doors = []
     for x in (-1, 1):
         lo, hi = sorted((x * (body.inner_x + OVERLAP), x * GAP / 2))
-        i = b.box((lo, body.y0 + t + GAP, body.depth / 2 - t), (hi, body.y1 - GAP, body.depth / 2), "door", "storage_doors")
+        i = b.box((lo, body.y0 + board + GAP, body.depth / 2 - board), (hi, body.y1 - GAP, body.depth / 2), "door", "storage_doors")
         b.touch((i, body.sides[0] if x < 0 else body.sides[1]))
         doors.append(i)
     b.group("translation", doors)
