@@ -23,6 +23,11 @@ def chamfer(a: np.ndarray, b: np.ndarray, *, tree_a: cKDTree | None = None, tree
     """Symmetric chamfer distance: the mean of the two directions' mean nearest-neighbour distances,
     0.5 * (mean_a d(a, B) + mean_b d(b, A)).
 
+    One rule for three uses: symmetry detection between parts (supp. A "Detecting Symmetry"; the
+    measure and its tolerance are ours, ``ExtractionConfig.symmetry_tolerance``), tier (b) of the
+    symmetry re-ranking (Sec. 5, "approximately symmetrical according to chamfer distance") and the
+    nearest dataset shapes of Fig. 8 (``spsm.evaluation.nearest``).
+
     ``a`` and ``b`` are the query points of each direction.  With k-d trees (the default), ``b`` is
     searched for in ``tree_a`` and ``a`` in ``tree_b`` (default: trees over ``a`` and ``b``); a given
     tree may hold more points than its query side (a probe subsample searched against every point)
