@@ -1,4 +1,4 @@
-"""Training cost (issue 3 section 5): seconds per optimisation step of each module, and the default run.
+"""Training cost: seconds per optimisation step of each module, and the default run.
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py                  # every category, 40 steps per module
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py --category chair --steps 100 --threads 2
@@ -11,8 +11,6 @@ validation is not included), per module and for all three.  Wall clock: run it o
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 
 import numpy as np
@@ -25,6 +23,8 @@ from spsm.nn.config import ModelConfig
 from spsm.train.config import TrainConfig
 from spsm.train.loop import bank_of, train_step
 from spsm.train.samples import TeacherForcingSamples
+
+from _common import finish, parser
 
 WARMUP = 5
 
@@ -47,7 +47,7 @@ def seconds_per_step(name: str, train, steps: int) -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = parser(__doc__, __file__)
     p.add_argument("--category", default="all")
     p.add_argument("--steps", type=int, default=40)
     p.add_argument("--threads", type=int, default=1)
@@ -62,7 +62,7 @@ def main() -> None:
         out[category] = {"s_per_step": {k: round(v, 4) for k, v in per.items()},
                          "projected_s": {k: round(v * total_steps, 1) for k, v in per.items()},
                          "projected_s_all": round(sum(per.values()) * total_steps, 1)}
-    print(json.dumps(out))
+    finish(out, args.out)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,9 @@
-"""Configuration of slot-graph extraction.
+"""Configuration of slot-graph extraction (``ExtractionConfig``) and of the assembly optimizer
+(``AssemblyConfig`` and its faster option ``FAST_ASSEMBLY``).
 
 Defaults are the paper's numbers; where the toy scale or an unstated detail needs a number of our
-own, the field's comment says so.  Every field is read by exactly one stage of ``spsm.slots``.
+own, the field's comment says so.  Every field of ``ExtractionConfig`` is read by exactly one stage
+of ``spsm.slots``; ``AssemblyConfig`` is read by ``spsm.assembly``.
 """
 
 from __future__ import annotations
@@ -51,15 +53,13 @@ class ExtractionConfig:
         return replace(self, **changes)
 
 
-PAPER = ExtractionConfig()
-
 
 @dataclass(frozen=True)
 class AssemblyConfig:
     """Parameters of the assembly optimizer (Sec. 6, "Optimization Process").
 
     The schedule numbers are the paper's.  The rest are ours or the official code's; each comment
-    says why (the measurements are in the project's assembly-findings note).
+    says why (``benchmarks/assembly.py`` measures the options).
     """
 
     # Sec. 6: "we optimize for translation only for the first 1000 iterations, and then alternate

@@ -47,7 +47,7 @@ def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
     for name in ("what", "how"):                                   # kept bit for bit
         assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
     assert any(not torch.equal(before["where"][k], after["where"][k]) for k in before["where"])
-    assert second["curves"].endswith("loss_curves_where.png")
+    assert second["curves"].endswith("curves_where.png")
     # the stored metrics describe the merged file: eval-modules reproduces them
     # (at eval-modules' default seed, whichever seed trained)
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
@@ -69,7 +69,7 @@ def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_pat
     # (a run that ignored the checkpoint would return a fresh random start instead)
     resumed = run("train", "--category", "lamp", "--module", "how", "--epochs", "2", "--steps", "2", "--val-steps", "4",
                   "--eval-steps", "6", "--seed", "1", "--lr", "1e-12", "--out", str(tmp_path), "--resume")
-    assert resumed["curves"].endswith("loss_curves_how_resumed.png")
+    assert resumed["curves"].endswith("curves_how_resumed.png")
     after = torch.load(first["checkpoint"], weights_only=True)["states"]
     for name in ("where", "what", "how"):
         assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
@@ -95,6 +95,6 @@ def test_eval_modules_without_a_trained_checkpoint_scores_the_shipped_one(tmp_pa
 def test_merging_runs_name_their_curves_so_the_earlier_ones_stay():
     from spsm.train.workflow import curves_name
 
-    assert curves_name(["where", "what", "how"], merged=False, resume=False) == "loss_curves.png"
-    assert curves_name(["where"], merged=True, resume=False) == "loss_curves_where.png"
-    assert curves_name(["how"], merged=True, resume=True) == "loss_curves_how_resumed.png"
+    assert curves_name(["where", "what", "how"], merged=False, resume=False) == "curves_all_modules.png"
+    assert curves_name(["where"], merged=True, resume=False) == "curves_where.png"
+    assert curves_name(["how"], merged=True, resume=True) == "curves_how_resumed.png"

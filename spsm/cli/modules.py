@@ -45,7 +45,7 @@ def add_modules(sub) -> None:
     sp.add_argument("--val-steps", type=int, default=defaults.val_steps, help="validation steps after each epoch")
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
     sp.add_argument("--seed", type=int, default=0)
-    sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and loss_curves.png")
+    sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
     sp.add_argument("--update", action="store_true",
                     help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules")
     sp.add_argument("--resume", action="store_true",

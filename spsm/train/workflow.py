@@ -39,10 +39,10 @@ def module_names(module: str) -> list[str]:
 
 
 def curves_name(names: list[str], merged: bool, resume: bool) -> str:
-    """``loss_curves.png`` for a full run; a merging run names its modules, so the earlier curves stay."""
+    """``curves_all_modules.png`` for a full run; a merging run names its modules, so the earlier curves stay."""
     if not merged:
-        return "loss_curves.png"
-    return "loss_curves_" + "_".join(names) + ("_resumed" if resume else "") + ".png"
+        return "curves_all_modules.png"
+    return "curves_" + "_".join(names) + ("_resumed" if resume else "") + ".png"
 
 
 def train_category(category: str, out, module: str = "all", tc: TrainConfig = TrainConfig(),
