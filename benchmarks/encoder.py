@@ -13,12 +13,11 @@ import time
 
 import numpy as np
 import torch
+from _common import finish, parser
 
 from spsm.nn.batch import batch_graphs
 from spsm.nn.encoder import SlotGraphEncoder
 from spsm.slots.cache import toy_graphs
-
-from _common import finish, parser
 
 
 def per_second(fn, count: int, repeats: int = 3) -> float:
@@ -44,7 +43,7 @@ def main() -> None:
 
     def batched():
         for k in range(0, len(graphs), args.batch):
-            enc(batch_graphs(graphs[k:k + args.batch]))
+            enc(batch_graphs(graphs[k : k + args.batch]))
 
     def one_at_a_time():
         for g in graphs:
@@ -52,10 +51,19 @@ def main() -> None:
 
     with torch.no_grad():
         fast, slow = per_second(batched, len(graphs)), per_second(one_at_a_time, len(graphs))
-    finish({"category": args.category, "graphs": len(graphs), "rounds": args.rounds,
+    finish(
+        {
+            "category": args.category,
+            "graphs": len(graphs),
+            "rounds": args.rounds,
             "slots_mean": round(float(np.mean([g.num_slots for g in graphs])), 1),
-            "batch": args.batch, "graphs_per_s_batched": round(fast, 1),
-            "graphs_per_s_one_at_a_time": round(slow, 1), "speedup": round(fast / slow, 1)}, args.out)
+            "batch": args.batch,
+            "graphs_per_s_batched": round(fast, 1),
+            "graphs_per_s_one_at_a_time": round(slow, 1),
+            "speedup": round(fast / slow, 1),
+        },
+        args.out,
+    )
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Seconds to load and extract the whole toy dataset (every category and split), as JSON.
 
-    python benchmarks/extract_dataset.py [--points 3000] [--limit N]
+python benchmarks/extract_dataset.py [--points 3000] [--limit N]
 """
 
 from __future__ import annotations
@@ -8,12 +8,12 @@ from __future__ import annotations
 import platform
 import time
 
+from _common import finish, parser
+
 import spsm
 from spsm.config import ExtractionConfig
 from spsm.data.toy import SPLITS
 from spsm.metrics.extraction import score_extraction
-
-from _common import finish, parser
 
 
 def main() -> None:
@@ -31,11 +31,20 @@ def main() -> None:
         score = score_extraction(shapes, config, progress=False)
         summary = score.summary()
         result["categories"][category] = {
-            "shapes": summary["shapes"], "load_seconds": round(load, 2),
+            "shapes": summary["shapes"],
+            "load_seconds": round(load, 2),
             "extract_seconds": summary["seconds"],
             "seconds_per_shape": round(summary["seconds"] / max(summary["shapes"], 1), 4),
-            **{k: summary[k] for k in ("symmetry_precision", "symmetry_recall",
-                                        "adjacency_precision", "adjacency_recall", "rejected")},
+            **{
+                k: summary[k]
+                for k in (
+                    "symmetry_precision",
+                    "symmetry_recall",
+                    "adjacency_precision",
+                    "adjacency_recall",
+                    "rejected",
+                )
+            },
         }
         total_shapes += summary["shapes"]
         total_seconds += summary["seconds"]

@@ -14,10 +14,9 @@ import gc
 import time
 
 import torch
+from _common import finish, parser
 
 import spsm
-
-from _common import finish, parser
 
 
 def rss_mb() -> float:
@@ -43,17 +42,26 @@ def main() -> None:
     while done < args.shapes:
         report = model.run(min(args.batch, args.shapes - done), seed=batch)
         done += len(report.shapes)
-        meshes = [s.assembled.mesh for s in report.shapes]      # touch the outputs as a user would
+        meshes = [s.assembled.mesh for s in report.shapes]  # touch the outputs as a user would
         del report, meshes
         gc.collect()
         batch += 1
         samples.append({"shapes": done, "rss_mb": round(rss_mb(), 1)})
     base = samples[min(args.warmup, len(samples)) - 1]["rss_mb"]
     end = samples[-1]["rss_mb"]
-    finish({"category": args.category, "shapes": done, "batches": batch,
-            "rss_after_warmup_mb": base, "rss_end_mb": end,
+    finish(
+        {
+            "category": args.category,
+            "shapes": done,
+            "batches": batch,
+            "rss_after_warmup_mb": base,
+            "rss_end_mb": end,
             "growth_after_warmup_pct": round(100 * (end - base) / base, 2),
-            "seconds": round(time.perf_counter() - t0, 1), "samples": samples}, args.out)
+            "seconds": round(time.perf_counter() - t0, 1),
+            "samples": samples,
+        },
+        args.out,
+    )
 
 
 if __name__ == "__main__":

@@ -36,8 +36,11 @@ def time_notebook(path: Path) -> dict:
             cells.append((index, time.perf_counter() - start))
     total = sum(s for _, s in cells)
     slowest = max(cells, key=lambda c: c[1])
-    return {"seconds": round(total, 1), "slowest_cell": {"index": slowest[0], "seconds": round(slowest[1], 1)},
-            "within_budget": total <= BUDGET_S}
+    return {
+        "seconds": round(total, 1),
+        "slowest_cell": {"index": slowest[0], "seconds": round(slowest[1], 1)},
+        "within_budget": total <= BUDGET_S,
+    }
 
 
 def main() -> None:

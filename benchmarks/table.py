@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 import torch
+from _common import finish, parser, results_dir, write_json
 
 from spsm.data.atomic import atomic_path
 from spsm.data.toy import CATEGORIES
@@ -36,8 +37,6 @@ from spsm.evaluation.rows import METHODS, evaluate_method
 from spsm.evaluation.table import KEYS, ground_truth_row, markdown_table, rounded
 from spsm.generate.model import PretrainedMissing, load_pretrained
 
-from _common import finish, parser, results_dir, write_json
-
 
 def _commit() -> str:
     """HEAD of the checkout the run imported (``+dirty`` when spsm/ has uncommitted changes)."""
@@ -45,10 +44,12 @@ def _commit() -> str:
 
     root = Path(__file__).resolve().parent.parent
     try:
-        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
-                              check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "spsm"], cwd=root, capture_output=True, text=True,
-                               check=True).stdout.strip()
+        head = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "spsm"], cwd=root, capture_output=True, text=True, check=True
+        ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return head + ("+dirty" if dirty else "")
@@ -67,14 +68,19 @@ def method_row(category: str, method: str, n: int, seed: int, model, fool: bool)
     t0 = time.perf_counter()
     try:
         row = evaluate_method(category, method, n, seed, model=model, fool=fool)
-    except TypeError as exc:               # GenerationModel.run(..., retrieval="random") not supported yet
+    except TypeError as exc:  # GenerationModel.run(..., retrieval="random") not supported yet
         if method != "random" or "retrieval" not in str(exc):
             raise
         return {"method": method, "missing": f"the generator has no retrieval='random' option yet ({exc})"}
-    except SpsmError as exc:               # e.g. no attempt accepted: a result, recorded, not a crash
+    except SpsmError as exc:  # e.g. no attempt accepted: a result, recorded, not a crash
         if "no attempt was accepted" not in str(exc):
             raise
-        return {"method": method, "missing": str(exc), "accepted": 0, "seconds_total": round(time.perf_counter() - t0, 1)}
+        return {
+            "method": method,
+            "missing": str(exc),
+            "accepted": 0,
+            "seconds_total": round(time.perf_counter() - t0, 1),
+        }
     return {**rounded(row, 2), "seconds_total": round(time.perf_counter() - t0, 1)}
 
 
@@ -108,17 +114,24 @@ def write_markdown(merged: dict, path: Path) -> None:
         for method, row in methods.items():
             if "missing" in row:
                 missing.append(f"- {category} / {method}: not computed ({row['missing']}).")
-            else:                          # shapes scored: chair and storage may have fewer (slow generation)
+            else:  # shapes scored: chair and storage may have fewer (slow generation)
                 rows[(category, f"{method} (n={row.get('shapes')})")] = row
     for category, methods in table.items():
-        missing += [f"- {category} / {m}: not run yet (run it with `--category {category} --method {m}`)."
-                    for m in ROWS if m not in methods]
+        missing += [
+            f"- {category} / {m}: not run yet (run it with `--category {category} --method {m}`)."
+            for m in ROWS
+            if m not in methods
+        ]
+
     def wall(r):
         return "time not recorded" if r.get("seconds") is None else f"{r['seconds']:.0f} s wall"
 
-    runs = "\n".join(f"- {c}: `{r['command']}` (n = {r['n']}, seed = {r['seed']}, {wall(r)})"
-                      + (f"; {r['note']}" if r.get("note") else "")
-                      for c, rs in merged.get("runs", {}).items() for r in rs)
+    runs = "\n".join(
+        f"- {c}: `{r['command']}` (n = {r['n']}, seed = {r['seed']}, {wall(r)})"
+        + (f"; {r['note']}" if r.get("note") else "")
+        for c, rs in merged.get("runs", {}).items()
+        for r in rs
+    )
     text = f"""# Table 1 on the toy data
 
 Written by `benchmarks/table.py` (the JSON beside this file has every figure, with generation
@@ -162,7 +175,11 @@ def main(argv=None) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--method", default="all", help=f"one of {', '.join(ROWS)}, or all (default)")
     p.add_argument("--no-fool", action="store_true", help="skip the real-vs-generated PointNets (fool = null)")
-    p.add_argument("--out", default=str(results_dir(__file__) / "table.json"), help="JSON to merge into (the .md is written beside it)")
+    p.add_argument(
+        "--out",
+        default=str(results_dir(__file__) / "table.json"),
+        help="JSON to merge into (the .md is written beside it)",
+    )
     p.add_argument("--markdown", action="store_true", help="only rewrite the .md from the JSON, run nothing")
     args = p.parse_args(argv)
     if args.markdown:
@@ -188,12 +205,24 @@ def main(argv=None) -> None:
         for method in methods:
             if method not in rows:
                 rows[method] = method_row(category, method, args.n, args.seed, model, not args.no_fool)
-            print(f"{category} / {method}: " + json.dumps({k: rows[method].get(k) for k in (*KEYS, "missing")
-                                                            if k in rows[method]}), file=sys.stderr, flush=True)
+            print(
+                f"{category} / {method}: "
+                + json.dumps({k: rows[method].get(k) for k in (*KEYS, "missing") if k in rows[method]}),
+                file=sys.stderr,
+                flush=True,
+            )
             # merged after every row, so an interrupted run keeps the rows it finished
-            meta = {"command": command, "n": args.n, "seed": args.seed, "rows": list(rows),
-                    "seconds": round(time.perf_counter() - t0, 1), "threads": os.environ.get("OMP_NUM_THREADS"),
-                    "python": platform.python_version(), "torch": torch.__version__, "commit": COMMIT}
+            meta = {
+                "command": command,
+                "n": args.n,
+                "seed": args.seed,
+                "rows": list(rows),
+                "seconds": round(time.perf_counter() - t0, 1),
+                "threads": os.environ.get("OMP_NUM_THREADS"),
+                "python": platform.python_version(),
+                "torch": torch.__version__,
+                "commit": COMMIT,
+            }
             merge({category: {method: rows[method]}}, meta, Path(args.out), replace_run=method != methods[0])
     finish(results)
 

@@ -15,22 +15,21 @@ import time
 
 import numpy as np
 import torch
+from _common import finish, parser
 
 from spsm.data.toy import CATEGORIES
-from spsm.slots.cache import toy_graphs
 from spsm.nn.build import MODULES, build_module
 from spsm.nn.config import ModelConfig
+from spsm.slots.cache import toy_graphs
 from spsm.train.config import TrainConfig
 from spsm.train.loop import bank_of, train_step
 from spsm.train.samples import TeacherForcingSamples
-
-from _common import finish, parser
 
 WARMUP = 5
 
 
 def seconds_per_step(name: str, train, steps: int) -> float:
-    """Wall seconds of one ``train_step`` (sample a batch, loss, backward, clip, Adam), the step ``train_module`` runs."""
+    """Wall seconds of one ``train_step`` (sample a batch, loss, backward, clip, Adam), as ``train_module`` runs it."""
     tc, mc = TrainConfig(), ModelConfig()
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
@@ -59,9 +58,11 @@ def main() -> None:
     for category in CATEGORIES if args.category == "all" else [args.category]:
         train = toy_graphs(category, "train")
         per = {name: seconds_per_step(name, train, args.steps) for name in MODULES}
-        out[category] = {"s_per_step": {k: round(v, 4) for k, v in per.items()},
-                         "projected_s": {k: round(v * total_steps, 1) for k, v in per.items()},
-                         "projected_s_all": round(sum(per.values()) * total_steps, 1)}
+        out[category] = {
+            "s_per_step": {k: round(v, 4) for k, v in per.items()},
+            "projected_s": {k: round(v * total_steps, 1) for k, v in per.items()},
+            "projected_s_all": round(sum(per.values()) * total_steps, 1),
+        }
     finish(out, args.out)
 
 

@@ -30,10 +30,10 @@ from spsm.nn.checkpoint_path import checkpoint_path
 from spsm.nn.inspect_how import pair_matrix
 from spsm.slots.cache import toy_graphs
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the shared command-line tail
 from _common import finish, parser  # noqa: E402
+
 from spsm.nn.modules_io import load_modules
-from spsm.train.samples import fixed_steps
 
 
 def miss_kind(step) -> str:
@@ -48,14 +48,19 @@ def one_part(step) -> bool:
 
 def category_misses(category: str, steps: int, top: int = 5) -> dict:
     how = load_modules(checkpoint_path(category))[0]["how"]
-    test = test_steps(toy_graphs(category, "test"), steps)     # spsm eval-modules' steps
+    test = test_steps(toy_graphs(category, "test"), steps)  # spsm eval-modules' steps
     chosen = [pair_matrix(how, s) for s in test]
     hits = [c.correct for c in chosen]
 
-    def group(rows):                       # rows: (step, its pair matrix)
+    def group(rows):  # rows: (step, its pair matrix)
         scores = symmetric_edge_scores([s for s, _ in rows], [c.pairs for _, c in rows])
-        return {"steps": len(rows), "misses": sum(not c.correct for _, c in rows), "edge_acc": scores["edge_acc"],
-                "edge_acc_up_to_twins": scores["edge_acc_up_to_twins"], "exact_ceiling": scores["exact_ceiling"]}
+        return {
+            "steps": len(rows),
+            "misses": sum(not c.correct for _, c in rows),
+            "edge_acc": scores["edge_acc"],
+            "edge_acc_up_to_twins": scores["edge_acc_up_to_twins"],
+            "exact_ceiling": scores["exact_ceiling"],
+        }
 
     rows = list(zip(test, chosen))
     kinds, missed = Counter(miss_kind(s) for s in test), Counter(miss_kind(s) for s, h in zip(test, hits) if not h)

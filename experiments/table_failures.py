@@ -29,12 +29,12 @@ from spsm.evaluation.stability import stability_checks
 from spsm.generate.model import load_pretrained
 from spsm.slots.cache import toy_graphs
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the shared command-line tail
 from _common import finish, parser  # noqa: E402
 
 
 def star_type(graph, part: int) -> str:
-    """"diagonal" if a foot arm of this source table points between x and z, else "axis"."""
+    """ "diagonal" if a foot arm of this source table points between x and z, else "axis"."""
     c = graph.part_centres[part] - graph.part_centres[graph.part_labels.index("column")]
     return "diagonal" if min(abs(c[0]), abs(c[2])) > 0.25 * max(abs(c[0]), abs(c[2])) else "axis"
 
@@ -48,8 +48,11 @@ def source_star_type(sources, entry, bank) -> str:
 def diagonal_aprons(graph) -> int:
     """Aprons whose two legs touch top slots that differ in the sign of both x and z (in the top's frame)."""
     labels = graph.part_labels
-    partner = graph.partners                         # -1 for a slot with no contact edge
-    part_of = lambda v: int(graph.slot_part[v])
+    partner = graph.partners  # -1 for a slot with no contact edge
+
+    def part_of(v):
+        return int(graph.slot_part[v])
+
     centres = graph.slot_centres_local()
     count = 0
     for a in (p for p, label in enumerate(labels) if label == "apron"):
@@ -58,8 +61,11 @@ def diagonal_aprons(graph) -> int:
             if partner[v] < 0 or labels[part_of(partner[v])] != "leg":
                 continue
             leg = part_of(partner[v])
-            corners += [centres[partner[u]] for u in graph.slots_of(leg)
-                        if partner[u] >= 0 and labels[part_of(partner[u])] == "top"]
+            corners += [
+                centres[partner[u]]
+                for u in graph.slots_of(leg)
+                if partner[u] >= 0 and labels[part_of(partner[u])] == "top"
+            ]
         if len(corners) == 2 and all(np.sign(corners[0][k]) != np.sign(corners[1][k]) for k in (0, 2)):
             count += 1
     return count
@@ -68,8 +74,11 @@ def diagonal_aprons(graph) -> int:
 def failure_class(shape, bank, sources) -> str:
     labels = shape.graph.part_labels
     if "column" in labels and "foot" in labels:
-        kinds = {source_star_type(sources, e, bank) for e, label in zip(shape.part_bank, labels)
-                 if label in ("column", "foot")}
+        kinds = {
+            source_star_type(sources, e, bank)
+            for e, label in zip(shape.part_bank, labels)
+            if label in ("column", "foot")
+        }
         return "mixed star" if len(kinds) > 1 else "pedestal, other"
     if "apron" in labels and diagonal_aprons(shape.graph):
         return "diagonal apron"
@@ -88,12 +97,19 @@ def main(argv=None) -> dict:
     shapes = model.run(args.n, args.seed, consistent_edges=args.consistent_edges).shapes
     results = stability_checks(as_eval_shapes(shapes))
     classes = [failure_class(s, model.bank, sources) for s in shapes]
-    failures = [{"shape": k, "labels": sorted(set(s.graph.part_labels)), "reason": r.reason, "class": c}
-                for k, (s, r, c) in enumerate(zip(shapes, results, classes)) if not r.stable]
+    failures = [
+        {"shape": k, "labels": sorted(set(s.graph.part_labels)), "reason": r.reason, "class": c}
+        for k, (s, r, c) in enumerate(zip(shapes, results, classes))
+        if not r.stable
+    ]
     stood, fell = Counter(c for c, r in zip(classes, results) if r.stable), Counter(f["class"] for f in failures)
-    out = {"consistent_edges": args.consistent_edges, "shapes": len(shapes), "stable": len(shapes) - len(failures),
-           "classes": {c: {"stable": stood[c], "unstable": fell[c]} for c in sorted(set(classes))},
-           "failures": failures}
+    out = {
+        "consistent_edges": args.consistent_edges,
+        "shapes": len(shapes),
+        "stable": len(shapes) - len(failures),
+        "classes": {c: {"stable": stood[c], "unstable": fell[c]} for c in sorted(set(classes))},
+        "failures": failures,
+    }
     return finish(out, args.out)
 
 

@@ -23,16 +23,15 @@ from pathlib import Path
 
 import numpy as np
 import torch
-
-from spsm.nn.where import WhereModule
-from spsm.slots.cache import toy_graphs
-from spsm.nn.config import ModelConfig
-from spsm.train.config import TrainConfig
-from spsm.nn.where import WhereModule
-from spsm.train.loop import train_module
 from where_runner import runner_cases, runner_figures
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))   # the shared command-line tail
+from spsm.nn.config import ModelConfig
+from spsm.nn.where import WhereModule
+from spsm.slots.cache import toy_graphs
+from spsm.train.config import TrainConfig
+from spsm.train.loop import train_module
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the shared command-line tail
 from _common import finish, parser  # noqa: E402
 
 
@@ -68,7 +67,9 @@ def train_on_cases(steps: int, lr: float, seed: int) -> tuple[WhereModule, list]
         if k % 100 == 99:
             with torch.no_grad():
                 cont, _, _ = where.score(*zip(*[s[:3] for s in states]))
-            accuracy.append(round(100.0 * float(((cont > 0).float() == torch.tensor([s[3] for s in states])).float().mean()), 1))
+            accuracy.append(
+                round(100.0 * float(((cont > 0).float() == torch.tensor([s[3] for s in states])).float().mean()), 1)
+            )
     where.eval()
     return where, accuracy
 
@@ -86,11 +87,17 @@ def main(argv=None) -> dict:
         where, curve = train_on_cases(tc.epochs * tc.steps_per_epoch, args.lr, args.seed)
         trained = {"training": "runner cases, p_continue only", "train_accuracy_per_100_steps": curve}
     else:
-        where, hist = train_module("where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc,
-                                   progress=False)
+        where, hist = train_module(
+            "where", runner_chairs("train"), runner_chairs("val"), ModelConfig(), tc, progress=False
+        )
         trained = {"training": "teacher forcing on runner chairs", "val_attach_acc_per_epoch": hist.val}
-    out = {"train_shapes": len(runner_chairs("train")), "steps": tc.epochs * tc.steps_per_epoch, "lr": tc.lr,
-           **trained, **runner_figures(where, runner_chairs("test"))}
+    out = {
+        "train_shapes": len(runner_chairs("train")),
+        "steps": tc.epochs * tc.steps_per_epoch,
+        "lr": tc.lr,
+        **trained,
+        **runner_figures(where, runner_chairs("test")),
+    }
     return finish(out, args.out)
 
 

@@ -24,8 +24,12 @@ def coalesce_streams(outputs: list) -> list:
     a stream depends on timing, and the committed notebook should not."""
     out = []
     for o in outputs:
-        if out and o.get("output_type") == "stream" and out[-1].get("output_type") == "stream" \
-                and out[-1].get("name") == o.get("name"):
+        if (
+            out
+            and o.get("output_type") == "stream"
+            and out[-1].get("output_type") == "stream"
+            and out[-1].get("name") == o.get("name")
+        ):
             out[-1]["text"] = "".join(out[-1]["text"]) + "".join(o["text"])
         else:
             out.append(o)

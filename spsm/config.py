@@ -23,8 +23,8 @@ class ExtractionConfig:
     theta_symmetric: float = 0.1
     # ... and 0.3 when the group has more than 3 parts and at least 3 others touch the neighbour.
     theta_symmetric_large: float = 0.3
-    large_group_min_parts: int = 4          # "more than 3 parts"
-    large_group_min_adjacent: int = 3       # "at least 3 other parts are adjacent to B"
+    large_group_min_parts: int = 4  # "more than 3 parts"
+    large_group_min_adjacent: int = 3  # "at least 3 other parts are adjacent to B"
     # Supp. A, filters: "We remove shapes that contain only 1 part or more than 30 parts."
     min_parts: int = 2
     max_parts: int = 30
@@ -33,8 +33,8 @@ class ExtractionConfig:
     # noise alone is about 0.01 at 3000 points; real near-misses of toy parts are above 0.1.
     symmetry_tolerance: float = 0.04
     # Not in the paper: "significantly" and "roughly the same" of the triplet heuristics (supp. A).
-    significant_ratio: float = 1.5          # a is significantly larger than b when a > 1.5 b
-    roughly_equal_ratio: float = 1.1        # a and b are roughly equal when max/min < 1.1
+    significant_ratio: float = 1.5  # a is significantly larger than b when a > 1.5 b
+    roughly_equal_ratio: float = 1.1  # a and b are roughly equal when max/min < 1.1
     # Supp. A, triplet heuristic 2: "at least a distance of 0.05 away from each" (y coordinates).
     centroid_gap: float = 0.05
     # Not in the paper: DBSCAN parameters of the floating-geometry filter.  eps is this many times
@@ -42,16 +42,15 @@ class ExtractionConfig:
     # smaller" than the largest one holds fewer than ``floating_cluster_ratio`` of its points.
     dbscan_eps_spacing: float = 4.0
     dbscan_min_samples: int = 4
-    dbscan_points: int = 600                # DBSCAN runs on this many of the part's samples
+    dbscan_points: int = 600  # DBSCAN runs on this many of the part's samples
     floating_cluster_ratio: float = 0.1
     seed: int = 0
 
     def to_dict(self) -> dict:
         return asdict(self)
 
-    def replace(self, **changes) -> "ExtractionConfig":
+    def replace(self, **changes) -> ExtractionConfig:
         return replace(self, **changes)
-
 
 
 @dataclass(frozen=True)
@@ -139,7 +138,7 @@ class AssemblyConfig:
     def to_dict(self) -> dict:
         return asdict(self)
 
-    def replace(self, **changes) -> "AssemblyConfig":
+    def replace(self, **changes) -> AssemblyConfig:
         return replace(self, **changes)
 
 

@@ -20,9 +20,11 @@ from .errors import SpsmError
 def part_colour(i: int) -> tuple[float, float, float]:
     """The i-th part colour in insertion order: Tableau 10, then Tableau 20's light shades, then again."""
     from matplotlib import colormaps
+
     k = i % 20
     rgb = colormaps["tab10"](k) if k < 10 else colormaps["tab20"](2 * (k - 10) + 1)
     return tuple(float(c) for c in rgb[:3])
+
 
 FORMATS = (".glb", ".obj", ".ply")
 
@@ -50,7 +52,7 @@ def export_meshes(meshes, path) -> Path:
         for i, m in enumerate(parts):
             scene.add_geometry(m, node_name=f"part_{i:02d}", geom_name=f"part_{i:02d}")
         data = scene.export(file_type="glb")
-    else:   # .obj and .ply hold one mesh: concatenate, keeping each part's face colours
+    else:  # .obj and .ply hold one mesh: concatenate, keeping each part's face colours
         data = trimesh.util.concatenate(parts).export(file_type=suffix[1:])
     with atomic_path(path) as tmp:
         Path(tmp).write_bytes(data if isinstance(data, bytes) else data.encode())

@@ -15,11 +15,12 @@ def bounding_sphere_radius(vertices: np.ndarray, centre: np.ndarray) -> float:
 def box_gap(a: np.ndarray, b: np.ndarray) -> float:
     """Euclidean gap between two (2, 3) axis-aligned boxes; 0 when they overlap."""
     d = np.maximum(0.0, np.maximum(a[0] - b[1], b[0] - a[1]))
-    return float(np.sqrt((d ** 2).sum()))
+    return float(np.sqrt((d**2).sum()))
 
 
-def chamfer(a: np.ndarray, b: np.ndarray, *, tree_a: cKDTree | None = None, tree_b: cKDTree | None = None,
-            dense: bool = False):
+def chamfer(
+    a: np.ndarray, b: np.ndarray, *, tree_a: cKDTree | None = None, tree_b: cKDTree | None = None, dense: bool = False
+):
     """Symmetric chamfer distance: the mean of the two directions' mean nearest-neighbour distances,
     0.5 * (mean_a d(a, B) + mean_b d(b, A)).
 
@@ -38,9 +39,8 @@ def chamfer(a: np.ndarray, b: np.ndarray, *, tree_a: cKDTree | None = None, tree
     small samples at once.
     """
     if dense:
-        sq = ((a ** 2).sum(-1)[..., :, None] + (b ** 2).sum(-1)[..., None, :]
-              - 2 * np.einsum("...kd,...md->...km", a, b))
-        d = np.sqrt(np.maximum(sq, 0.0))                                   # (..., k, m)
+        sq = (a**2).sum(-1)[..., :, None] + (b**2).sum(-1)[..., None, :] - 2 * np.einsum("...kd,...md->...km", a, b)
+        d = np.sqrt(np.maximum(sq, 0.0))  # (..., k, m)
         return 0.5 * (d.min(-1).mean(-1) + d.min(-2).mean(-1))
     tree_a = cKDTree(a) if tree_a is None else tree_a
     tree_b = cKDTree(b) if tree_b is None else tree_b

@@ -11,7 +11,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import spsm
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _graphs(category: str, n: int):
     shapes = spsm.load_toy(category, "test")[:n]
     return shapes, [spsm.extract_slot_graph(s) for s in shapes]

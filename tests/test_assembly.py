@@ -7,8 +7,8 @@ import pytest
 import torch
 
 import spsm
-from spsm.assembly.matching import NearestMatcher
 from spsm.assembly import gauss_newton as gn
+from spsm.assembly.matching import NearestMatcher
 from spsm.assembly.objective import loss_and_grad, objective, pose_points, reference_matches, reference_objective
 from spsm.assembly.problem import pack
 from spsm.slots.graph import SlotGraph, part_edges_for
@@ -19,15 +19,24 @@ F64 = torch.float64
 def make_graph(points_a, dists_a, points_b, dists_b, name="pair") -> SlotGraph:
     """Two unit boxes, one contact: slot 0 on part 0 touches slot 1 on part 1."""
     import trimesh
+
     box = trimesh.creation.box()
     slot_part = np.array([0, 1])
     return SlotGraph(
-        part_centres=np.zeros((2, 3)), part_extents=np.ones((2, 3)), part_labels=["a", "b"],
-        part_meshes=[box, box], part_sources=[(name, 0), (name, 1)], slot_part=slot_part,
-        slot_other=np.array([1, 0]), features=np.zeros((2, 12), np.float32),
+        part_centres=np.zeros((2, 3)),
+        part_extents=np.ones((2, 3)),
+        part_labels=["a", "b"],
+        part_meshes=[box, box],
+        part_sources=[(name, 0), (name, 1)],
+        slot_part=slot_part,
+        slot_other=np.array([1, 0]),
+        features=np.zeros((2, 12), np.float32),
         slot_points=[np.asarray(points_a, np.float32).reshape(-1, 3), np.asarray(points_b, np.float32).reshape(-1, 3)],
         slot_dists=[np.asarray(dists_a, np.float32).ravel(), np.asarray(dists_b, np.float32).ravel()],
-        contact_edges=np.array([[0, 1]]), part_edges=part_edges_for(slot_part), name=name)
+        contact_edges=np.array([[0, 1]]),
+        part_edges=part_edges_for(slot_part),
+        name=name,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -130,8 +139,9 @@ def test_gauss_newton_system_is_the_objectives_gradient(table_graph):
     loss = reference_objective(g, tt, ss, reference_matches(g, t, s)) + weight * ((1 - ss) ** 4).sum()
     loss.backward()
     assert st.loss == pytest.approx(float(loss.detach()), rel=1e-10)
-    np.testing.assert_allclose(grad, 0.5 * np.concatenate([tt.grad.numpy().ravel(), ss.grad.numpy().ravel()]),
-                               rtol=1e-7, atol=1e-10)
+    np.testing.assert_allclose(
+        grad, 0.5 * np.concatenate([tt.grad.numpy().ravel(), ss.grad.numpy().ravel()]), rtol=1e-7, atol=1e-10
+    )
     np.testing.assert_allclose(H, H.T, atol=1e-12)
     assert np.linalg.eigvalsh(H).min() > -1e-9 * np.abs(H).max()
 
@@ -157,12 +167,14 @@ def test_gauss_newton_step_lowers_the_objective_on_a_hand_case():
     t0 = np.array([[0.0, 0, 0], [0.04, 0.1, -0.03]])
     st = gn._State(prob, sub, t0, np.ones((2, 3)), 100.0)
     one = gn._phase(prob, sub, st, np.arange(6), spsm.FAST_ASSEMBLY.replace(gn_iterations=1), lambda *_: None)
+
     def exact(state):
         return float(objective(pack([g], F64), torch.as_tensor(state.t), torch.as_tensor(state.s))[0])
+
     assert exact(one) == pytest.approx(one.objective, rel=1e-12)
     assert exact(one) < 0.05 * exact(st)
     offset = (one.t[1] - one.t[0]) - (t0[1] - t0[0])
-    assert abs(offset[1] + 0.1) < 1e-3            # the normal gap closed in one step
+    assert abs(offset[1] + 0.1) < 1e-3  # the normal gap closed in one step
     curve = [st.loss]
     full = gn._phase(prob, sub, st, np.arange(6), spsm.FAST_ASSEMBLY, lambda state, rows: curve.append(state.loss))
     assert np.all(np.diff(curve) < 0) and full.loss < 1e-10
@@ -170,9 +182,8 @@ def test_gauss_newton_step_lowers_the_objective_on_a_hand_case():
 
 def test_degenerate_graphs_give_no_nan():
     cases = {
-        "one point each": make_graph([[0, 0, 0]], [0.0], [[0, 0, 0]], [0.0]),        # coincident points
-        "tiny slot": make_graph([[0.1, 0, 0]], [0.0], np.random.default_rng(0).normal(0, 0.1, (50, 3)),
-                                np.zeros(50)),
+        "one point each": make_graph([[0, 0, 0]], [0.0], [[0, 0, 0]], [0.0]),  # coincident points
+        "tiny slot": make_graph([[0.1, 0, 0]], [0.0], np.random.default_rng(0).normal(0, 0.1, (50, 3)), np.zeros(50)),
         "coincident points": make_graph(np.zeros((5, 3)), np.zeros(5), np.zeros((5, 3)), np.zeros(5)),
     }
     config = spsm.AssemblyConfig(translation_iterations=40, alternating_iterations=20, alternate_every=10)
@@ -196,7 +207,7 @@ def test_unattached_slot_is_refused(lamp_graph):
     g.contact_edges = np.zeros((0, 2), np.int64)
     with pytest.raises(spsm.GraphError, match="slot 0 on part 0 is not attached"):
         spsm.assemble(g)
-    clique = lamp_graph.clique(1)       # a part clique: slots without their partners
+    clique = lamp_graph.clique(1)  # a part clique: slots without their partners
     with pytest.raises(spsm.GraphError, match="not attached"):
         spsm.assemble(clique)
     assert issubclass(spsm.GraphError, ValueError)

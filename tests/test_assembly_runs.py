@@ -18,13 +18,15 @@ from spsm.assembly.schedule import SCALE, TRANSLATION, phase, total_iterations, 
 from spsm.assembly.starts import slot_centroid_start, start
 from spsm.assembly.truth import centre_errors, in_place, worst_error
 
-SHORT = spsm.AssemblyConfig(translation_iterations=30, alternating_iterations=40, alternate_every=10,
-                            rematch_every=1, restarts=0)
+SHORT = spsm.AssemblyConfig(
+    translation_iterations=30, alternating_iterations=40, alternate_every=10, rematch_every=1, restarts=0
+)
 
 
 def thin(graph, step: int):
     """The same graph with every ``step``-th slot point (still a valid graph; keeps slow loops short)."""
     import copy
+
     out = copy.copy(graph)
     out.slot_points = [p[::step] for p in graph.slot_points]
     out.slot_dists = [d[::step] for d in graph.slot_dists]
@@ -49,7 +51,7 @@ def test_schedule_is_the_papers():
 
 
 def test_vectorised_run_follows_the_reference_loop(graphs):
-    g = thin(graphs["lamp-0"], 8)       # the reference loop is slow: fewer points, same structure
+    g = thin(graphs["lamp-0"], 8)  # the reference loop is slow: fewer points, same structure
     t0 = start(g, "random", 0, seed=1, config=SHORT)
     run = optimize([g], [t0], SHORT, dtype=torch.float64)[0]
     t_ref, s_ref, curve = reference_optimize(g, t0, SHORT)
@@ -74,9 +76,9 @@ def test_the_lowest_loss_pose_is_kept(graphs):
     g = thin(graphs["lamp-0"], 4)
     t0 = start(g, "random", 0, seed=1, config=SHORT)
     best, last = (optimize([g], [t0], SHORT.replace(keep_best=k), dtype=torch.float64)[0] for k in (True, False))
-    np.testing.assert_array_equal(best.curve, last.curve)              # the same run ...
-    assert best.objective <= last.objective                           # ... returning its best pose
-    g2 = graphs["chair-1"]                                             # converges, then wanders about the truth
+    np.testing.assert_array_equal(best.curve, last.curve)  # the same run ...
+    assert best.objective <= last.objective  # ... returning its best pose
+    g2 = graphs["chair-1"]  # converges, then wanders about the truth
     t0 = start(g2, "slots", 0, seed=0, config=SHORT)
     config = SHORT.replace(translation_iterations=300, rematch_every=50, learning_rate=0.005)
     best, last = (optimize([g2], [t0], config.replace(keep_best=k), dtype=torch.float64)[0] for k in (True, False))
@@ -92,7 +94,7 @@ def test_tree_and_block_searches_agree(graphs):
     a, b = NearestMatcher(p)(world), TreeMatcher(p)(world)
     da = (world - world[a]).norm(dim=1)
     db = (world - world[b]).norm(dim=1)
-    np.testing.assert_allclose(da.numpy(), db.numpy(), atol=1e-6)     # ties may pick different points
+    np.testing.assert_allclose(da.numpy(), db.numpy(), atol=1e-6)  # ties may pick different points
 
 
 def test_batch_and_seed_determinism(graphs):
@@ -115,12 +117,12 @@ def test_slot_start_is_close_without_the_world_pose(graphs):
 
 
 def test_ground_truth_reassembly(graphs):
-    results = spsm.assemble_many(list(graphs.values()), seed=0)     # the paper's full schedule
+    results = spsm.assemble_many(list(graphs.values()), seed=0)  # the paper's full schedule
     for name, a in zip(graphs, results):
         assert in_place(a), f"{name}: worst part-centre error {worst_error(a):.2%} of the diagonal"
-        assert np.abs(a.scales - 1).max() < 0.05, name           # the scale prior keeps true parts true
+        assert np.abs(a.scales - 1).max() < 0.05, name  # the scale prior keeps true parts true
         assert a.loss < 1e-2 and np.isfinite(a.loss_curve).all()
-        assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)   # placed on the ground
+        assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)  # placed on the ground
 
 
 def test_fast_solver_puts_toy_shapes_in_place(graphs):
@@ -128,13 +130,13 @@ def test_fast_solver_puts_toy_shapes_in_place(graphs):
     for name, a in zip(graphs, results):
         assert in_place(a), f"{name}: worst part-centre error {worst_error(a):.2%} of the diagonal"
         assert np.abs(a.scales - 1).max() < 0.05 and a.loss < 1e-6, name
-        assert np.isfinite(a.loss_curve).all() and len(a.loss_curve) < 100, name    # steps, not 1500 iterations
+        assert np.isfinite(a.loss_curve).all() and len(a.loss_curve) < 100, name  # steps, not 1500 iterations
         assert a.mesh.bounds[0][1] == pytest.approx(0.0, abs=1e-9)
 
 
 def test_fast_solver_trajectory_and_errors(graphs):
     a = spsm.assemble(graphs["lamp-1"], config=spsm.FAST_ASSEMBLY, trajectory=True)
-    assert a.trajectory[0][0] == 0 and len(a.trajectory) == len(a.loss_curve)     # one frame per step
+    assert a.trajectory[0][0] == 0 and len(a.trajectory) == len(a.loss_curve)  # one frame per step
     np.testing.assert_allclose(a.trajectory[-1][1], a.translations)
     with pytest.raises(ValueError, match="unknown assembly solver"):
         spsm.assemble(graphs["lamp-1"], config=spsm.AssemblyConfig(solver="sgd"))
@@ -151,14 +153,14 @@ def test_random_start_is_the_papers_and_worse(graphs):
 
 def test_mixed_source_graph_needs_scale():
     g, s, _ = spsm.slots.extract_split("storage", "test", limit=2, progress=False)
-    mixed = thin(swap_part(g[0], 5, g[1], 5), 3)           # a narrower shelf from another cabinet
+    mixed = thin(swap_part(g[0], 5, g[1], 5), 3)  # a narrower shelf from another cabinet
     assert mixed.part_sources[5] == ("storage-test-0001", 5)
     config = spsm.AssemblyConfig(restarts=0, translation_iterations=300, alternating_iterations=200)
     moved = spsm.assemble(mixed, config=config.replace(alternating_iterations=0))
     scaled = spsm.assemble(mixed, config=config)
     assert np.all(moved.scales == 1)
     assert scaled.loss < 0.5 * moved.loss
-    assert scaled.scales[5, 0] > 1.03                      # the shelf is stretched along its width
+    assert scaled.scales[5, 0] > 1.03  # the shelf is stretched along its width
     fast = spsm.assemble(mixed, config=spsm.FAST_ASSEMBLY.replace(restarts=0))
     assert fast.loss < 0.5 * moved.loss and fast.scales[5, 0] > 1.03
 
@@ -174,7 +176,7 @@ def test_trajectory_for_animation(graphs):
 def test_early_stopping_option(graphs):
     g = graphs["table-1"]
     a = spsm.assemble(g, config=spsm.AssemblyConfig(early_stop_tol=0.01))
-    assert in_place(a) and np.count_nonzero(~np.isnan(a.loss_curve)) < 1500     # iterations actually run
+    assert in_place(a) and np.count_nonzero(~np.isnan(a.loss_curve)) < 1500  # iterations actually run
 
 
 @pytest.mark.parametrize("suffix", [".glb", ".obj", ".ply"])
@@ -185,7 +187,7 @@ def test_export_round_trip(graphs, tmp_path, suffix):
     assert len(back.vertices) == len(a.mesh.vertices)
     np.testing.assert_allclose(back.bounds, a.mesh.bounds, atol=1e-5)
     colours = {tuple(c) for c in np.asarray(back.visual.face_colors)[:, :3]}
-    assert (31, 119, 180) in colours and (255, 127, 14) in colours   # part 0 blue, part 1 orange
+    assert (31, 119, 180) in colours and (255, 127, 14) in colours  # part 0 blue, part 1 orange
     with pytest.raises(spsm.SpsmError, match="format must be one of"):
         a.export(tmp_path / "lamp.stl")
 
@@ -199,5 +201,6 @@ def test_centre_errors_remove_one_global_translation(graphs):
 def test_export_colours_are_the_viz_palette():
     from spsm.export import part_colour
     from spsm.viz.palette import PALETTE_RGB
+
     for i in range(25):
         np.testing.assert_allclose(part_colour(i), PALETTE_RGB[i % 20], atol=1e-6)

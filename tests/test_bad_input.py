@@ -15,20 +15,18 @@ import numpy as np
 import pytest
 import torch
 import trimesh
+from helpers import box, shape
+from partnet_fixture import box_obj, write_chair
 
 import spsm
 from spsm.cli import main
 from spsm.data.partnet import load_partnet_shape, read_split_lists
-from spsm.slots.partnet import convert_partnet
 from spsm.data.toy_io import generate_category, write_category
-from spsm.errors import DataFormatError, GraphError, MeshError, PartNetError, ShapeRejected, SpsmError, \
-    UnknownNameError
-from spsm.nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
+from spsm.errors import DataFormatError, GraphError, MeshError, PartNetError, ShapeRejected, SpsmError, UnknownNameError
 from spsm.nn.build import build_module
+from spsm.nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
 from spsm.nn.config import ModelConfig
-
-from helpers import box, shape
-from partnet_fixture import box_obj, write_chair
+from spsm.slots.partnet import convert_partnet
 
 
 # ------------------------------------------------------------------------------ the rows
@@ -56,10 +54,12 @@ def parts_never_touch(tmp):
 
 def chair_with(edit):
     """A PartNet chair folder changed by ``edit(folder)``, then loaded."""
+
     def make(tmp):
         folder = write_chair(tmp, "2001")
         edit(folder)
         load_partnet_shape(folder, "Chair")
+
     return make
 
 
@@ -128,8 +128,9 @@ def crafted_pickle(tmp):
 
 
 def unattached_slot(tmp):
-    graph = spsm.extract_slot_graph(shape(box((0, 0, 0), (1, 1, 1)), box((0, 1, 0), (1, 2, 1)),
-                                          box((0, 2, 0), (1, 3, 1)), name="tower"))
+    graph = spsm.extract_slot_graph(
+        shape(box((0, 0, 0), (1, 1, 1)), box((0, 1, 0), (1, 2, 1)), box((0, 2, 0), (1, 3, 1)), name="tower")
+    )
     spsm.assemble(dataclasses.replace(graph, contact_edges=graph.contact_edges[:1]))
 
 
@@ -142,6 +143,7 @@ def unwritable_conversion(tmp):
 @functools.lru_cache(maxsize=1)
 def _lamp_model():
     import spsm
+
     return spsm.load_pretrained("lamp")
 
 
@@ -152,30 +154,73 @@ ROWS = [
     pytest.param(chair_with(_nan_obj), PartNetError, r"mesh file .*new-4.obj has NaN", id="NaN in an .obj"),
     pytest.param(one_part, ShapeRejected, r"shape 'solo' has 1 part;", id="one part"),
     pytest.param(thirty_one_parts, ShapeRejected, r"shape 'row' has 31 parts;", id="more than 30 parts"),
-    pytest.param(parts_never_touch, ShapeRejected, r"disconnected: parts 2 touch no other part", id="parts never touch"),
-    pytest.param(chair_with(_no_text), PartNetError, r"2001/result_after_merging.json: child 0 of node 'chair_seat' "
-                 r"\(id 3\) is not a node", id="malformed JSON"),
-    pytest.param(chair_with(_truncate), PartNetError, r"2001/result_after_merging.json is not valid JSON", id="truncated JSON"),
-    pytest.param(chair_with(lambda f: _json(f).unlink()), PartNetError, r"2001 has no result_after_merging.json",
-                 id="missing hierarchy"),
-    pytest.param(chair_with(lambda f: (f / "objs" / "new-3.obj").unlink()), PartNetError,
-                 r"mesh file .*2001/objs/new-3.obj is missing", id="missing .obj"),
-    pytest.param(lambda tmp: spsm.load_toy("sofa"), UnknownNameError, r"unknown category 'sofa'", id="unknown category"),
-    pytest.param(lambda tmp: load_partnet_shape(tmp, "Sofa"), UnknownNameError, r"unknown PartNet category 'Sofa'",
-                 id="unknown PartNet category"),
-    pytest.param(lambda tmp: spsm.load_toy("chair", "dev"), UnknownNameError, r"unknown split 'dev'", id="unknown split"),
-    pytest.param(lambda tmp: read_split_lists(tmp, "Chair"), PartNetError, r"split list .*Chair.train.json is missing",
-                 id="missing split list"),
+    pytest.param(
+        parts_never_touch, ShapeRejected, r"disconnected: parts 2 touch no other part", id="parts never touch"
+    ),
+    pytest.param(
+        chair_with(_no_text),
+        PartNetError,
+        r"2001/result_after_merging.json: child 0 of node 'chair_seat' "
+        r"\(id 3\) is not a node",
+        id="malformed JSON",
+    ),
+    pytest.param(
+        chair_with(_truncate), PartNetError, r"2001/result_after_merging.json is not valid JSON", id="truncated JSON"
+    ),
+    pytest.param(
+        chair_with(lambda f: _json(f).unlink()),
+        PartNetError,
+        r"2001 has no result_after_merging.json",
+        id="missing hierarchy",
+    ),
+    pytest.param(
+        chair_with(lambda f: (f / "objs" / "new-3.obj").unlink()),
+        PartNetError,
+        r"mesh file .*2001/objs/new-3.obj is missing",
+        id="missing .obj",
+    ),
+    pytest.param(
+        lambda tmp: spsm.load_toy("sofa"), UnknownNameError, r"unknown category 'sofa'", id="unknown category"
+    ),
+    pytest.param(
+        lambda tmp: load_partnet_shape(tmp, "Sofa"),
+        UnknownNameError,
+        r"unknown PartNet category 'Sofa'",
+        id="unknown PartNet category",
+    ),
+    pytest.param(
+        lambda tmp: spsm.load_toy("chair", "dev"), UnknownNameError, r"unknown split 'dev'", id="unknown split"
+    ),
+    pytest.param(
+        lambda tmp: read_split_lists(tmp, "Chair"),
+        PartNetError,
+        r"split list .*Chair.train.json is missing",
+        id="missing split list",
+    ),
     pytest.param(toy_file_truncated, DataFormatError, r"chair.npz is damaged", id="truncated data file"),
-    pytest.param(checkpoint_of_another_config, CheckpointError, r"where.pt: the where weights do not fit",
-                 id="checkpoint of another config"),
+    pytest.param(
+        checkpoint_of_another_config,
+        CheckpointError,
+        r"where.pt: the where weights do not fit",
+        id="checkpoint of another config",
+    ),
     pytest.param(corrupt_checkpoint, CheckpointError, r"where.pt is corrupt", id="corrupt checkpoint"),
-    pytest.param(lambda tmp: load_checkpoint(tmp / "none.pt"), CheckpointError, r"none.pt does not exist",
-                 id="missing checkpoint"),
+    pytest.param(
+        lambda tmp: load_checkpoint(tmp / "none.pt"),
+        CheckpointError,
+        r"none.pt does not exist",
+        id="missing checkpoint",
+    ),
     pytest.param(crafted_pickle, CheckpointError, r"evil.pt holds code .*refusing to load it", id="crafted pickle"),
-    pytest.param(unattached_slot, GraphError, r"slot graph 'tower': slot 2 on part 1 is not attached", id="unattached slot"),
-    pytest.param(lambda tmp: _lamp_model().generate(n=0), SpsmError, r"generate needs a positive number of shapes, got n=0",
-                 id="generate: zero count"),
+    pytest.param(
+        unattached_slot, GraphError, r"slot graph 'tower': slot 2 on part 1 is not attached", id="unattached slot"
+    ),
+    pytest.param(
+        lambda tmp: _lamp_model().generate(n=0),
+        SpsmError,
+        r"generate needs a positive number of shapes, got n=0",
+        id="generate: zero count",
+    ),
     pytest.param(lambda tmp: _lamp_model().generate(n=-3), SpsmError, r"got n=-3", id="generate: negative count"),
     pytest.param(unwritable_conversion, SpsmError, r"cannot write to .*a-file/out", id="unwritable output"),
 ]
@@ -195,7 +240,7 @@ def test_a_crafted_pickle_is_refused_without_running(tmp_path):
     with pytest.raises(CheckpointError):
         crafted_pickle(tmp_path)
     assert not marker.exists()
-    torch.load(tmp_path / "evil.pt", weights_only=False)      # the pickle really is armed
+    torch.load(tmp_path / "evil.pt", weights_only=False)  # the pickle really is armed
     assert marker.exists()
 
 
@@ -212,20 +257,37 @@ def _convert(tmp, *options, root=None, out=None):
 
 
 CLI_ROWS = [
-    pytest.param(lambda t: ["generate", "--category", "lamp", "-n", "0"], "-n must be a positive number", id="generate -n 0"),
+    pytest.param(
+        lambda t: ["generate", "--category", "lamp", "-n", "0"], "-n must be a positive number", id="generate -n 0"
+    ),
     pytest.param(lambda t: ["evaluate", "--category", "lamp", "-n", "1"], "-n must be at least 2", id="evaluate -n 1"),
-    pytest.param(lambda t: ["evaluate", "--method", "nearest"], "unknown method 'nearest'", id="evaluate unknown method"),
+    pytest.param(
+        lambda t: ["evaluate", "--method", "nearest"], "unknown method 'nearest'", id="evaluate unknown method"
+    ),
     pytest.param(lambda t: _convert(t, "--category", "Sofa"), "unknown PartNet category 'Sofa'", id="unknown category"),
-    pytest.param(lambda t: _convert(t, "--category", "Chair", root=str(t / "nowhere")), "nowhere does not exist",
-                 id="missing root"),
-    pytest.param(lambda t: _convert(t, "--category", "Chair", root=_chairs(t, _truncate)),
-                 "passed the filters (rejected: {'malformed-json': 1}", id="nothing left"),
-    pytest.param(lambda t: _convert(t, "--category", "Chair", out=_chairs(t) + "/2001/objs/new-0.obj"),
-                 "cannot write to", id="unwritable output"),
-    pytest.param(lambda t: _convert(t, "--category", "Chair", "--limit", "0"), "--limit must be a positive",
-                 id="zero limit"),
-    pytest.param(lambda t: ["data", "--data", _damaged_data(t), "--category", "chair"], "chair.npz is damaged",
-                 id="damaged data file"),
+    pytest.param(
+        lambda t: _convert(t, "--category", "Chair", root=str(t / "nowhere")),
+        "nowhere does not exist",
+        id="missing root",
+    ),
+    pytest.param(
+        lambda t: _convert(t, "--category", "Chair", root=_chairs(t, _truncate)),
+        "passed the filters (rejected: {'malformed-json': 1}",
+        id="nothing left",
+    ),
+    pytest.param(
+        lambda t: _convert(t, "--category", "Chair", out=_chairs(t) + "/2001/objs/new-0.obj"),
+        "cannot write to",
+        id="unwritable output",
+    ),
+    pytest.param(
+        lambda t: _convert(t, "--category", "Chair", "--limit", "0"), "--limit must be a positive", id="zero limit"
+    ),
+    pytest.param(
+        lambda t: ["data", "--data", _damaged_data(t), "--category", "chair"],
+        "chair.npz is damaged",
+        id="damaged data file",
+    ),
 ]
 
 
@@ -238,7 +300,22 @@ def test_cli_prints_the_sentence_without_a_traceback(argv, text, tmp_path, capsy
 
 
 def test_the_process_exits_non_zero_with_one_line(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "spsm", "partnet", "--root", _chairs(tmp_path, _truncate),
-                          "--category", "Chair", "--out", str(tmp_path / "o"), "--quiet"], capture_output=True, text=True)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "spsm",
+            "partnet",
+            "--root",
+            _chairs(tmp_path, _truncate),
+            "--category",
+            "Chair",
+            "--out",
+            str(tmp_path / "o"),
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert run.returncode == 2 and "Traceback" not in run.stderr and run.stdout == ""
     assert run.stderr.startswith("spsm partnet: error: no Chair shape") and len(run.stderr.splitlines()) == 1

@@ -42,21 +42,28 @@ import pytest
 try:
     from playwright.sync_api import TimeoutError as PlaywrightTimeout
     from playwright.sync_api import sync_playwright
-except ImportError:                                     # the fixture below skips and says why
+except ImportError:  # the fixture below skips and says why
     PlaywrightTimeout = sync_playwright = None
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ["01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
 WIDGET_ERRORS = ["Error displaying widget", "Click to show javascript error"]
-CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync"]
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 # Limits, not sleeps: each wait ends as soon as its state is reached.  Measured with a CPU burner on the
 # second core (both notebooks side by side): server ~SERVER_S s, kernels idle ~READY_S s, Run All ~RUN s;
 # each limit is several times that.
 SERVER_START_S = 120
 PAGE_READY_S = 180
-RUN_S = 900           # one notebook's Run All, counted from the test's start
-VIEW_S = 60           # the widget view drawn, after its cell has finished
+RUN_S = 900  # one notebook's Run All, counted from the test's start
+VIEW_S = 60  # the widget view drawn, after its cell has finished
 
 # Remember which kind of context the page itself first created on each canvas, so the check below
 # reads it without creating one (getContext on a bare canvas would make a fresh, empty context).
@@ -95,7 +102,8 @@ KERNEL_IDLE = """name => {
   const panel = app && app.shell.currentWidget;
   if (!panel || !panel.context || panel.context.path !== name || !panel.sessionContext) return false;
   const kernel = panel.sessionContext.session && panel.sessionContext.session.kernel;
-  return panel.sessionContext.isReady && !!kernel && kernel.connectionStatus === 'connected' && kernel.status === 'idle';
+  return panel.sessionContext.isReady && !!kernel && kernel.connectionStatus === 'connected'
+    && kernel.status === 'idle';
 }"""
 
 # Run All through JupyterLab's command registry; its promise settles when the last cell has run (true)
@@ -119,8 +127,10 @@ HAS_WEBGL_CANVAS = """() => Array.from(document.querySelectorAll('.jp-Notebook .
 def _chromium() -> str:
     path = os.environ.get("SPSM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
     if not path:
-        pytest.skip("no Chromium: neither SPSM_CHROMIUM nor `chromium` on PATH (Debian: apt-get install chromium; "
-                    ".ci/run does this when it can)")
+        pytest.skip(
+            "no Chromium: neither SPSM_CHROMIUM nor `chromium` on PATH (Debian: apt-get install chromium; "
+            ".ci/run does this when it can)"
+        )
     return path
 
 
@@ -163,14 +173,27 @@ def _fresh_copy(src: Path, dst: Path) -> None:
 
 def _write_config(home: Path) -> dict:
     """Fresh Jupyter/IPython directories, and a lab that makes no request off this machine."""
-    dirs = {"IPYTHONDIR": home / "ipython", "JUPYTER_CONFIG_DIR": home / "config", "JUPYTER_DATA_DIR": home / "data",
-            "JUPYTER_RUNTIME_DIR": home / "runtime", "JUPYTERLAB_SETTINGS_DIR": home / "config/lab/user-settings",
-            "JUPYTERLAB_WORKSPACES_DIR": home / "config/lab/workspaces"}
+    dirs = {
+        "IPYTHONDIR": home / "ipython",
+        "JUPYTER_CONFIG_DIR": home / "config",
+        "JUPYTER_DATA_DIR": home / "data",
+        "JUPYTER_RUNTIME_DIR": home / "runtime",
+        "JUPYTERLAB_SETTINGS_DIR": home / "config/lab/user-settings",
+        "JUPYTERLAB_WORKSPACES_DIR": home / "config/lab/workspaces",
+    }
     for d in dirs.values():
         d.mkdir(parents=True, exist_ok=True)
-    (dirs["JUPYTER_CONFIG_DIR"] / "jupyter_server_config.json").write_text(json.dumps({
-        "LabApp": {"news_url": None, "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
-                   "extension_manager": "readonly"}}))
+    (dirs["JUPYTER_CONFIG_DIR"] / "jupyter_server_config.json").write_text(
+        json.dumps(
+            {
+                "LabApp": {
+                    "news_url": None,
+                    "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
+                    "extension_manager": "readonly",
+                }
+            }
+        )
+    )
     settings = dirs["JUPYTERLAB_SETTINGS_DIR"] / "@jupyterlab/apputils-extension/notification.jupyterlab-settings"
     settings.parent.mkdir(parents=True)
     settings.write_text(json.dumps({"fetchNews": "false", "checkForUpdates": False}))
@@ -189,11 +212,26 @@ def lab(tmp_path_factory):
     env.pop("JUPYTER_PATH", None)
     port = _free_port()
     log_path = home / "lab.log"
-    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip", "127.0.0.1", "--port", str(port),
-           "--ServerApp.port_retries=0", "--ServerApp.token=", "--ServerApp.password=", "--allow-root",
-           "--LabApp.expose_app_in_browser=True", f"--ServerApp.root_dir={work}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "jupyterlab",
+        "--no-browser",
+        "--ip",
+        "127.0.0.1",
+        "--port",
+        str(port),
+        "--ServerApp.port_retries=0",
+        "--ServerApp.token=",
+        "--ServerApp.password=",
+        "--allow-root",
+        "--LabApp.expose_app_in_browser=True",
+        f"--ServerApp.root_dir={work}",
+    ]
     with open(log_path, "wb") as log:
-        server = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        server = subprocess.Popen(
+            cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL
+        )
     url = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + SERVER_START_S
@@ -213,13 +251,13 @@ def lab(tmp_path_factory):
     finally:
         kids = _children(server.pid)
         if server.poll() is None:
-            server.send_signal(signal.SIGTERM)          # the server shuts its kernels down, then exits
+            server.send_signal(signal.SIGTERM)  # the server shuts its kernels down, then exits
             try:
                 server.wait(30)
             except subprocess.TimeoutExpired:
                 server.kill()
                 server.wait(10)
-        for pid in kids:                                # only if the server could not stop them itself
+        for pid in kids:  # only if the server could not stop them itself
             try:
                 os.kill(pid, signal.SIGKILL)
             except (ProcessLookupError, PermissionError):
@@ -240,18 +278,22 @@ def browser():
 
 
 @pytest.fixture(scope="module")
-def running(browser, lab):                              # browser first: a skip starts no server
+def running(browser, lab):  # browser first: a skip starts no server
     """Every notebook open in its own page, Run All Cells started in all: they run side by side."""
     pages, contexts = {}, []
     try:
-        for name in NOTEBOOKS:                          # load all pages first: their kernels start side by side
+        for name in NOTEBOOKS:  # load all pages first: their kernels start side by side
             context = browser.new_context(viewport={"width": 1400, "height": 1000})
             contexts.append(context)
             page = context.new_page()
             page.add_init_script(RECORD_CONTEXTS)
             page.spsm_console = []
-            page.on("console", lambda m, log=page.spsm_console: log.append(f"{m.type}: {m.text[:300]}")
-                    if m.type in ("error", "warning") else None)
+            page.on(
+                "console",
+                lambda m, log=page.spsm_console: (
+                    log.append(f"{m.type}: {m.text[:300]}") if m.type in ("error", "warning") else None
+                ),
+            )
             page.on("pageerror", lambda e, log=page.spsm_console: log.append(f"pageerror: {str(e)[:300]}"))
             # A fresh workspace name each time, so no tab of an earlier session reopens.
             page.goto(f"{lab['url']}/lab/workspaces/spsm-{uuid.uuid4().hex[:12]}/tree/{name}")
@@ -263,10 +305,14 @@ def running(browser, lab):                              # browser first: a skip 
             except PlaywrightTimeout:
                 ready = False
             if not ready:
-                pytest.fail(f"{name}: its kernel was not idle in the status bar within {PAGE_READY_S} s\n"
-                            f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+                pytest.fail(
+                    f"{name}: its kernel was not idle in the status bar within {PAGE_READY_S} s\n"
+                    f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}"
+                )
             if page.locator(".jp-Dialog").count():
-                pytest.fail(f"{name}: a dialog is open before Run All: {page.locator('.jp-Dialog').first.text_content()}")
+                pytest.fail(
+                    f"{name}: a dialog is open before Run All: {page.locator('.jp-Dialog').first.text_content()}"
+                )
             problem = page.evaluate(RUN_ALL)
             if problem:
                 pytest.fail(f"{name}: cannot start Run All: {problem}")
@@ -290,8 +336,10 @@ def _wait_for_all_cells(page, lab, name: str) -> list[str]:
         page.wait_for_function(RUN_SETTLED, timeout=RUN_S * 1000, polling=500)
     except PlaywrightTimeout:
         state = page.evaluate(CELL_STATE)
-        pytest.fail(f"{name}: Run All did not finish within {RUN_S} s; prompts {state['prompts']}\n"
-                    f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+        pytest.fail(
+            f"{name}: Run All did not finish within {RUN_S} s; prompts {state['prompts']}\n"
+            f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}"
+        )
     outcome = page.evaluate("() => window.__spsmRun")
     state = page.evaluate(CELL_STATE)
     if state["errors"]:
@@ -300,8 +348,10 @@ def _wait_for_all_cells(page, lab, name: str) -> list[str]:
         pytest.fail(f"{name}: Run All Cells stopped at a dialog: {page.locator('.jp-Dialog').first.text_content()}")
     prompts = state["prompts"]
     if not outcome["ok"] or not all(re.fullmatch(r"\[\d+\]:", p) for p in prompts):
-        pytest.fail(f"{name}: Run All Cells stopped before the end ({outcome}); prompts {prompts}\n"
-                    f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}")
+        pytest.fail(
+            f"{name}: Run All Cells stopped before the end ({outcome}); prompts {prompts}\n"
+            f"console:\n{_console(page)}\nlab log:\n{_tail(lab['log'])}"
+        )
     return prompts
 
 
@@ -330,20 +380,24 @@ def test_notebook_runs_in_jupyterlab_and_shows_a_webgl_view(running, lab, name):
     if not found:
         canvases = page.evaluate(WEBGL_CANVASES)
         shown = [m for m in WIDGET_ERRORS if m in _output_text(page)]
-        pytest.fail(f"{name}: no pythreejs canvas with a WebGL context after {VIEW_S} s; canvases {canvases}; "
-                    f"widget errors on the page: {shown or 'none'}\nconsole:\n{_console(page)}")
+        pytest.fail(
+            f"{name}: no pythreejs canvas with a WebGL context after {VIEW_S} s; canvases {canvases}; "
+            f"widget errors on the page: {shown or 'none'}\nconsole:\n{_console(page)}"
+        )
     canvases = [c for c in page.evaluate(WEBGL_CANVASES) if c["type"] in ("webgl", "webgl2", "experimental-webgl")]
     assert canvases and all(not c["lost"] and c["width"] > 0 and c["height"] > 0 for c in canvases), canvases
 
     # The scene was drawn: the canvas as composited on screen has many colours, not just the background.
     canvas = page.locator(".jp-Notebook .jp-OutputArea .jupyter-threejs canvas").nth(canvases[0]["index"])
     canvas.scroll_into_view_if_needed()
-    deadline = time.monotonic() + VIEW_S                # the first frames may still be coming
+    deadline = time.monotonic() + VIEW_S  # the first frames may still be coming
     while True:
         colours, drawn = _distinct_colours(canvas.screenshot())
         if (colours >= 16 and drawn >= 0.01) or time.monotonic() > deadline:
             break
-    assert colours >= 16 and drawn >= 0.01, f"{name}: the WebGL canvas looks blank ({colours} colours, {drawn:.1%} drawn)"
+    assert colours >= 16 and drawn >= 0.01, (
+        f"{name}: the WebGL canvas looks blank ({colours} colours, {drawn:.1%} drawn)"
+    )
 
     text = _output_text(page)
     for message in WIDGET_ERRORS:

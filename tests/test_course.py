@@ -21,7 +21,7 @@ def test_course_copies_the_notebooks_with_their_outputs_and_refuses_to_overwrite
     for name in packaged + ["sanitize.cfg"]:
         assert (target / name).read_bytes() == (packaged_notebooks() / name).read_bytes()
 
-    again = course(str(target), "--json")          # unchanged copies: nothing to refuse, nothing rewritten
+    again = course(str(target), "--json")  # unchanged copies: nothing to refuse, nothing rewritten
     assert again.returncode == 0 and json.loads(again.stdout.strip().splitlines()[-1])["copied"] == 0
 
     edited = target / "03_where_to_attach.ipynb"

@@ -55,18 +55,31 @@ def residual(points, point_part, t, s, match, d_o):
     return (posed - posed[match]).norm(dim=1) - d_o
 
 
-CORRECT = {"tau-adjacency": adjacent, "message-round": one_round, "where-log-likelihood": log_p, "mixture-nll": nll,
-           "one-to-one": assign, "rule2-threshold": threshold, "assembly-residual": residual}
+CORRECT = {
+    "tau-adjacency": adjacent,
+    "message-round": one_round,
+    "where-log-likelihood": log_p,
+    "mixture-nll": nll,
+    "one-to-one": assign,
+    "rule2-threshold": threshold,
+    "assembly-residual": residual,
+}
 
 # -- plausible wrong answers ------------------------------------------------------------------------
 WRONG = {
-    "tau-adjacency": lambda a, b, theta: adjacent(a, b, 1.0),                     # tau taken as r
-    "message-round": lambda enc, t, h, h0, e: one_round(enc, t, h, h, e),         # h0 dropped for h
+    "tau-adjacency": lambda a, b, theta: adjacent(a, b, 1.0),  # tau taken as r
+    "message-round": lambda enc, t, h, h0, e: one_round(enc, t, h, h, e),  # h0 dropped for h
     "where-log-likelihood": lambda c, n: sum(np.log(x * y) for x, y in zip(c, n)),  # the stop factor forgotten
-    "mixture-nll": lambda x, lp, mu, ls: -(lp.exp() * torch.log(                   # no log-sum-exp: E_k[log N]
-        torch.exp(-0.5 * ((x[:, None] - mu) / ls.exp()) ** 2) / (ls.exp() * np.sqrt(2 * np.pi))).sum(-1)).sum(1),
+    "mixture-nll": lambda x, lp, mu, ls: (
+        -(
+            lp.exp()
+            * torch.log(  # no log-sum-exp: E_k[log N]
+                torch.exp(-0.5 * ((x[:, None] - mu) / ls.exp()) ** 2) / (ls.exp() * np.sqrt(2 * np.pi))
+            ).sum(-1)
+        ).sum(1)
+    ),
     "one-to-one": lambda p: sorted((r, int(np.argmax(p[r]))) for r in range(p.shape[0])),  # greedy, columns may repeat
-    "rule2-threshold": lambda v, c: 1 / (max(v, c) + 0.5),                          # the + 1 forgotten
+    "rule2-threshold": lambda v, c: 1 / (max(v, c) + 0.5),  # the + 1 forgotten
     "assembly-residual": lambda pts, pp, t, s, m, d: ((pts + t[pp]) - (pts + t[pp])[m]).norm(dim=1) - d,  # no scale
 }
 
@@ -108,7 +121,7 @@ def test_an_answer_that_raises_is_reported_not_raised(capsys):
     assert check("rule2-threshold", broken) is False
     assert "ZeroDivisionError: oops" in capsys.readouterr().out
     with pytest.raises(SpsmError):
-        check("rule2-threshold", 0.2)          # a value, not a function
+        check("rule2-threshold", 0.2)  # a value, not a function
 
 
 def test_show_source_lists_the_package_lines_with_their_numbers():
@@ -125,6 +138,6 @@ def test_show_source_lists_the_package_lines_with_their_numbers():
     assert part.lines[0].strip().startswith("z =") and part.lines[-1].strip().startswith("return")
     assert "<span" in src._repr_html_() or "<pre>" in src._repr_html_()
     with pytest.raises(SpsmError):
-        show_source(np.mean)                   # not spsm's
+        show_source(np.mean)  # not spsm's
     with pytest.raises(SpsmError):
         show_source(mixture_nll, start="no such line")

@@ -11,8 +11,24 @@ import trimesh
 
 def test_demo_generates_assembles_and_writes(tmp_path):
     out = tmp_path / "demo"
-    run = subprocess.run([sys.executable, "-m", "spsm", "demo", "--category", "lamp", "--per-category", "2",
-                          "--out", str(out), "--json", "--quiet"], capture_output=True, text=True)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "spsm",
+            "demo",
+            "--category",
+            "lamp",
+            "--per-category",
+            "2",
+            "--out",
+            str(out),
+            "--json",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert run.returncode == 0, run.stderr
     result = json.loads(run.stdout.strip().splitlines()[-1])
     assert result["shapes"] == 2 and (out / "gallery.png").stat().st_size > 10_000

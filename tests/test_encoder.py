@@ -42,7 +42,7 @@ def test_a_batch_equals_each_graph_alone(toy_graphs):
     for k, g in enumerate(graphs):
         n1, f1, _ = enc(batch_graphs([g]))
         assert torch.allclose(feats[k], f1[0], atol=1e-5)
-        assert torch.allclose(nodes[start:start + g.num_slots], n1, atol=1e-5)
+        assert torch.allclose(nodes[start : start + g.num_slots], n1, atol=1e-5)
         start += g.num_slots
 
 

@@ -6,11 +6,10 @@ import sys
 import numpy as np
 import pytest
 import trimesh
+from helpers import box, shape
 
 import spsm
-from spsm.data.toy_io import read_category, write_category, generate_category
-
-from helpers import box, shape
+from spsm.data.toy_io import generate_category, read_category, write_category
 
 
 def test_empty_mesh_is_refused_with_the_part_named():
@@ -55,10 +54,13 @@ def test_floating_geometry_is_rejected_but_equal_pieces_pass():
     assert spsm.extract_slot_graph(shape(seat, runners)).contacts == [(0, 1)]
 
 
-@pytest.mark.parametrize("call, text", [
-    (lambda: spsm.load_toy("sofa"), "unknown category 'sofa'"),
-    (lambda: spsm.load_toy("chair", "dev"), "unknown split 'dev'"),
-])
+@pytest.mark.parametrize(
+    "call, text",
+    [
+        (lambda: spsm.load_toy("sofa"), "unknown category 'sofa'"),
+        (lambda: spsm.load_toy("chair", "dev"), "unknown split 'dev'"),
+    ],
+)
 def test_unknown_names(call, text):
     with pytest.raises(spsm.UnknownNameError, match=text):
         call()
@@ -89,11 +91,14 @@ def test_interrupted_write_leaves_the_old_file(tmp_path, monkeypatch):
     assert len(read_category(path)["split"]) == 3
 
 
-@pytest.mark.parametrize("argv, text", [
-    (["data", "--category", "sofa"], "unknown category 'sofa'"),
-    (["data", "--split", "dev", "--category", "lamp"], "unknown split 'dev'"),
-    (["data", "--limit", "0", "--category", "lamp"], "--limit must be a positive"),
-])
+@pytest.mark.parametrize(
+    "argv, text",
+    [
+        (["data", "--category", "sofa"], "unknown category 'sofa'"),
+        (["data", "--split", "dev", "--category", "lamp"], "unknown split 'dev'"),
+        (["data", "--limit", "0", "--category", "lamp"], "--limit must be a positive"),
+    ],
+)
 def test_cli_prints_one_sentence_and_exits_non_zero(argv, text):
     out = subprocess.run([sys.executable, "-m", "spsm", *argv], capture_output=True, text=True)
     assert out.returncode == 2

@@ -5,8 +5,8 @@ import pytest
 import torch
 
 import spsm
-from spsm.errors import SpsmError
 from spsm.data.locate import find
+from spsm.errors import SpsmError
 from spsm.evaluation import CATEGORY_CHECKPOINT, PointNetConfig, frechet_distance, load_category_classifier
 from spsm.evaluation.classifiers import Classifier, fit_pointnet
 from spsm.evaluation.pointnet import point_cloud
@@ -17,8 +17,8 @@ def test_fd_of_a_set_with_itself_is_zero_and_grows_with_a_shift():
     x = np.random.default_rng(0).normal(size=(200, 8))
     assert frechet_distance(x, x) == pytest.approx(0.0, abs=1e-6)
     shifts = [frechet_distance(x, x + s) for s in (0.5, 1.0, 2.0)]
-    assert shifts == pytest.approx([8 * 0.25, 8 * 1.0, 8 * 4.0], rel=1e-6)   # |shift|^2 summed over 8 dims
-    assert frechet_distance(x, 2 * x) > 1.0                                  # a wider spread counts too
+    assert shifts == pytest.approx([8 * 0.25, 8 * 1.0, 8 * 4.0], rel=1e-6)  # |shift|^2 summed over 8 dims
+    assert frechet_distance(x, 2 * x) > 1.0  # a wider spread counts too
 
 
 def test_fd_rejects_mismatched_features():

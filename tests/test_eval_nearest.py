@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
+from helpers import box
 
 from spsm.errors import SpsmError
 from spsm.evaluation import EvalShape, chamfer, distance_matrix, nearest_shapes, paper_row
-
-from helpers import box
 
 
 def _stack(widths, name):
@@ -18,8 +17,12 @@ def _stack(widths, name):
     return EvalShape(meshes, ["p"] * len(meshes), name=name)
 
 
-CANDIDATES = [_stack([1.0], "slab"), _stack([0.2, 0.2, 0.2, 0.2], "pole"), _stack([1.0, 0.2, 1.0], "spool"),
-              _stack([1.0, 0.6, 0.2], "cone")]
+CANDIDATES = [
+    _stack([1.0], "slab"),
+    _stack([0.2, 0.2, 0.2, 0.2], "pole"),
+    _stack([1.0, 0.2, 1.0], "spool"),
+    _stack([1.0, 0.6, 0.2], "cone"),
+]
 
 
 def test_chamfer_is_symmetric_and_zero_on_itself():

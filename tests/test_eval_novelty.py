@@ -1,9 +1,9 @@
 """Novelty: structures (labels + contacts, part order forgotten) no training shape has; mixed sources."""
 
+from helpers import box
+
 import spsm
 from spsm.evaluation import EvalShape, multi_source, novelty, structure_key
-
-from helpers import box
 
 
 def _shape(labels, contacts, sources=None):
@@ -18,9 +18,9 @@ def test_relabelling_part_order_keeps_the_key():
 
 def test_labels_and_contacts_both_matter():
     base = structure_key(["seat", "leg", "back"], [(0, 1), (0, 2)])
-    assert structure_key(["seat", "leg", "arm"], [(0, 1), (0, 2)]) != base      # another label
-    assert structure_key(["seat", "leg", "back"], [(0, 1), (1, 2)]) != base      # another contact
-    assert structure_key(["seat", "leg", "back", "leg"], [(0, 1), (0, 2), (0, 3)]) != base   # another part
+    assert structure_key(["seat", "leg", "arm"], [(0, 1), (0, 2)]) != base  # another label
+    assert structure_key(["seat", "leg", "back"], [(0, 1), (1, 2)]) != base  # another contact
+    assert structure_key(["seat", "leg", "back", "leg"], [(0, 1), (0, 2), (0, 3)]) != base  # another part
 
 
 def test_same_label_multiset_and_label_pairs_but_different_graph():
@@ -33,10 +33,10 @@ def test_same_label_multiset_and_label_pairs_but_different_graph():
 def test_novelty_and_mixed_sources_on_hand_cases():
     training = [_shape(["seat", "leg"], [(0, 1)]), _shape(["top", "leg", "leg"], [(0, 1), (0, 2)])]
     generated = [
-        _shape(["leg", "seat"], [(0, 1)], [("a", 0), ("a", 1)]),                     # seen, one source
+        _shape(["leg", "seat"], [(0, 1)], [("a", 0), ("a", 1)]),  # seen, one source
         _shape(["leg", "top", "leg"], [(1, 0), (1, 2)], [("a", 1), ("b", 0), ("a", 2)]),  # seen, two sources
         _shape(["seat", "leg", "leg"], [(0, 1), (0, 2)], [("a", 0), ("b", 1), ("c", 1)]),  # new, three
-        _shape(["top", "leg"], [(0, 1)], [("b", 0), ("b", 1)]),                      # new, one
+        _shape(["top", "leg"], [(0, 1)], [("b", 0), ("b", 1)]),  # new, one
     ]
     assert novelty(generated, training) == 50.0
     assert multi_source(generated) == 50.0

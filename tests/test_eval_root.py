@@ -1,11 +1,10 @@
 """Root (Sec. 7): a contact path from the ground to every part, 2 % of the box diagonal tolerance."""
 
 import numpy as np
+from helpers import box
 
 import spsm
 from spsm.evaluation import RootConfig, contact_pairs, is_rooted, root_check
-
-from helpers import box
 
 
 def test_a_stack_of_boxes_is_rooted():
@@ -15,7 +14,7 @@ def test_a_stack_of_boxes_is_rooted():
 
 
 def test_a_floating_part_is_not_rooted():
-    parts = [box([0, 0, 0], [1, 0.2, 1]), box([0.2, 0.5, 0.2], [0.8, 0.7, 0.8])]   # a 0.3 gap
+    parts = [box([0, 0, 0], [1, 0.2, 1]), box([0.2, 0.5, 0.2], [0.8, 0.7, 0.8])]  # a 0.3 gap
     result = root_check(parts)
     assert not result.rooted and result.unreached == [1]
 
@@ -35,14 +34,18 @@ def test_parts_side_by_side_on_the_ground_are_each_rooted():
 
 
 def test_a_part_inside_another_touches_it():
-    parts = [box([0, 0, 0], [1, 1, 1]), box([0.4, 0.4, 0.4], [0.6, 0.6, 0.6]), box([0.45, 0.0, 0.45], [0.55, 0.3, 0.55])]
+    parts = [
+        box([0, 0, 0], [1, 1, 1]),
+        box([0.4, 0.4, 0.4], [0.6, 0.6, 0.6]),
+        box([0.45, 0.0, 0.45], [0.55, 0.3, 0.55]),
+    ]
     assert (0, 1) in contact_pairs(parts)
 
 
 def test_a_fixed_floor_leaves_a_hanging_lamp_unrooted():
     lamp = next(s for s in spsm.load_toy("lamp", "test") if s.truth.family == "hanging")
-    assert is_rooted(lamp.meshes)                      # resting on its shade: the lowest point is the ground
-    assert not is_rooted(lamp.meshes, ground=0.0)      # the toy floor is far below it
+    assert is_rooted(lamp.meshes)  # resting on its shade: the lowest point is the ground
+    assert not is_rooted(lamp.meshes, ground=0.0)  # the toy floor is far below it
 
 
 def test_toy_chairs_are_rooted():

@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 import trimesh
+from helpers import box
 
 import spsm
 from spsm.evaluation import EvalShape, StabilityConfig, is_stable, stability_checks
-
-from helpers import box
 
 pytest.importorskip("pybullet")
 
@@ -39,7 +38,7 @@ def test_an_overhanging_l_falls_under_gravity_alone():
     post = box([0, 0, 0], [0.1, 1, 0.1])
     arm = box([0.1, 0.9, 0], [1.5, 1.0, 0.1])
     result = stability_checks([EvalShape([post, arm], ["post", "arm"])], StabilityConfig(push=0.0))[0]
-    assert not result.stable and result.direction == ""    # failed while settling
+    assert not result.stable and result.direction == ""  # failed while settling
 
 
 def test_an_unrooted_shape_is_unstable():
@@ -65,8 +64,9 @@ def test_toy_furniture_is_stable_and_deterministic():
 
 def test_a_non_convex_part_stands_on_its_hull():
     # a U made as one mesh: its hull is a solid block, which stands
-    u = trimesh.util.concatenate([box([0, 0, 0], [0.1, 0.6, 0.5]), box([0.9, 0, 0], [1.0, 0.6, 0.5]),
-                                  box([0, 0.5, 0], [1.0, 0.6, 0.5])])
+    u = trimesh.util.concatenate(
+        [box([0, 0, 0], [0.1, 0.6, 0.5]), box([0.9, 0, 0], [1.0, 0.6, 0.5]), box([0, 0.5, 0], [1.0, 0.6, 0.5])]
+    )
     assert is_stable([u])
     assert np.isfinite(u.convex_hull.volume)
 

@@ -16,12 +16,12 @@ from spsm.generate import GenerationOptions, rules
 from spsm.generate.model import GenerationModel, PretrainedMissing, load_pretrained
 from spsm.generate.output import read_generated
 from spsm.generate.scoring import View, bank_nll
+from spsm.nn.config import ModelConfig
+from spsm.nn.modules_io import save_modules
 from spsm.nn.what import mixture_nll
 from spsm.slots.cache import toy_graphs
-from spsm.nn.config import ModelConfig
 from spsm.train.config import TrainConfig
 from spsm.train.loop import train_module
-from spsm.nn.modules_io import save_modules
 
 SMALL = ModelConfig(rounds=2, clique_rounds=2, node_dim=16, graph_dim=32)
 
@@ -55,8 +55,8 @@ def test_generated_graphs_are_valid(trained):
     for r in results:
         g, b = r.graph, r.builder
         counts = np.bincount(g.contact_edges.ravel(), minlength=g.num_slots)
-        assert counts.max() <= 1                                        # never attached twice
-        assert all(g.slot_part[a] != g.slot_part[c] for a, c in g.contact_edges)   # contacts join two parts
+        assert counts.max() <= 1  # never attached twice
+        assert all(g.slot_part[a] != g.slot_part[c] for a, c in g.contact_edges)  # contacts join two parts
         assert g.num_parts <= rules.MAX_PARTS + 1
         # every part is an unchanged copy of its bank clique
         for part, entry in enumerate(b.part_bank):
@@ -86,6 +86,7 @@ def test_accepted_graphs_are_connected_and_assemble(trained, report):
         assert len(g.slot_points) == g.num_slots and all(len(p) for p in g.slot_points)
         assert all(m is not None for m in g.part_meshes)
     from spsm.generate.model import ASSEMBLY
+
     assert ASSEMBLY.restarts == 0
 
 
@@ -106,7 +107,7 @@ def test_trace_records_every_step(report):
             assert len(step.edges) == len(step.v_target)
             chosen = [c for c in step.candidates if c.entry == step.chosen and c.evaluated]
             assert chosen and chosen[-1].reason is None
-        json.dumps(t.to_dict())                                         # JSON-ready
+        json.dumps(t.to_dict())  # JSON-ready
 
 
 # ------------------------------------------------------------------------------ determinism, sampling
@@ -143,8 +144,11 @@ def test_sampling_with_different_seeds_gives_different_graphs(trained):
             seen.add((tuple(r.builder.part_bank), tuple(map(tuple, r.graph.contact_edges))))
     assert len(seen) > 4
     # MAP from one start part is one graph, whatever the seed
-    maps = {tuple(r.builder.part_bank) for seed in range(3)
-            for r in model.attempts(range(2), seed, GenerationOptions(), start=start)}
+    maps = {
+        tuple(r.builder.part_bank)
+        for seed in range(3)
+        for r in model.attempts(range(2), seed, GenerationOptions(), start=start)
+    }
     assert len(maps) == 1
 
 
@@ -163,11 +167,11 @@ def test_consistent_edges_option_keeps_rule_2_and_changes_only_multi_slot_joins(
     multi = 0
     for a, b in zip(off, on):
         for s in b.trace.steps:
-            if s.chosen is not None and len(s.v_target) > 1:       # the joins the option may change
+            if s.chosen is not None and len(s.v_target) > 1:  # the joins the option may change
                 multi += 1
                 threshold = rules.edge_threshold(len(s.v_target), int(model.bank.num_slots[s.chosen]))
                 assert all(p >= threshold for *_, p in s.edges)
-        if not any(len(s.v_target) > 1 for s in a.trace.steps):    # nothing for the option to do
+        if not any(len(s.v_target) > 1 for s in a.trace.steps):  # nothing for the option to do
             assert a.builder.part_bank == b.builder.part_bank and a.builder.contact_edges == b.builder.contact_edges
     assert multi > 0
     assert any(a.builder.contact_edges != b.builder.contact_edges for a, b in zip(off, on))
@@ -181,7 +185,7 @@ def test_how_queries_survive_the_feature_cache_overflowing(trained, monkeypatch)
     model, _ = trained
     g = toy_graphs("table", "test")[0]
     cands = [5, 17]
-    first = model.scorer.how_probs([(g, np.array([0]), cands)])[0]     # cached now
+    first = model.scorer.how_probs([(g, np.array([0]), cands)])[0]  # cached now
     monkeypatch.setattr(scoring, "TARGET_CACHE", 1)
     # the cached query first in the batch, a new one after it: adding the new one evicts the cached one
     both = model.scorer.how_probs([(g, np.array([0]), cands), (g, np.array([1]), cands)])
@@ -211,6 +215,7 @@ def test_batched_queries_match_the_modules_own_calls(trained):
     assert np.allclose(bank_nll(x, *(t[0] for t in mix)).numpy(), ref, rtol=1e-5, atol=1e-3)
     # where: MAP selection == WhereModule.select
     from spsm.generate.loop import select_where
+
     free = slots[:3]
     gen = select_where(g, free, None, [])
     answer = None
@@ -229,7 +234,7 @@ def test_batched_queries_match_the_modules_own_calls(trained):
 
 # ------------------------------------------------------------------------------ loading, files, command
 def test_load_pretrained_errors(tmp_path, monkeypatch):
-    monkeypatch.setenv("SPSM_DATA", str(tmp_path))          # a data folder without checkpoints
+    monkeypatch.setenv("SPSM_DATA", str(tmp_path))  # a data folder without checkpoints
     with pytest.raises(PretrainedMissing, match="no trained checkpoint for 'lamp'.*named by SPSM_DATA"):
         spsm.load_pretrained("lamp")
     monkeypatch.delenv("SPSM_DATA")
@@ -253,6 +258,7 @@ def test_generate_refuses_non_positive_counts(trained):
 def test_written_graph_reads_back_identically(trained, report, tmp_path):
     from spsm.generate.output import write_generated
     from spsm.viz.still import gallery
+
     files = write_generated(report.shapes[:2], tmp_path, "table", gallery=gallery)
     assert len(files["graphs"]) == 2 and files["meshes"] == []
     assert (tmp_path / "gallery.png").stat().st_size > 0
@@ -272,15 +278,50 @@ def test_generate_command(trained, tmp_path, capsys):
     assert "-n must be a positive number" in capsys.readouterr().err
     assert main(["generate", "--category", "table", "-n", "-1"]) == 2
     capsys.readouterr()
-    code = main(["generate", "--category", "table", "-n", "1", "--seed", "3", "--checkpoints", str(folder),
-                 "--out", str(tmp_path), "--json", "--quiet", "--max-attempts", "16"])
+    code = main(
+        [
+            "generate",
+            "--category",
+            "table",
+            "-n",
+            "1",
+            "--seed",
+            "3",
+            "--checkpoints",
+            str(folder),
+            "--out",
+            str(tmp_path),
+            "--json",
+            "--quiet",
+            "--max-attempts",
+            "16",
+        ]
+    )
     assert code == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert {"attempts", "accepted", "rejected", "shapes_per_s", "out"} <= set(out)
     assert out["out"] == str(tmp_path / "table") and out["shapes"] == 1
     written = sorted(p.suffix for p in (tmp_path / "table").iterdir())
     assert written == [".glb", ".json", ".png"]
-    code = main(["generate", "--category", "table", "-n", "1", "--seed", "3", "--checkpoints", str(folder),
-                 "--out", str(tmp_path / "consistent"), "--json", "--quiet", "--max-attempts", "16",
-                 "--consistent-edges", "--no-assemble"])
+    code = main(
+        [
+            "generate",
+            "--category",
+            "table",
+            "-n",
+            "1",
+            "--seed",
+            "3",
+            "--checkpoints",
+            str(folder),
+            "--out",
+            str(tmp_path / "consistent"),
+            "--json",
+            "--quiet",
+            "--max-attempts",
+            "16",
+            "--consistent-edges",
+            "--no-assemble",
+        ]
+    )
     assert code == 0 and json.loads(capsys.readouterr().out.strip().splitlines()[-1])["shapes"] == 1

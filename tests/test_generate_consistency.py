@@ -15,14 +15,14 @@ from spsm.generate.consistency import RESIDUAL_MARGIN, admissible_assignments, c
 from spsm.generate.loop import Attempt, GenerationOptions, run_attempt
 from spsm.slots.graph import SlotGraph, part_edges_for
 
-LEGS = {1: (-1.0, -0.5), 2: (1.0, -0.5), 3: (-1.0, 0.5), 4: (1.0, 0.5)}     # leg -> (x, z); apron joins 1 and 2
+LEGS = {1: (-1.0, -0.5), 2: (1.0, -0.5), 3: (-1.0, 0.5), 4: (1.0, 0.5)}  # leg -> (x, z); apron joins 1 and 2
 
 
 def apron_table() -> SlotGraph:
     """Parts 0 top (y = 0), 1-4 legs (y = -1), 5 apron (y = -0.3, z = -0.5); slot boxes are points."""
     centres = np.array([[0, 0, 0]] + [[x, -1, z] for x, z in LEGS.values()] + [[0, -0.3, -0.5]], float)
     slots = [(0, k) for k in LEGS] + [(k, 0) for k in LEGS] + [(1, 5), (2, 5), (5, 1), (5, 2)]
-    world = {(0, k): (x, 0, z) for k, (x, z) in LEGS.items()}            # where each slot touches its partner
+    world = {(0, k): (x, 0, z) for k, (x, z) in LEGS.items()}  # where each slot touches its partner
     world.update({(k, 0): (x, 0, z) for k, (x, z) in LEGS.items()})
     world.update({(1, 5): (-1, -0.3, -0.5), (2, 5): (1, -0.3, -0.5), (5, 1): (-1, -0.3, -0.5), (5, 2): (1, -0.3, -0.5)})
     local = np.array([np.subtract(world[s], centres[s[0]]) for s in slots])
@@ -30,19 +30,32 @@ def apron_table() -> SlotGraph:
     index = {s: i for i, s in enumerate(slots)}
     contacts = sorted({tuple(sorted((index[(i, j)], index[(j, i)]))) for i, j in slots})
     slot_part = np.array([p for p, _ in slots], np.int64)
-    return SlotGraph(part_centres=centres, part_extents=np.array([[2.2, 0.1, 1.2]] + [[0.1, 1, 0.1]] * 4 + [[2, 0.1, 0.1]]),
-                     part_labels=["top", "leg", "leg", "leg", "leg", "apron"], part_meshes=[None] * 6,
-                     part_sources=[("apron", i) for i in range(6)], slot_part=slot_part,
-                     slot_other=np.array([o for _, o in slots], np.int64), features=features, slot_points=[],
-                     slot_dists=[], contact_edges=np.array(contacts, np.int64), part_edges=part_edges_for(slot_part),
-                     name="apron")
+    return SlotGraph(
+        part_centres=centres,
+        part_extents=np.array([[2.2, 0.1, 1.2]] + [[0.1, 1, 0.1]] * 4 + [[2, 0.1, 0.1]]),
+        part_labels=["top", "leg", "leg", "leg", "leg", "apron"],
+        part_meshes=[None] * 6,
+        part_sources=[("apron", i) for i in range(6)],
+        slot_part=slot_part,
+        slot_other=np.array([o for _, o in slots], np.int64),
+        features=features,
+        slot_points=[],
+        slot_dists=[],
+        contact_edges=np.array(contacts, np.int64),
+        part_edges=part_edges_for(slot_part),
+        name="apron",
+    )
 
 
 TABLE = apron_table()
-TOP, LEG1, LEG3, APRON = 0, 1, 3, 5                 # bank entries = part indices (one shape in the bank)
+TOP, LEG1, LEG3, APRON = 0, 1, 3, 5  # bank entries = part indices (one shape in the bank)
 # the top's slots are its corners in LEGS order: 0 (-x, -z), 1 (+x, -z), 2 (-x, +z), 3 (+x, +z)
-DIAGONAL_P = np.array([[0.6, 0.3, 0.4, 0.3],        # leg 1 rather at corner 0, else 2
-                       [0.3, 0.4, 0.3, 0.6]])       # leg 2 rather at corner 3, else 1: MAP = (0, 3), diagonal
+DIAGONAL_P = np.array(
+    [
+        [0.6, 0.3, 0.4, 0.3],  # leg 1 rather at corner 0, else 2
+        [0.3, 0.4, 0.3, 0.6],
+    ]
+)  # leg 2 rather at corner 3, else 1: MAP = (0, 3), diagonal
 
 
 def legs_on_apron():
@@ -51,7 +64,7 @@ def legs_on_apron():
     apron = b.add_part(APRON, TABLE.clique(APRON))
     tops = []
     for end in apron:
-        leg = b.add_part(LEG1, TABLE.clique(LEG1))          # slots: top, apron
+        leg = b.add_part(LEG1, TABLE.clique(LEG1))  # slots: top, apron
         b.connect(end, leg[1])
         tops.append(int(leg[0]))
     return b.graph(), tops
@@ -60,15 +73,17 @@ def legs_on_apron():
 # ------------------------------------------------------------------------------ the pieces
 def test_admissible_assignments_are_the_injective_maps_above_the_threshold():
     p = np.array([[0.5, 0.1, 0.5], [0.5, 0.5, 0.1]])
-    assert sorted(admissible_assignments(p, 0.2)) == [(0, 1), (2, 0), (2, 1)]   # (0, 0) repeats a column
+    assert sorted(admissible_assignments(p, 0.2)) == [(0, 1), (2, 0), (2, 1)]  # (0, 0) repeats a column
     assert admissible_assignments(p, 0.6) == []
-    assert admissible_assignments(np.full((3, 4), 0.5), 0.2, limit=23) is None    # 4 * 3 * 2 = 24 > 23
+    assert admissible_assignments(np.full((3, 4), 0.5), 0.2, limit=23) is None  # 4 * 3 * 2 = 24 > 23
 
 
 def test_layout_residual_is_zero_for_a_closed_square_and_the_gap_for_a_skewed_one():
     # four parts in a ring, slot centres of a unit square: every contact can hold
-    centres = np.array([[0.5, 0, 0], [0, 0, 0.5], [-0.5, 0, 0], [0, 0, 0.5], [-0.5, 0, 0], [0, 0, -0.5],
-                        [0.5, 0, 0], [0, 0, -0.5]], float)
+    centres = np.array(
+        [[0.5, 0, 0], [0, 0, 0.5], [-0.5, 0, 0], [0, 0, 0.5], [-0.5, 0, 0], [0, 0, -0.5], [0.5, 0, 0], [0, 0, -0.5]],
+        float,
+    )
     slot_part = np.array([0, 0, 1, 1, 2, 2, 3, 3])
     ring = [(0, 2), (3, 5), (4, 6), (7, 1)]
     assert layout_residual(slot_part, centres, ring, 4) == pytest.approx(0.0, abs=1e-12)
@@ -83,7 +98,9 @@ def test_layout_residual_is_zero_for_a_closed_square_and_the_gap_for_a_skewed_on
 def test_the_hand_table_lays_out_exactly():
     """Independent check of the fixture: its own contacts leave no gap."""
     edges = [tuple(map(int, e)) for e in TABLE.contact_edges]
-    assert layout_residual(TABLE.slot_part, TABLE.slot_centres_local(), edges, TABLE.num_parts) == pytest.approx(0, abs=1e-12)
+    assert layout_residual(TABLE.slot_part, TABLE.slot_centres_local(), edges, TABLE.num_parts) == pytest.approx(
+        0, abs=1e-12
+    )
 
 
 def test_a_diagonal_map_is_replaced_by_adjacent_corners():
@@ -93,15 +110,15 @@ def test_a_diagonal_map_is_replaced_by_adjacent_corners():
     diagonal = [(0, 0), (1, 3)]
     chosen = consistent_assignment(graph, tops, top, DIAGONAL_P, diagonal, threshold)
     corners = top.slot_centres_local()[[c for _, c in sorted(chosen)]]
-    assert chosen in ([(0, 0), (1, 1)], [(0, 2), (1, 3)])                       # front or back, both hold
-    assert corners[0][2] == corners[1][2] and corners[0][0] < corners[1][0]     # same side, leg 1 on the -x end
+    assert chosen in ([(0, 0), (1, 1)], [(0, 2), (1, 3)])  # front or back, both hold
+    assert corners[0][2] == corners[1][2] and corners[0][0] < corners[1][0]  # same side, leg 1 on the -x end
 
 
 def test_a_consistent_map_is_kept_and_one_slot_joins_are_untouched():
     graph, tops = legs_on_apron()
     top = TABLE.clique(TOP)
     threshold = rules.edge_threshold(2, top.num_slots)
-    p = DIAGONAL_P[:, [0, 3, 2, 1]]                  # now MAP = (0, 1): already adjacent
+    p = DIAGONAL_P[:, [0, 3, 2, 1]]  # now MAP = (0, 1): already adjacent
     assert consistent_assignment(graph, tops, top, p, [(0, 0), (1, 1)], threshold) == [(0, 0), (1, 1)]
     # the back pair lays out exactly as well, and no better by the margin: the how module's choice stands
     assert consistent_assignment(graph, tops, top, p, [(0, 2), (1, 3)], threshold) == [(0, 2), (1, 3)]
@@ -159,7 +176,7 @@ class Scripted:
         for c in cands:
             if BANK.cliques[c].part_labels[0] == "top":
                 out.append(DIAGONAL_P.copy())
-            else:                                          # a leg on an apron end: its apron slot (index 1)
+            else:  # a leg on an apron end: its apron slot (index 1)
                 out.append(np.array([[0.1, 0.9]]))
         return out
 
@@ -179,8 +196,12 @@ def test_the_loop_applies_the_option_to_the_top_join(consistent):
     centres = graph.slot_centres_local()
     partner = {int(a): int(b) for e in graph.contact_edges for a, b in (e, e[::-1])}
     # the corners of the top that the two apron legs (parts 1 and 2, built first) stand under
-    corners = [centres[partner[int(s)]] for leg in (1, 2) for s in np.flatnonzero(graph.slot_part == leg)
-               if graph.slot_part[partner[int(s)]] == top]
+    corners = [
+        centres[partner[int(s)]]
+        for leg in (1, 2)
+        for s in np.flatnonzero(graph.slot_part == leg)
+        if graph.slot_part[partner[int(s)]] == top
+    ]
     same_side = corners[0][2] == corners[1][2]
-    assert same_side == consistent                   # MAP alone takes the diagonal (0, 3); the option does not
+    assert same_side == consistent  # MAP alone takes the diagonal (0, 3); the option does not
     assert graph.num_parts == 6 and len(graph.contact_edges) == 6

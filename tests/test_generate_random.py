@@ -29,7 +29,10 @@ def test_random_retrieval_scores_are_uniform_draws_and_graphs_stay_valid(table_m
 def test_random_retrieval_differs_from_the_what_module(table_model):
     ours = table_model.run(4, seed=1, assemble=False, max_attempts=64)
     rand = table_model.run(4, seed=1, retrieval="random", assemble=False, max_attempts=64)
-    key = lambda rep: [tuple(s.part_bank) for s in rep.shapes]
+
+    def key(rep):
+        return [tuple(s.part_bank) for s in rep.shapes]
+
     assert key(ours) != key(rand)
 
 

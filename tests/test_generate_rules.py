@@ -11,8 +11,15 @@ from spsm.generate import rules
 from spsm.generate.bank import RetrievalBank
 from spsm.generate.loop import Attempt, GenerationOptions, run_attempt
 from spsm.generate.outliers import OutlierModel, graph_features
-from spsm.generate.symmetry import (TIER_CHAMFER, TIER_IN_GROUP, TIER_OTHER, TIER_SIBLING_GROUP, ApproxSymmetry,
-                                    group_tiers, symmetric_chamfer)
+from spsm.generate.symmetry import (
+    TIER_CHAMFER,
+    TIER_IN_GROUP,
+    TIER_OTHER,
+    TIER_SIBLING_GROUP,
+    ApproxSymmetry,
+    group_tiers,
+    symmetric_chamfer,
+)
 from spsm.slots.graph import SlotGraph, part_edges_for
 
 
@@ -22,18 +29,29 @@ def hand_graph(name, labels, slots, contacts, groups=()):
     rng = np.random.default_rng(abs(hash(name)) % 2**32)
     slot_part = np.array([p for p, _ in slots], np.int64)
     n = len(labels)
-    return SlotGraph(part_centres=np.zeros((n, 3)), part_extents=np.ones((n, 3)), part_labels=list(labels),
-                     part_meshes=[None] * n, part_sources=[(name, i) for i in range(n)], slot_part=slot_part,
-                     slot_other=np.array([o for _, o in slots], np.int64),
-                     features=rng.normal(size=(len(slots), 12)).astype(np.float32), slot_points=[], slot_dists=[],
-                     contact_edges=np.array(contacts, np.int64).reshape(-1, 2), part_edges=part_edges_for(slot_part),
-                     symmetry_groups=list(groups), name=name)
+    return SlotGraph(
+        part_centres=np.zeros((n, 3)),
+        part_extents=np.ones((n, 3)),
+        part_labels=list(labels),
+        part_meshes=[None] * n,
+        part_sources=[(name, i) for i in range(n)],
+        slot_part=slot_part,
+        slot_other=np.array([o for _, o in slots], np.int64),
+        features=rng.normal(size=(len(slots), 12)).astype(np.float32),
+        slot_points=[],
+        slot_dists=[],
+        contact_edges=np.array(contacts, np.int64).reshape(-1, 2),
+        part_edges=part_edges_for(slot_part),
+        symmetry_groups=list(groups),
+        name=name,
+    )
 
 
 def star():
     """A seat with two symmetric legs: bank entries 0 (seat, 2 slots), 1 and 2 (legs, 1 slot)."""
-    return hand_graph("star", ["seat", "leg", "leg"], [(0, 1), (0, 2), (1, 0), (2, 0)], [(0, 2), (1, 3)],
-                      [("translation", (1, 2))])
+    return hand_graph(
+        "star", ["seat", "leg", "leg"], [(0, 1), (0, 2), (1, 0), (2, 0)], [(0, 2), (1, 3)], [("translation", (1, 2))]
+    )
 
 
 def rod():
@@ -48,8 +66,9 @@ def hub():
 
 def twin():
     """Another symmetric pair on a base: entries 8 (base, 2 slots), 9 and 10 (one slot, in a group)."""
-    return hand_graph("twin", ["base", "post", "post"], [(0, 1), (0, 2), (1, 0), (2, 0)], [(0, 2), (1, 3)],
-                      [("translation", (1, 2))])
+    return hand_graph(
+        "twin", ["base", "post", "post"], [(0, 1), (0, 2), (1, 0), (2, 0)], [(0, 2), (1, 3)], [("translation", (1, 2))]
+    )
 
 
 def link():
@@ -59,8 +78,13 @@ def link():
 
 def pedestal():
     """A column with four feet in a quarter-turn group: entries 14 (column, 4 slots), 15 ... 18 (feet)."""
-    return hand_graph("pedestal", ["column"] + ["foot"] * 4, [(0, j) for j in range(1, 5)] + [(j, 0) for j in range(1, 5)],
-                      [(j, 4 + j) for j in range(4)], [("rotation-y4", (1, 2, 3, 4))])
+    return hand_graph(
+        "pedestal",
+        ["column"] + ["foot"] * 4,
+        [(0, j) for j in range(1, 5)] + [(j, 0) for j in range(1, 5)],
+        [(j, 4 + j) for j in range(4)],
+        [("rotation-y4", (1, 2, 3, 4))],
+    )
 
 
 BANK = RetrievalBank([star(), rod(), hub(), twin(), link(), pedestal()])
@@ -70,8 +94,11 @@ class Scripted:
     """Answers module queries from three functions instead of networks."""
 
     def __init__(self, where, what, how=None):
-        self.fns = {"where": where, "what": what, "how": how or (lambda g, v, cands: [np.ones((len(v), BANK.num_slots[c]))
-                                                                                        for c in cands])}
+        self.fns = {
+            "where": where,
+            "what": what,
+            "how": how or (lambda g, v, cands: [np.ones((len(v), BANK.num_slots[c])) for c in cands]),
+        }
         self.log = []
 
     def answer(self, kind, queries):
@@ -86,12 +113,14 @@ class AcceptAll:
 
 def first_free_where(p_first=0.9, p_more=0.1, count=1):
     """Pick the ``count`` lowest free slots: p_continue ``p_first`` before any pick, then p_more."""
+
     def where(graph, chosen):
         partner = np.zeros(graph.num_slots, bool)
         partner[np.asarray(graph.contact_edges).ravel()] = True
         logits = np.where(partner, -50.0, -np.arange(graph.num_slots, dtype=float))
         p = p_first if not chosen else (0.9 if len(chosen) < count else p_more)
         return p, logits
+
     return where
 
 
@@ -111,8 +140,8 @@ def attempt(scorer, start, symmetry=True, duplicates=True, outliers=None, points
 def test_rule_thresholds_are_the_numbers_of_supplement_b():
     assert rules.WHERE_CONTINUE_MIN == 0.5 and rules.NLL_MARGIN == 60 and rules.NLL_MARGIN_SYMMETRY == 100
     assert rules.MAX_PARTS == 20 and rules.EDGE_THRESHOLD_OFFSET == 0.5
-    assert rules.edge_threshold(1, 3) == pytest.approx(1 / 3.5)       # max(|V| + 1, |C|) = 3
-    assert rules.edge_threshold(3, 3) == pytest.approx(1 / 4.5)       # max(4, 3) = 4
+    assert rules.edge_threshold(1, 3) == pytest.approx(1 / 3.5)  # max(|V| + 1, |C|) = 3
+    assert rules.edge_threshold(3, 3) == pytest.approx(1 / 4.5)  # max(4, 3) = 4
     assert rules.edge_threshold(2, 6) == pytest.approx(1 / 6.5)
 
 
@@ -121,7 +150,7 @@ def test_where_rule_just_below_and_at_one_half():
 
 
 def test_candidate_rule_just_above_and_below():
-    t = rules.edge_threshold(2, 3)                                     # 1 / (3 + 0.5)
+    t = rules.edge_threshold(2, 3)  # 1 / (3 + 0.5)
     assert rules.candidate_rejection(2, 3, [0.9, t - 1e-9]) == rules.WEAK_EDGE
     assert rules.candidate_rejection(2, 3, [0.9, t]) is None
     assert rules.candidate_rejection(3, 2, [1.0, 1.0]) == rules.FEWER_SLOTS
@@ -144,14 +173,17 @@ def test_loop_rule_1_where_stop_just_below_one_half():
 
 
 def test_loop_rule_2_edge_probability_just_below_and_at_the_threshold():
-    t = rules.edge_threshold(1, 2)                                     # |V| = 1 onto a 2-slot clique: 1 / 2.5
+    t = rules.edge_threshold(1, 2)  # |V| = 1 onto a 2-slot clique: 1 / 2.5
     for p_a, want in ((t - 1e-6, 12), (t, 5)):
+
         def how(graph, v, cands, p_a=p_a):
             # entry 5 (hub, 2 slots) gets p_a on its best pair; entry 12 (link, 2 slots) is fine
             return [np.array([[p_a, 0.0]]) if c == 5 else np.array([[0.9, 0.0]]) for c in cands]
+
         # start on a rod end (1 slot); the hub is the best candidate, the link second; then close with an end
         def what(graph, v):
             return nll_table({5: 0.0, 12: 1.0, 4: 2.0} if graph.num_parts == 1 else {4: 0.0})(graph, v)
+
         res = attempt(Scripted(first_free_where(), what, how), start=3)
         assert res.accepted
         step = res.trace.steps[0]
@@ -172,6 +204,7 @@ def test_loop_rule_2_more_targets_than_clique_slots():
 def test_loop_rule_3_margin_just_inside_and_outside():
     def how(graph, v, cands):
         return [np.array([[0.0, 0.0]]) if c == 5 else np.array([[0.9, 0.9]]) for c in cands]
+
     for gap, accepted in ((60.0, True), (60.0 + 1e-6, False)):
         # start on a rod end: the hub (best) always fails rule 2; the link sits ``gap`` above it
         res = attempt(Scripted(first_free_where(), nll_table({5: 10.0, 12: 10.0 + gap}), how), start=3)
@@ -187,19 +220,22 @@ def test_loop_rule_3_margin_is_100_where_symmetry_is_involved():
     # start on the seat: its slot 0 touched leg 1 of the star's symmetry group
     def how(graph, v, cands):
         return [np.ones((1, 1)) for _ in cands]
-    table = nll_table({3: 0.0, 1: 99.0, 2: 99.0})         # a rod end (no group) is best, legs 99 worse
+
+    table = nll_table({3: 0.0, 1: 99.0, 2: 99.0})  # a rod end (no group) is best, legs 99 worse
     sym = attempt(Scripted(first_free_where(), table, how), start=0, symmetry=True)
     assert sym.trace.steps[0].symmetric and sym.trace.steps[0].margin == 100
-    assert sym.trace.steps[0].chosen == 1                   # a part from a symmetry group first (tier 1)
+    assert sym.trace.steps[0].chosen == 1  # a part from a symmetry group first (tier 1)
     plain = attempt(Scripted(first_free_where(), table, how), start=0, symmetry=False)
     assert plain.trace.steps[0].margin == 60 and plain.trace.steps[0].chosen == 3
 
 
 def test_loop_rule_4_twenty_parts_kept_twenty_one_rejected():
     for cap_at, want in ((19, "complete"), (20, rules.TOO_MANY_PARTS)):
+
         def what(graph, v, cap_at=cap_at):
             # grow a chain with 2-slot links, then close it with a one-slot end
             return nll_table({13: 0.0} if graph.num_parts >= cap_at else {12: 0.0})(graph, v)
+
         res = attempt(Scripted(first_free_where(), what), start=11)
         assert res.trace.end == want
         assert res.trace.num_parts == (20 if want == "complete" else 21)
@@ -217,7 +253,7 @@ def test_no_duplicate_excludes_the_source_shapes_already_used():
     res = attempt(Scripted(first_free_where(), table), start=0, duplicates=False)
     sources = [BANK.source_name(e) for e in res.builder.part_bank]
     assert len(set(sources)) == len(sources)
-    assert res.trace.steps[0].pool == len(BANK) - 3         # the star's three parts are out
+    assert res.trace.steps[0].pool == len(BANK) - 3  # the star's three parts are out
 
 
 def test_symmetric_siblings_come_first():
@@ -226,7 +262,7 @@ def test_symmetric_siblings_come_first():
     res = attempt(Scripted(first_free_where(), table), start=0)
     first, second = res.trace.steps
     assert first.chosen == 1 and second.siblings == [1]
-    assert second.chosen in (1, 2)                          # the sibling itself or its group mate (tier 0)
+    assert second.chosen in (1, 2)  # the sibling itself or its group mate (tier 0)
     assert second.candidates[0].tier == TIER_SIBLING_GROUP
 
 
@@ -237,8 +273,9 @@ def test_turned_copies_come_from_the_group_not_the_same_mesh_again():
     res = attempt(Scripted(first_free_where(), nll_table({15: 0.0, 16: 1.0, 17: 2.0, 18: 3.0})), start=14)
     assert res.accepted and res.builder.part_bank == [14, 15, 16, 17, 18]
     assert [s.siblings for s in res.trace.steps] == [[], [15], [15, 16], [15, 16, 17]]
-    plain = attempt(Scripted(first_free_where(), nll_table({15: 0.0, 16: 1.0, 17: 2.0, 18: 3.0})), start=14,
-                    symmetry=False)
+    plain = attempt(
+        Scripted(first_free_where(), nll_table({15: 0.0, 16: 1.0, 17: 2.0, 18: 3.0})), start=14, symmetry=False
+    )
     assert plain.builder.part_bank == [14, 15, 15, 15, 15]
 
 
@@ -248,28 +285,30 @@ def test_group_tiers_and_chamfer_tiers():
     assert list(group_tiers(cands, BANK, set())) == [TIER_IN_GROUP, TIER_IN_GROUP, TIER_OTHER, TIER_IN_GROUP]
     assert list(group_tiers(cands, BANK, {1})) == [TIER_SIBLING_GROUP, TIER_SIBLING_GROUP, TIER_OTHER, TIER_IN_GROUP]
     feet = np.array([15, 16, 17, 18, 3])
-    assert list(group_tiers(feet, BANK, {15}, used=[14, 15])) == [TIER_IN_GROUP] + [TIER_SIBLING_GROUP] * 3 + [TIER_OTHER]
-    assert list(group_tiers(np.array([3, 4]), BANK, {3})) == [TIER_SIBLING_GROUP, TIER_OTHER]   # no group: itself
+    assert list(group_tiers(feet, BANK, {15}, used=[14, 15])) == [TIER_IN_GROUP] + [TIER_SIBLING_GROUP] * 3 + [
+        TIER_OTHER
+    ]
+    assert list(group_tiers(np.array([3, 4]), BANK, {3})) == [TIER_SIBLING_GROUP, TIER_OTHER]  # no group: itself
     rng = np.random.default_rng(0)
     leg = rng.uniform([-0.05, 0, -0.05], [0.05, 1, 0.05], size=(128, 3))
-    mirrored = leg * [-1, 1, 1] + [3, 0, 0]                 # a mirror image elsewhere: symmetric
-    fat = leg * [3, 1, 3]                                   # a thicker leg: not
+    mirrored = leg * [-1, 1, 1] + [3, 0, 0]  # a mirror image elsewhere: symmetric
+    fat = leg * [3, 1, 3]  # a thicker leg: not
     points = {3: mirrored, 4: fat, 1: leg}
     turned = np.stack([leg[:, 2], leg[:, 1], -leg[:, 0]], 1)  # a quarter turn about y
     assert symmetric_chamfer(leg, mirrored) < 1e-6 and symmetric_chamfer(leg, turned) < 1e-6
     assert symmetric_chamfer(leg, fat) > 0.05
     approx = ApproxSymmetry(BANK, points.__getitem__)
     assert list(approx.tiers(np.array([3, 4]), {1})) == [TIER_CHAMFER, TIER_OTHER]
-    assert list(approx.tiers(np.array([4, 3]), {1})) == [TIER_OTHER, TIER_CHAMFER]     # from the kept answers
+    assert list(approx.tiers(np.array([4, 3]), {1})) == [TIER_OTHER, TIER_CHAMFER]  # from the kept answers
 
 
 # ------------------------------------------------------------------------------ OCSVM features
 def test_ocsvm_features_of_a_hand_drawn_graph():
     # 0 - 1 - 2, 1 - 3 - 4  (N = 5)
     f = graph_features(5, [(0, 1), (1, 2), (1, 3), (3, 4)])
-    degree = [3, 1, 1, 0]          # parts 0, 2, 4 have degree 1; part 3 degree 2; part 1 degree 3
-    within_two = [0, 1, 2, 2]      # part 4 reaches 2 parts within distance 2; 0, 2 reach 3; 1, 3 reach 4
-    furthest = [0, 2, 3, 0]        # eccentricity 2 for parts 1 and 3, 3 for parts 0, 2, 4
+    degree = [3, 1, 1, 0]  # parts 0, 2, 4 have degree 1; part 3 degree 2; part 1 degree 3
+    within_two = [0, 1, 2, 2]  # part 4 reaches 2 parts within distance 2; 0, 2 reach 3; 1, 3 reach 4
+    furthest = [0, 2, 3, 0]  # eccentricity 2 for parts 1 and 3, 3 for parts 0, 2, 4
     assert f.tolist() == degree + within_two + furthest
     assert len(f) == 3 * (5 - 1)
 
@@ -282,6 +321,7 @@ def test_ocsvm_features_count_a_pair_once_and_refuse_disconnected_graphs():
 
 def test_ocsvm_flags_about_one_percent_of_training_graphs_and_unusual_structures():
     from spsm.slots.cache import toy_graphs
+
     graphs = toy_graphs("chair", "train")
     model = OutlierModel(graphs)
     assert model.sizes == sorted({g.num_parts for g in graphs})
@@ -292,7 +332,11 @@ def test_ocsvm_flags_about_one_percent_of_training_graphs_and_unusual_structures
     assert [model.decision(g) for g in graphs[:20]] == [again.decision(g) for g in graphs[:20]]
     # a 10-part chair where every part touches part 0 only: a structure no chair has
     n = 10
-    spokes = hand_graph("spokes", ["p"] * n, [(0, j) for j in range(1, n)] + [(j, 0) for j in range(1, n)],
-                        [(j - 1, n - 1 + j - 1) for j in range(1, n)])
+    spokes = hand_graph(
+        "spokes",
+        ["p"] * n,
+        [(0, j) for j in range(1, n)] + [(j, 0) for j in range(1, n)],
+        [(j - 1, n - 1 + j - 1) for j in range(1, n)],
+    )
     assert model.decision(spokes) < 0 and model.is_outlier(spokes)
-    assert model.decision(hand_graph("odd", ["p"] * 2, [(0, 1), (1, 0)], [(0, 1)])) is None   # no 2-part chairs
+    assert model.decision(hand_graph("odd", ["p"] * 2, [(0, 1), (1, 0)], [(0, 1)])) is None  # no 2-part chairs

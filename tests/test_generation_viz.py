@@ -74,7 +74,7 @@ def test_step_still_has_one_panel_per_step(model, accepted):
     assert len(fig.axes) == len(accepted.trace.steps)
     gids = [[c.get_gid() for c in ax.collections] for ax in fig.axes]
     assert all("target-slots" in g for g in gids)
-    assert all("chosen-edges" in g for g in gids)        # accepted: every step attached a part
+    assert all("chosen-edges" in g for g in gids)  # accepted: every step attached a part
     with pytest.raises(ValueError, match="no meshes"):
         plot_generation_steps(replay(accepted.trace, model.bank))
 
@@ -107,7 +107,7 @@ def test_widget_slider_runs_over_the_steps(model, accepted):
     first = accepted.trace.steps[0]
     assert sum(d.visible for d in view.objects["slot_dots"]) == len(first.v_target)
     assert sum(p.visible for p in view.objects["parts"]) == first.parts_before + 1
-    view.show_step(steps)                                     # the end: every part, no target slot
+    view.show_step(steps)  # the end: every part, no target slot
     assert all(p.visible for p in view.objects["parts"])
     assert not any(d.visible for d in view.objects["slot_dots"])
     assert not any(g.visible for g in view.objects["candidates"].values())

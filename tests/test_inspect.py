@@ -16,12 +16,15 @@ import torch  # noqa: E402
 import spsm  # noqa: E402
 from spsm.errors import SpsmError  # noqa: E402
 from spsm.metrics.modules import attach_accuracy, average_rank, edge_accuracy  # noqa: E402
-from spsm.nn import SlotGraphEncoder, batch_graphs  # noqa: E402
-from spsm.nn import inspect_encoder  # noqa: E402
-from spsm.nn import inspect_graph  # noqa: E402
-from spsm.nn import inspect_how  # noqa: E402
-from spsm.nn import inspect_what  # noqa: E402
-from spsm.nn import inspect_where  # noqa: E402
+from spsm.nn import (  # noqa: E402
+    SlotGraphEncoder,
+    batch_graphs,
+    inspect_encoder,  # noqa: E402
+    inspect_graph,  # noqa: E402
+    inspect_how,  # noqa: E402
+    inspect_what,  # noqa: E402
+    inspect_where,  # noqa: E402
+)
 from spsm.nn.checkpoint_path import checkpoint_path  # noqa: E402
 from spsm.nn.how import HowModule  # noqa: E402
 from spsm.nn.what import WhatModule  # noqa: E402
@@ -55,9 +58,11 @@ def chairs():
 @pytest.fixture(scope="module")
 def modules():
     torch.manual_seed(0)
-    return {"where": WhereModule(rounds=2, **SMALL).eval(),
-            "what": WhatModule(rounds=2, clique_rounds=2, emb_dim=4, components=3, **SMALL).eval(),
-            "how": HowModule(rounds=2, clique_rounds=2, **SMALL).eval()}
+    return {
+        "where": WhereModule(rounds=2, **SMALL).eval(),
+        "what": WhatModule(rounds=2, clique_rounds=2, emb_dim=4, components=3, **SMALL).eval(),
+        "how": HowModule(rounds=2, clique_rounds=2, **SMALL).eval(),
+    }
 
 
 # ------------------------------------------------------------------------------ encoder
@@ -87,8 +92,8 @@ def test_trace_of_the_tiny_table_has_readable_shapes(table):
     tr = inspect_encoder.trace_encoder(SlotGraphEncoder(4).eval(), table)
     shapes = dict(tr.shapes())
     assert shapes["x"] == (4, 12) and shapes["h^0 = f_init(x)"] == (4, 64)
-    assert shapes["round 1 (part edges) messages"] == (2, 64)        # one part edge, both ways
-    assert shapes["round 2 (contact edges) messages"] == (4, 64)     # two contact edges, both ways
+    assert shapes["round 1 (part edges) messages"] == (2, 64)  # one part edge, both ways
+    assert shapes["round 2 (contact edges) messages"] == (4, 64)  # two contact edges, both ways
     assert shapes["h_u = f_node(h^0, h^2, h^4)"] == (4, 64) and shapes["h_G = f_graph(readouts)"] == (1, 128)
 
 
@@ -101,7 +106,9 @@ def test_receptive_field_is_what_the_alternating_edges_predict(table, chairs):
     assert np.array_equal(inspect_encoder.receptive_field(SlotGraphEncoder(4).eval(), table, 0), want)
     chair = chairs[0][0]
     for slot in (0, chair.num_slots - 1):
-        assert np.array_equal(inspect_encoder.receptive_field(enc, chair, slot), inspect_encoder.reachable(chair, slot, 6))
+        assert np.array_equal(
+            inspect_encoder.receptive_field(enc, chair, slot), inspect_encoder.reachable(chair, slot, 6)
+        )
 
 
 def test_rounds_to_reach_all(table, chairs):
@@ -112,7 +119,7 @@ def test_rounds_to_reach_all(table, chairs):
         r = inspect_encoder.reachable(g, s, int(need[s]))
         assert r[-1].all() and not r[-2].all()
     lonely = inspect_encoder.permute_slots(table, [0, 1, 2, 3])
-    lonely.contact_edges = lonely.contact_edges[:1]                    # the foot falls off
+    lonely.contact_edges = lonely.contact_edges[:1]  # the foot falls off
     assert inspect_encoder.rounds_to_reach_all(lonely, max_rounds=8).tolist() == [-1, -1, -1, -1]
 
 
@@ -140,7 +147,7 @@ def test_rollout_chooses_what_select_chooses(modules, chairs):
         for first in (None, int(s.target_slots[0])):
             chosen, conts, nexts = where.select(s.graph, s.partial_slots, s.unattached(), first=first)
             ro = inspect_where.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=first)
-            assert [r.pick for r in ro[:-1]] == chosen[(first is not None):] and ro[-1].pick is None
+            assert [r.pick for r in ro[:-1]] == chosen[(first is not None) :] and ro[-1].pick is None
             assert ro[-1].chosen == chosen
             assert np.allclose([r.p_continue for r in ro], conts, atol=1e-6)
             assert np.allclose([r.p_next[r.pick] for r in ro[:-1]], nexts, atol=1e-6)
@@ -152,8 +159,15 @@ def test_rollout_chooses_what_select_chooses(modules, chairs):
 
 def test_rollout_agrees_with_attach_accuracy(modules, chairs):
     where, steps = modules["where"], chairs[1]
-    hits = [set(inspect_where.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])[-1].chosen)
-            == set(map(int, s.target_slots)) for s in steps]
+    hits = [
+        set(
+            inspect_where.where_rollout(where, s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])[
+                -1
+            ].chosen
+        )
+        == set(map(int, s.target_slots))
+        for s in steps
+    ]
     assert 100.0 * np.mean(hits) == pytest.approx(attach_accuracy(where, steps))
     assert inspect_where.attach_hits(where, steps) == hits
 
@@ -161,7 +175,7 @@ def test_rollout_agrees_with_attach_accuracy(modules, chairs):
 def test_where_factors_multiply_to_the_training_likelihood(modules, chairs):
     where = modules["where"]
     for s in chairs[1]:
-        order = np.random.default_rng(5).permutation(s.target_slots)       # the order WhereModule.loss draws
+        order = np.random.default_rng(5).permutation(s.target_slots)  # the order WhereModule.loss draws
         factors = inspect_where.where_factors(where, s, order)
         assert len(factors) == 2 * len(s.target_slots) + 1
         assert factors[-1][0].startswith("1 - p_cont")
@@ -175,10 +189,10 @@ def test_rank_bank_agrees_with_average_rank(modules, chairs):
     x = inspect_what.bank_embeddings(what, bank)
     for s in steps:
         r = inspect_what.rank_bank(what, s, bank, embeddings=x)
-        assert 100.0 * r.percentile == pytest.approx(average_rank(what, [s], bank), abs=1e-4)   # float32 mean
+        assert 100.0 * r.percentile == pytest.approx(average_rank(what, [s], bank), abs=1e-4)  # float32 mean
         assert bank[r.true_index].name == f"{s.graph.name}[{s.target_part}]"
         assert r.order[r.true_position] == r.true_index
-        assert np.all(np.diff(r.nll[r.order]) >= 0)                       # best (lowest NLL) first
+        assert np.all(np.diff(r.nll[r.order]) >= 0)  # best (lowest NLL) first
         assert sorted(r.order.tolist()) == list(range(len(bank)))
     per_step = [inspect_what.rank_bank(what, s, bank).percentile for s in steps]
     assert 100.0 * np.mean(per_step) == pytest.approx(average_rank(what, steps, bank), abs=1e-4)
@@ -196,8 +210,15 @@ def test_fig4_positions_and_labels():
     r = inspect_what.Ranking(np.arange(200), np.zeros(200), 0, 0, 1.0)
     assert [r.position_of(k) for k in inspect_what.FIG4_RANKS] == [0, 1, 4, 24, 100]
     assert [inspect_what.rank_label(k) for k in inspect_what.FIG4_RANKS] == ["1st", "2nd", "5th", "25th", "50%"]
-    assert [inspect_what.rank_label(k) for k in (3, 11, 12, 21, 22, 101)] == ["3rd", "11th", "12th", "21st", "22nd", "101st"]
-    assert inspect_what.Ranking(np.arange(3), np.zeros(3), 0, 0, 1.0).position_of(25) == 2    # clipped to the bank
+    assert [inspect_what.rank_label(k) for k in (3, 11, 12, 21, 22, 101)] == [
+        "3rd",
+        "11th",
+        "12th",
+        "21st",
+        "22nd",
+        "101st",
+    ]
+    assert inspect_what.Ranking(np.arange(3), np.zeros(3), 0, 0, 1.0).position_of(25) == 2  # clipped to the bank
 
 
 def test_with_meshes_fills_point_free_graphs_from_the_toy_shapes(chairs):
@@ -240,7 +261,9 @@ def test_checkpoint_path_finds_either_layout_and_prefers_what_spsm_train_writes(
 
 
 def test_slot_label(table):
-    assert inspect_graph.slot_label(table, 0) == "0 top>column" and inspect_graph.slot_label(table, 3) == "3 foot>column"
+    assert (
+        inspect_graph.slot_label(table, 0) == "0 top>column" and inspect_graph.slot_label(table, 3) == "3 foot>column"
+    )
 
 
 # ------------------------------------------------------------------------------ pictures
@@ -267,7 +290,7 @@ def test_schematic_layout_puts_slots_inside_their_part(table):
     pos, centres, r = still.schematic_layout(table)
     assert pos.shape == (4, 2) and centres.shape == (3, 2)
     assert np.all(np.linalg.norm(pos - centres[table.slot_part], axis=1) < r)
-    assert np.ptp(centres[:, 0]) > 0                                    # a chain is laid out left to right
+    assert np.ptp(centres[:, 0]) > 0  # a chain is laid out left to right
 
 
 def test_pair_matrix_plot_has_the_matrix_shape_and_marks():
@@ -285,12 +308,14 @@ def test_pair_matrix_plot_has_the_matrix_shape_and_marks():
 def test_where_rollout_picture(modules, chairs):
     shapes = spsm.load_toy("chair", "test")
     s = inspect_graph.with_meshes(chairs[1][2], shapes)
-    ro = inspect_where.where_rollout(modules["where"], s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0])
+    ro = inspect_where.where_rollout(
+        modules["where"], s.graph, s.partial_slots, s.unattached(), first=s.target_slots[0]
+    )
     fig, axes = still.plot_where_rollout(s, ro)
     assert len(axes) == len(ro)
     for k, (ax, st) in enumerate(zip(axes, ro)):
         assert f"p_continue = {st.p_continue:.2f}" in ax.get_title()
-        if not st.p_next:                                               # nothing left to choose
+        if not st.p_next:  # nothing left to choose
             assert not _gid(ax, f"p-next:{k}")
             continue
         (dots,) = _gid(ax, f"p-next:{k}")
@@ -320,8 +345,9 @@ def test_retrieval_still_and_widget(modules, chairs):
     widgets = pytest.importorskip("spsm.viz.widgets")
     view = widgets.show_retrieval(*rows[0])
     assert len(view.objects["columns"]) == 1 + len(rows[0][1])
-    assert [len(d) for d in view.objects["slots"]] == [len(steps[0].target_slots)] + \
-        [c.clique.num_slots for c in rows[0][1]]
+    assert [len(d) for d in view.objects["slots"]] == [len(steps[0].target_slots)] + [
+        c.clique.num_slots for c in rows[0][1]
+    ]
     view.show_target(False)
     assert not view.objects["target"].visible
     view.show_target(True)
@@ -329,7 +355,7 @@ def test_retrieval_still_and_widget(modules, chairs):
     text = view._repr_mimebundle_()["text/plain"]
     assert "0x" not in text and "RetrievalView" in text and f"{len(rows[0][1])} candidates" in text
     xs = [g.position[0] for g in view.objects["columns"]]
-    assert xs == sorted(xs)                                              # a row, left to right
+    assert xs == sorted(xs)  # a row, left to right
 
 
 def test_attachment_picture_splits_right_and_wrong_pairs(chairs):
@@ -361,7 +387,9 @@ def test_pair_matrix_is_attach_with_marked_cells(modules, chairs):
         assert len(pm.truth) == len(s.target_edges)
         for (r, c), (a, b) in zip(pm.chosen, pm.pairs):
             assert pm.rows[r] == a and pm.cols[c] == b
-        assert {(int(pm.rows[r]), int(pm.cols[c])) for r, c in pm.truth} == {(int(a), int(b)) for a, b in s.target_edges}
+        assert {(int(pm.rows[r]), int(pm.cols[c])) for r, c in pm.truth} == {
+            (int(a), int(b)) for a, b in s.target_edges
+        }
     hits = inspect_how.edge_hits(how, steps)
     assert 100.0 * np.mean(hits) == pytest.approx(edge_accuracy(how, steps))
     s = next(t for t in steps if len(np.setdiff1d(t.unattached(), t.target_slots)))
@@ -376,8 +404,8 @@ def test_pca_2d_is_the_top_two_components():
     p = inspect_what.pca_2d(x)
     assert p.shape == (200, 2)
     assert np.var(p[:, 0]) > np.var(p[:, 1]) > 10 * np.var(x[:, 2])
-    assert np.allclose(inspect_what.pca_2d(-x), -p)                              # the axes keep their sign
-    assert np.allclose(inspect_what.pca_2d(x[::-1]), p[::-1])                    # rows in another order: same points
+    assert np.allclose(inspect_what.pca_2d(-x), -p)  # the axes keep their sign
+    assert np.allclose(inspect_what.pca_2d(x[::-1]), p[::-1])  # rows in another order: same points
 
 
 def test_embedding_picture_colours_by_label_and_marks_the_ranking():
@@ -390,7 +418,7 @@ def test_embedding_picture_colours_by_label_and_marks_the_ranking():
     assert len(dots.get_offsets()) == 30
     colours = dots.get_facecolors()[:, :3]
     assert np.allclose(colours[0], colours[9]) and not np.allclose(colours[0], colours[10])
-    assert np.allclose(colours[10], spsm.viz.part_colour(2))                # sorted: back, leg, seat
+    assert np.allclose(colours[10], spsm.viz.part_colour(2))  # sorted: back, leg, seat
     (ring,) = _gid(ax, "top")
     assert np.allclose(ring.get_offsets(), pts[order[:5]])
     (star,) = _gid(ax, "target")

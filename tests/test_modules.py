@@ -69,9 +69,11 @@ def test_modules_give_finite_losses_and_gradients(toy_graphs):
     steps = [TeacherForcingSamples(graphs, seed=0, length=8)[i] for i in range(8)]
     rng = np.random.default_rng(0)
     bank = [g.clique(i) for g in graphs for i in range(g.num_parts)]
-    for module, loss in ((WhereModule(rounds=4), lambda m: m.loss(steps, rng)),
-                         (WhatModule(rounds=4), lambda m: m.loss(steps, bank, rng, 8)),
-                         (HowModule(rounds=4), lambda m: m.loss(steps, rng))):
+    for module, loss in (
+        (WhereModule(rounds=4), lambda m: m.loss(steps, rng)),
+        (WhatModule(rounds=4), lambda m: m.loss(steps, bank, rng, 8)),
+        (HowModule(rounds=4), lambda m: m.loss(steps, rng)),
+    ):
         value = loss(module)
         assert torch.isfinite(value)
         value.backward()

@@ -17,8 +17,8 @@ def test_environment_installs_the_same_dependencies_through_the_lock():
     """conda gives Python and CPU torch only; everything else is spsm[test] through constraints.txt."""
     text = (ROOT / "environment.yml").read_text()
     conda = set()
-    for line in text[text.index("dependencies:"):].splitlines():
-        m = re.match(r"  - ([A-Za-z][A-Za-z0-9_.-]*)", line)   # top-level conda entries, not pip's
+    for line in text[text.index("dependencies:") :].splitlines():
+        m = re.match(r"  - ([A-Za-z][A-Za-z0-9_.-]*)", line)  # top-level conda entries, not pip's
         if m:
             conda.add(m.group(1).lower())
     assert conda == {"python", "pip", "pytorch"}
@@ -36,7 +36,7 @@ def test_torch_range_admits_the_cpu_wheel_on_disk():
     torch = next(d for d in deps if _name(d) == "torch")
     from packaging.specifiers import SpecifierSet
 
-    assert "2.13.0" in SpecifierSet(torch[len("torch"):])
+    assert "2.13.0" in SpecifierSet(torch[len("torch") :])
 
 
 def test_python_dash_m_and_console_script_agree():
@@ -48,8 +48,11 @@ def test_python_dash_m_and_console_script_agree():
 
 def test_pyproject_lists_every_code_package_and_maps_the_data_into_the_package():
     setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    code = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "spsm").rglob("*.py")
-            if "__pycache__" not in p.parts}
+    code = {
+        ".".join(p.parent.relative_to(ROOT).parts)
+        for p in (ROOT / "spsm").rglob("*.py")
+        if "__pycache__" not in p.parts
+    }
     mapped = setuptools["package-dir"]
     assert set(setuptools["packages"]) == code | set(mapped)
     assert mapped == {"spsm.toy_data": "toy_data", "spsm.notebooks": "notebooks", "spsm.results": "benchmarks/results"}
@@ -58,8 +61,15 @@ def test_pyproject_lists_every_code_package_and_maps_the_data_into_the_package()
 
     data = setuptools["package-data"]
     for package, folder in mapped.items():
-        needed = {"spsm.toy_data": ["chair.npz", "graphs/chair.npz", "checkpoints/pointnet-category.pt",
-                                    "checkpoints/chair/modules.pt"],
-                  "spsm.notebooks": ["00_tour.ipynb", "sanitize.cfg"], "spsm.results": ["table.json"]}[package]
+        needed = {
+            "spsm.toy_data": [
+                "chair.npz",
+                "graphs/chair.npz",
+                "checkpoints/pointnet-category.pt",
+                "checkpoints/chair/modules.pt",
+            ],
+            "spsm.notebooks": ["00_tour.ipynb", "sanitize.cfg"],
+            "spsm.results": ["table.json"],
+        }[package]
         for name in needed:
             assert (ROOT / folder / name).is_file() and any(fnmatch(name, g) for g in data[package]), name

@@ -1,11 +1,12 @@
 """Hypothesis: freshly drawn toy shapes (beyond the shipped ones) extract to their ground truth."""
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_slot_graph import check_invariants
 
 import spsm
 from spsm.data.toy import CATEGORIES
 from spsm.data.toy_io import toy_shape
-from test_slot_graph import check_invariants
 
 
 @settings(max_examples=16, deadline=None, derandomize=True)

@@ -1,7 +1,8 @@
 """Adjacency pruning (supp. A) on constructed graphs with hand-chosen part facts."""
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from spsm.config import ExtractionConfig
 from spsm.slots.pruning import PartFacts, is_connected, most_frequent_neighbours, prune_adjacency, triplet_candidate
@@ -13,7 +14,7 @@ def facts(ys, areas, parents=None):
     n = len(ys)
     cen = np.zeros((n, 3))
     cen[:, 1] = ys
-    cen[:, 0] = np.arange(n) * 0.01            # distinct, nearly equal distances
+    cen[:, 0] = np.arange(n) * 0.01  # distinct, nearly equal distances
     return PartFacts(parent=parents or [f"p{i}" for i in range(n)], centroid=cen, area=np.asarray(areas, float))
 
 
@@ -28,27 +29,27 @@ def test_same_group_edges_go_unless_they_hold_the_graph_together():
 
 
 def test_heuristic_2_deletes_the_edge_that_skips_the_middle_part():
-    f = facts([1.0, 0.5, 0.0], [1, 1.3, 1.7])          # 1 lies between 0 and 2 in height
+    f = facts([1.0, 0.5, 0.0], [1, 1.3, 1.7])  # 1 lies between 0 and 2 in height
     assert triplet_candidate((0, 1, 2), {(0, 1), (0, 2), (1, 2)}, f, CFG) == (2, (0, 2))
     assert prune(3, {(0, 1), (0, 2), (1, 2)}, f) == {(0, 1), (1, 2)}
 
 
 def test_heuristic_2_needs_the_gap_of_005():
-    f = facts([1.0, 0.97, 0.0], [1, 1.3, 1.7])         # the middle part is only 0.03 below the top
+    f = facts([1.0, 0.97, 0.0], [1, 1.3, 1.7])  # the middle part is only 0.03 below the top
     assert triplet_candidate((0, 1, 2), {(0, 1), (0, 2), (1, 2)}, f, CFG) is None
 
 
 def test_heuristic_3_deletes_the_edge_between_two_small_parts():
     f = facts([0.5, 0.5, 0.5], [10.0, 1.0, 1.3])
     assert triplet_candidate((0, 1, 2), {(0, 1), (0, 2), (1, 2)}, f, CFG) == (3, (1, 2))
-    same = facts([0.5, 0.5, 0.5], [3.0, 1.0, 1.05])      # 1 and 2 alike in area, 0 is not
+    same = facts([0.5, 0.5, 0.5], [3.0, 1.0, 1.05])  # 1 and 2 alike in area, 0 is not
     assert triplet_candidate((0, 1, 2), {(0, 1), (0, 2), (1, 2)}, same, CFG) == (3, (1, 2))
 
 
 def test_heuristic_1_uses_the_hierarchy_and_breaks_ties_by_distance():
     f = facts([0.5, 0.5, 0.5], [1, 1.05, 1.1], parents=["back", "base", "base"])
-    f.centroid[1] = [0.1, 0.5, 0]                        # B near A
-    f.centroid[2] = [0.6, 0.5, 0]                        # C much farther from A
+    f.centroid[1] = [0.1, 0.5, 0]  # B near A
+    f.centroid[2] = [0.6, 0.5, 0]  # C much farther from A
     assert triplet_candidate((0, 1, 2), {(0, 1), (0, 2), (1, 2)}, f, CFG) == (1, (0, 2))
 
 
@@ -83,11 +84,16 @@ def test_most_frequent_neighbour_special_case_every_wheel_counts():
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)
-@given(st.integers(4, 9).flatmap(lambda n: st.tuples(
-    st.just(n),
-    st.sets(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=n, max_size=3 * n),
-    st.lists(st.floats(0, 1), min_size=n, max_size=n),
-    st.lists(st.floats(0.1, 5), min_size=n, max_size=n))))
+@given(
+    st.integers(4, 9).flatmap(
+        lambda n: st.tuples(
+            st.just(n),
+            st.sets(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=n, max_size=3 * n),
+            st.lists(st.floats(0, 1), min_size=n, max_size=n),
+            st.lists(st.floats(0.1, 5), min_size=n, max_size=n),
+        )
+    )
+)
 def test_pruning_never_disconnects_and_only_deletes(case):
     n, raw_edges, ys, areas = case
     edges = {(min(a, b), max(a, b)) for a, b in raw_edges if a != b} | {(i, i + 1) for i in range(n - 1)}

@@ -88,7 +88,7 @@ def test_extraction_keeps_nothing_alive_after_it_returns():
 
     def live_clouds():
         gc.collect()
-        return sum(type(o) is PartCloud for o in gc.get_objects())   # type(), not isinstance: no lazy-module warnings
+        return sum(type(o) is PartCloud for o in gc.get_objects())  # type(), not isinstance: no lazy-module warnings
 
     shapes = spsm.load_toy("table", "test")[:3]
     before = live_clouds()

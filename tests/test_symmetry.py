@@ -2,14 +2,12 @@
 
 import math
 
-import numpy as np
+from helpers import box, shape
 
 from spsm.config import ExtractionConfig
 from spsm.data.primitives import BOX, primitive_mesh
 from spsm.slots.extract import part_clouds
 from spsm.slots.symmetry import detect_symmetry_groups, prune_symmetry_groups
-
-from helpers import box, shape
 
 TOL = ExtractionConfig().symmetry_tolerance
 
@@ -31,8 +29,10 @@ def test_a_rectangle_of_legs_is_not_four_fold_rotational():
 
 
 def test_quarter_turned_feet_are_rotational_and_win_pruning():
-    feet = [primitive_mesh(BOX, [0.15 * math.cos(a), 0.02, -0.15 * math.sin(a), 0.25, 0.04, 0.04, 0, a])
-            for a in (math.pi / 4 + k * math.pi / 2 for k in range(4))]
+    feet = [
+        primitive_mesh(BOX, [0.15 * math.cos(a), 0.02, -0.15 * math.sin(a), 0.25, 0.04, 0.04, 0, a])
+        for a in (math.pi / 4 + k * math.pi / 2 for k in range(4))
+    ]
     raw = groups_of(*feet)
     assert ("rotation-y4", (0, 1, 2, 3)) in raw
     assert ("reflection-x", (0, 1)) in raw and ("translation", (0, 2)) in raw
@@ -47,15 +47,24 @@ def test_splayed_legs_are_mirror_images_not_translates():
 
 def test_different_parts_are_not_symmetric():
     a = box((0, 0, 0), (0.04, 0.4, 0.04))
-    b = box((0.5, 0, 0), (0.5 + 0.04, 0.44, 0.04))          # 10% longer
+    b = box((0.5, 0, 0), (0.5 + 0.04, 0.44, 0.04))  # 10% longer
     assert groups_of(a, b) == []
 
 
 def test_pruning_prefers_larger_groups_then_translation_rotation_reflection():
-    groups = [("reflection-x", (0, 1)), ("translation", (0, 1)), ("rotation-y4", (2, 3, 4, 5)),
-              ("translation", (2, 3)), ("reflection-z", (6, 7)), ("rotation-y4", (6, 7, 8, 9)),
-              ("translation", (6, 7, 8, 9))]
-    assert prune_symmetry_groups(groups) == [("translation", (0, 1)), ("rotation-y4", (2, 3, 4, 5)),
-                                             ("translation", (6, 7, 8, 9))]
+    groups = [
+        ("reflection-x", (0, 1)),
+        ("translation", (0, 1)),
+        ("rotation-y4", (2, 3, 4, 5)),
+        ("translation", (2, 3)),
+        ("reflection-z", (6, 7)),
+        ("rotation-y4", (6, 7, 8, 9)),
+        ("translation", (6, 7, 8, 9)),
+    ]
+    assert prune_symmetry_groups(groups) == [
+        ("translation", (0, 1)),
+        ("rotation-y4", (2, 3, 4, 5)),
+        ("translation", (6, 7, 8, 9)),
+    ]
     # rotation beats reflection at equal size
     assert prune_symmetry_groups([("reflection-y", (0, 1)), ("rotation-y4", (0, 1))]) == [("rotation-y4", (0, 1))]

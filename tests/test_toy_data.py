@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import spsm
-from spsm.data.toy import CATEGORIES, SPLIT_SIZES
 from spsm.data.locate import packaged_data
+from spsm.data.toy import CATEGORIES, SPLIT_SIZES
 from spsm.data.toy_io import generate_category, read_category
 from spsm.slots.pruning import is_connected
 
@@ -21,8 +21,10 @@ def test_regenerating_from_the_seed_gives_the_shipped_file(category):
 
 
 def test_a_different_seed_gives_different_shapes():
-    a, b = generate_category("chair", seed=1, sizes={"train": 5, "val": 0, "test": 0}), \
-        generate_category("chair", seed=2, sizes={"train": 5, "val": 0, "test": 0})
+    a, b = (
+        generate_category("chair", seed=1, sizes={"train": 5, "val": 0, "test": 0}),
+        generate_category("chair", seed=2, sizes={"train": 5, "val": 0, "test": 0}),
+    )
     assert not np.array_equal(a["part_params"][:10], b["part_params"][:10])
 
 
@@ -40,7 +42,7 @@ def test_splits_sizes_families_and_part_counts(category):
     assert len(families) >= 3 if category == "storage" else len(families) >= 4
     counts = [s.num_parts for s in shapes]
     assert min(counts) >= 3 and max(counts) <= 20
-    assert len(set(counts)) >= 4          # structure really varies
+    assert len(set(counts)) >= 4  # structure really varies
 
 
 @pytest.mark.parametrize("category", CATEGORIES)
@@ -48,17 +50,17 @@ def test_ground_truth_is_sound(category):
     for s in spsm.load_toy(category, "val"):
         n = s.num_parts
         t = s.truth
-        assert is_connected(n, t.contacts), s.name                    # no part floats
+        assert is_connected(n, t.contacts), s.name  # no part floats
         assert all(0 <= i < j < n for i, j in t.contacts)
         members = [p for _, g in t.symmetry_groups for p in g]
-        assert len(members) == len(set(members)), s.name               # at most one group per part
+        assert len(members) == len(set(members)), s.name  # at most one group per part
         assert {k for k, _ in t.symmetry_groups} <= set(spsm.data.SYMMETRY_KINDS)
         assert {p.parent for p in s.parts} <= {node for node, _ in s.hierarchy}
         low = s.bounds[0][1]
         if t.family in ("hanging", "chandelier"):
-            assert low > 0.1                                          # hangs from the ceiling
+            assert low > 0.1  # hangs from the ceiling
         else:
-            assert abs(low) < 1e-9                                    # stands on the ground
+            assert abs(low) < 1e-9  # stands on the ground
 
 
 @pytest.mark.parametrize("category", CATEGORIES)

@@ -16,59 +16,159 @@ def run(*argv):
 
 
 def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
-    trained = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
-                  "--eval-steps", "6", "--out", str(tmp_path))
+    trained = run(
+        "train",
+        "--category",
+        "lamp",
+        "--epochs",
+        "1",
+        "--steps",
+        "2",
+        "--val-steps",
+        "4",
+        "--eval-steps",
+        "6",
+        "--out",
+        str(tmp_path),
+    )
     for key in ("attach_acc", "avg_rank", "edge_acc"):
         assert 0 <= trained[key] <= 100
-    payload = torch.load(trained["checkpoint"], weights_only=True)      # data, not code
+    payload = torch.load(trained["checkpoint"], weights_only=True)  # data, not code
     assert set(payload["states"]) == {"where", "what", "how"} and payload["config"]["model"]["rounds"] == 10
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
-    assert evaluated == {**{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
-                         "checkpoint": trained["checkpoint"], "checkpoints": str(tmp_path)}
+    assert evaluated == {
+        **{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
+        "checkpoint": trained["checkpoint"],
+        "checkpoints": str(tmp_path),
+    }
     modules, config, metrics = load_modules(trained["checkpoint"])
     assert metrics["edge_acc"] == trained["edge_acc"] and not any(m.training for m in modules.values())
 
 
 def test_train_refuses_unknown_modules_and_zero_steps():
-    for argv, text in ((["--module", "when"], "unknown module 'when'"), (["--steps", "0"], "--steps must be a positive")):
-        out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", *argv],
-                             capture_output=True, text=True)
+    for argv, text in (
+        (["--module", "when"], "unknown module 'when'"),
+        (["--steps", "0"], "--steps must be a positive"),
+    ):
+        out = subprocess.run(
+            [sys.executable, "-m", "spsm", "train", "--category", "lamp", *argv], capture_output=True, text=True
+        )
         assert out.returncode == 2 and text in out.stderr and "Traceback" not in out.stderr
 
 
 def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
-    first = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
-                "--eval-steps", "6", "--out", str(tmp_path))
+    first = run(
+        "train",
+        "--category",
+        "lamp",
+        "--epochs",
+        "1",
+        "--steps",
+        "2",
+        "--val-steps",
+        "4",
+        "--eval-steps",
+        "6",
+        "--out",
+        str(tmp_path),
+    )
     before = torch.load(first["checkpoint"], weights_only=True)["states"]
-    second = run("train", "--category", "lamp", "--module", "where", "--epochs", "1", "--steps", "3", "--val-steps", "4",
-                 "--eval-steps", "6", "--seed", "1", "--out", str(tmp_path), "--update")
+    second = run(
+        "train",
+        "--category",
+        "lamp",
+        "--module",
+        "where",
+        "--epochs",
+        "1",
+        "--steps",
+        "3",
+        "--val-steps",
+        "4",
+        "--eval-steps",
+        "6",
+        "--seed",
+        "1",
+        "--out",
+        str(tmp_path),
+        "--update",
+    )
     after = torch.load(second["checkpoint"], weights_only=True)["states"]
     assert set(after) == {"where", "what", "how"}
-    for name in ("what", "how"):                                   # kept bit for bit
+    for name in ("what", "how"):  # kept bit for bit
         assert all(torch.equal(before[name][k], after[name][k]) for k in before[name])
     assert any(not torch.equal(before["where"][k], after["where"][k]) for k in before["where"])
     assert second["curves"].endswith("curves_where.png")
     # the stored metrics describe the merged file: eval-modules reproduces them
     # (at eval-modules' default seed, whichever seed trained)
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
-    assert {k: evaluated[k] for k in ("attach_acc", "avg_rank", "edge_acc")} == \
-        {k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")}
+    assert {k: evaluated[k] for k in ("attach_acc", "avg_rank", "edge_acc")} == {
+        k: second[k] for k in ("attach_acc", "avg_rank", "edge_acc")
+    }
 
 
 def test_update_without_a_checkpoint_says_so(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--module", "where", "--update",
-                          "--out", str(tmp_path)], capture_output=True, text=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "spsm",
+            "train",
+            "--category",
+            "lamp",
+            "--module",
+            "where",
+            "--update",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode != 0 and "Traceback" not in out.stderr and "modules.pt" in out.stderr
 
 
 def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_path):
-    first = run("train", "--category", "lamp", "--epochs", "1", "--steps", "2", "--val-steps", "4",
-                "--eval-steps", "6", "--out", str(tmp_path))
+    first = run(
+        "train",
+        "--category",
+        "lamp",
+        "--epochs",
+        "1",
+        "--steps",
+        "2",
+        "--val-steps",
+        "4",
+        "--eval-steps",
+        "6",
+        "--out",
+        str(tmp_path),
+    )
     before = torch.load(first["checkpoint"], weights_only=True)["states"]
     # at a vanishing rate no epoch beats the start on validation, so the start's weights come back as they were
     # (a run that ignored the checkpoint would return a fresh random start instead)
-    resumed = run("train", "--category", "lamp", "--module", "how", "--epochs", "2", "--steps", "2", "--val-steps", "4",
-                  "--eval-steps", "6", "--seed", "1", "--lr", "1e-12", "--out", str(tmp_path), "--resume")
+    resumed = run(
+        "train",
+        "--category",
+        "lamp",
+        "--module",
+        "how",
+        "--epochs",
+        "2",
+        "--steps",
+        "2",
+        "--val-steps",
+        "4",
+        "--eval-steps",
+        "6",
+        "--seed",
+        "1",
+        "--lr",
+        "1e-12",
+        "--out",
+        str(tmp_path),
+        "--resume",
+    )
     assert resumed["curves"].endswith("curves_how_resumed.png")
     after = torch.load(first["checkpoint"], weights_only=True)["states"]
     for name in ("where", "what", "how"):
@@ -76,16 +176,23 @@ def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_pat
 
 
 def test_resume_needs_one_named_module(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "spsm", "train", "--category", "lamp", "--resume", "--out", str(tmp_path)],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "spsm", "train", "--category", "lamp", "--resume", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 2 and "--resume continues one module" in out.stderr and "Traceback" not in out.stderr
 
 
 def test_eval_modules_without_a_trained_checkpoint_scores_the_shipped_one(tmp_path):
     from spsm.nn.checkpoint_path import checkpoint_path
 
-    out = subprocess.run([sys.executable, "-m", "spsm", "eval-modules", "--category", "lamp", "--eval-steps", "4",
-                          "--json", "--quiet"], capture_output=True, text=True, cwd=tmp_path)     # no out/checkpoints here
+    out = subprocess.run(
+        [sys.executable, "-m", "spsm", "eval-modules", "--category", "lamp", "--eval-steps", "4", "--json", "--quiet"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )  # no out/checkpoints here
     assert out.returncode == 0, out.stderr
     evaluated = json.loads(out.stdout.strip().splitlines()[-1])
     assert evaluated["checkpoints"] == "shipped" and evaluated["checkpoint"] == str(checkpoint_path("lamp"))

@@ -47,10 +47,10 @@ def test_palette_is_tableau_10_then_the_rest_of_tableau_20():
     tab10, tab20 = matplotlib.colormaps["tab10"], matplotlib.colormaps["tab20"]
     assert [mcolors.to_hex(tab10(i)) for i in range(10)] == list(palette.TABLEAU_10)
     assert [mcolors.to_hex(tab20(2 * i + 1)) for i in range(10)] == list(palette.TABLEAU_20_EXTRA)
-    assert palette.part_colour(0, as_hex=True) == "#1f77b4"          # blue first (supp. F)
-    assert palette.part_colour(1, as_hex=True) == "#ff7f0e"          # then orange, green, red, purple
+    assert palette.part_colour(0, as_hex=True) == "#1f77b4"  # blue first (supp. F)
+    assert palette.part_colour(1, as_hex=True) == "#ff7f0e"  # then orange, green, red, purple
     assert palette.part_colour(10, as_hex=True) == "#aec7e8"
-    assert palette.part_colour(20) == palette.part_colour(0)          # wraps after 20
+    assert palette.part_colour(20) == palette.part_colour(0)  # wraps after 20
     for h, rgb in zip(palette.PALETTE_HEX, palette.PALETTE_RGB):
         assert palette.rgb_to_hex(rgb) == h
         assert np.allclose(mcolors.to_rgb(h), rgb)
@@ -65,7 +65,7 @@ def test_box_segments_are_the_twelve_edges():
 
 
 def test_outline_of_a_box_skips_triangle_diagonals(shape):
-    seat = shape.parts[0].mesh                                        # a box: 12 triangles
+    seat = shape.parts[0].mesh  # a box: 12 triangles
     assert len(outline_segments(seat)) == 12
 
 
@@ -83,14 +83,14 @@ def test_slot_boxes_are_part_centre_plus_first_aabb_feature(graph):
 # ------------------------------------------------------------------------------ stills
 def test_shape_still_has_one_collection_per_part_in_palette_order(shape):
     fig, ax = still.plot_shape(shape)
-    fig.canvas.draw()                                                  # projects the 3D polygons
+    fig.canvas.draw()  # projects the 3D polygons
     polys = _by_gid(ax, "part:")
     assert len(polys) == shape.num_parts
     for i, poly in enumerate(polys):
         assert len(poly.get_paths()) == len(shape.parts[i].mesh.faces)
         face = poly.get_facecolor()[0]
         assert np.allclose(face[:3], palette.part_colour(i), atol=1e-6)
-        assert 0 < face[3] < 1                                         # translucent
+        assert 0 < face[3] < 1  # translucent
     assert ax.get_title() == shape.name
 
 
@@ -110,7 +110,7 @@ def test_slot_graph_still_draws_each_contact_edge_between_its_slot_centres(graph
     for (a, b), s in zip(graph.contact_edges, seg):
         assert np.allclose(s, [centres[a], centres[b]], atol=1e-6)
     assert len(_by_gid(ax, "slot:")) == graph.num_slots
-    assert not _by_gid(ax, "part-edges")                              # off by default
+    assert not _by_gid(ax, "part-edges")  # off by default
     assert len(_by_gid(ax, "part:")) == graph.num_parts
 
 
@@ -133,14 +133,14 @@ def test_part_edges_join_slots_of_one_part(graph):
 
 
 def test_highlight_makes_exactly_that_parts_slots_prominent(graph):
-    part = int(graph.slot_part[np.argmax(np.bincount(graph.slot_part))])   # the part with most slots
+    part = int(graph.slot_part[np.argmax(np.bincount(graph.slot_part))])  # the part with most slots
     fig, ax = still.plot_slot_graph(graph, highlight_part=part)
     widths = np.array([line.get_linewidth()[0] for line in _by_gid(ax, "slot:")])
     mine = graph.slot_part == part
     assert widths[mine].min() > widths[~mine].max()
     alphas = np.array([p.get_facecolor()[0][3] for p in _by_gid(ax, "part:")])
     assert alphas[part] > np.delete(alphas, part).max()
-    (pe,) = _by_gid(ax, "part-edges")                                   # the clique's part edges
+    (pe,) = _by_gid(ax, "part-edges")  # the clique's part edges
     assert len(_segments3d(pe)) == len(graph.clique(part).part_edges)
     with pytest.raises(IndexError):
         still.plot_slot_graph(graph, highlight_part=graph.num_parts)
@@ -163,7 +163,7 @@ def test_gallery_writes_a_png(tmp_path, shape, graph):
     assert [a.get_title() for a in fig.axes] == ["shape", "graph"]
     with Image.open(out) as im:
         assert im.format == "PNG" and im.size[0] > im.size[1]
-    assert [p.name for p in out.parent.iterdir()] == ["gallery.png"]   # no temp file left behind
+    assert [p.name for p in out.parent.iterdir()] == ["gallery.png"]  # no temp file left behind
     with pytest.raises(ValueError):
         still.gallery([])
 
@@ -190,7 +190,7 @@ def test_slot_graph_widget_controls_and_toggles(graph):
     view = widgets.show_slot_graph(graph)
     c, o = view.controls, view.objects
     assert {"slots", "contacts", "part_edges", "part", "explode"} <= set(c)
-    assert [v for _, v in c["part"].options] == [-1, *range(graph.num_parts)]   # none + one per part
+    assert [v for _, v in c["part"].options] == [-1, *range(graph.num_parts)]  # none + one per part
     assert len(o["slot_boxes"]) == len(o["slot_fills"]) == graph.num_slots
     assert all(w.visible for w in o["slot_boxes"]) and o["contact_edges"].visible
     assert not any(line.visible for line in o["part_edges"])
@@ -245,7 +245,7 @@ def test_nothing_upstream_imports_viz_and_pythreejs_stays_in_widgets():
     from pathlib import Path
 
     root = Path(spsm.__file__).parent
-    consumers = {"__main__.py"}                # the command line (cli/) draws galleries: it is downstream too
+    consumers = {"__main__.py"}  # the command line (cli/) draws galleries: it is downstream too
     for path in root.rglob("*.py"):
         text = path.read_text()
         rel = path.relative_to(root).as_posix()

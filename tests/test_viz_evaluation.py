@@ -4,11 +4,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+from helpers import box
+
 from spsm.evaluation import EvalShape, nearest_shapes
 from spsm.viz.evaluation import plot_by_source, plot_generalisation, source_colours
 from spsm.viz.palette import part_colour
-
-from helpers import box
 
 
 def _shape(name, sources):

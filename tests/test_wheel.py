@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOK = "04_what_to_attach.ipynb"     # measured under nbval: 04 82 s, 02 84 s, 05 138 s, 03 286 s (a busy machine)
+NOTEBOOK = "04_what_to_attach.ipynb"  # measured under nbval: 04 82 s, 02 84 s, 05 138 s, 03 286 s (a busy machine)
 SOURCES = ("pyproject.toml", "README.md", "spsm", "toy_data", "notebooks", "benchmarks/results")
 
 
@@ -40,17 +40,56 @@ def scratch(tmp_path_factory):
     work = tmp_path_factory.mktemp("wheel")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "SPSM_DATA")}
     source = _copy_sources(work / "source")
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--no-index", "-q",
-                    "-w", str(work / "dist"), str(source)], check=True, capture_output=True, env=env)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "--no-index",
+            "-q",
+            "-w",
+            str(work / "dist"),
+            str(source),
+        ],
+        check=True,
+        capture_output=True,
+        env=env,
+    )
     wheel = next((work / "dist").glob("spsm-*.whl"))
     venv = work / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, env=env)
     py = venv / "bin" / "python"
     # --force-reinstall: pip must not settle for an spsm it can see elsewhere (an editable install's metadata)
-    subprocess.run([sys.executable, "-m", "pip", "--python", str(py), "install", "--no-deps", "--no-index",
-                    "--force-reinstall", "-q", str(wheel)], check=True, capture_output=True, env=env)
-    target = Path(subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                                 check=True, capture_output=True, text=True, env=env).stdout.strip())
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "--python",
+            str(py),
+            "install",
+            "--no-deps",
+            "--no-index",
+            "--force-reinstall",
+            "-q",
+            str(wheel),
+        ],
+        check=True,
+        capture_output=True,
+        env=env,
+    )
+    target = Path(
+        subprocess.run(
+            [str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+            check=True,
+            capture_output=True,
+            text=True,
+            env=env,
+        ).stdout.strip()
+    )
     assert (target / "spsm" / "toy_data" / "chair.npz").is_file()
     ours = [sysconfig.get_paths()["purelib"], *site.getsitepackages()]
     (target / "_test_dependencies.pth").write_text("\n".join(dict.fromkeys(ours)) + "\n")
@@ -71,15 +110,19 @@ def test_the_installed_package_is_the_wheel_and_finds_its_toy_data(scratch):
     where, count = out.split()
     assert Path(where).is_relative_to(scratch[0].parent) and not Path(where).is_relative_to(ROOT)
     assert int(count) > 0
-    assert scratch[3].stat().st_size < 60_000_000          # the README states the wheel's size
+    assert scratch[3].stat().st_size < 60_000_000  # the README states the wheel's size
 
 
 def test_demo_and_eval_modules_run_from_the_wheel(scratch):
-    demo = json.loads(_run(scratch, "spsm", "demo", "--category", "table", "--per-category", "1", "--json",
-                           "--quiet").splitlines()[-1])
+    demo = json.loads(
+        _run(scratch, "spsm", "demo", "--category", "table", "--per-category", "1", "--json", "--quiet").splitlines()[
+            -1
+        ]
+    )
     assert demo["shapes"] == 1 and (scratch[2] / "out" / "demo" / "gallery.png").is_file()
-    evaluated = json.loads(_run(scratch, "spsm", "eval-modules", "--category", "lamp", "--json",
-                                "--quiet").splitlines()[-1])
+    evaluated = json.loads(
+        _run(scratch, "spsm", "eval-modules", "--category", "lamp", "--json", "--quiet").splitlines()[-1]
+    )
     assert evaluated["checkpoints"] == "shipped"
     assert Path(evaluated["checkpoint"]).is_relative_to(scratch[0].parent)
     assert 0 <= evaluated["edge_acc"] <= 100
@@ -88,5 +131,21 @@ def test_demo_and_eval_modules_run_from_the_wheel(scratch):
 def test_the_course_from_the_wheel_passes_nbval(scratch):
     course = scratch[2] / "course"
     assert f"jupyter lab {course / '00_tour.ipynb'}" in _run(scratch, "spsm", "course", str(course))
-    _run(scratch, "python", "-m", "pytest", "-q", "-c", os.devnull, "--rootdir", str(course), "-p", "no:cacheprovider",
-         "--nbval", "--nbval-current-env", "--nbval-sanitize-with", str(course / "sanitize.cfg"), str(course / NOTEBOOK))
+    _run(
+        scratch,
+        "python",
+        "-m",
+        "pytest",
+        "-q",
+        "-c",
+        os.devnull,
+        "--rootdir",
+        str(course),
+        "-p",
+        "no:cacheprovider",
+        "--nbval",
+        "--nbval-current-env",
+        "--nbval-sanitize-with",
+        str(course / "sanitize.cfg"),
+        str(course / NOTEBOOK),
+    )

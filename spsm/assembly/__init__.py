@@ -11,3 +11,5 @@ reassembly against the source pose; ``mixed`` builds mixed-source graphs for exa
 
 from .api import assemble, assemble_many
 from .result import AssembledShape
+
+__all__ = ["AssembledShape", "assemble", "assemble_many"]

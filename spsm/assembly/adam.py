@@ -23,7 +23,7 @@ class MaskedAdam:
         if rows is not None and not bool(rows.any()):
             return
         b1, b2 = self.betas
-        if rows is None or bool(rows.all()):     # every part moves (one shape, or all in one phase)
+        if rows is None or bool(rows.all()):  # every part moves (one shape, or all in one phase)
             self.steps += 1
             self.m.mul_(b1).add_(grad, alpha=1 - b1)
             self.v.mul_(b2).addcmul_(grad, grad, value=1 - b2)
@@ -36,12 +36,12 @@ class MaskedAdam:
         self.m = torch.where(mask, b1 * self.m + (1 - b1) * grad, self.m)
         self.v = torch.where(mask, b2 * self.v + (1 - b2) * grad * grad, self.v)
         steps = self.steps.clamp_min(1)[:, None]
-        m_hat = self.m / (1 - b1 ** steps)
-        v_hat = self.v / (1 - b2 ** steps)
+        m_hat = self.m / (1 - b1**steps)
+        v_hat = self.v / (1 - b2**steps)
         update = self.lr * m_hat / (v_hat.sqrt() + self.eps)
         self.param.copy_(torch.where(mask, self.param - update, self.param))
 
-    def take(self, parts: torch.Tensor) -> "MaskedAdam":
+    def take(self, parts: torch.Tensor) -> MaskedAdam:
         """The optimizer state of a subset of parts (when finished shapes leave the batch)."""
         out = MaskedAdam(self.param[parts].clone(), self.lr, self.betas, self.eps)
         out.m, out.v, out.steps = self.m[parts].clone(), self.v[parts].clone(), self.steps[parts].clone()

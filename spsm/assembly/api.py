@@ -24,9 +24,17 @@ def solve(graphs, starts, config: AssemblyConfig, **options):
     raise ValueError(f"unknown assembly solver {config.solver!r}; use 'adam' or 'gauss-newton'.")
 
 
-def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *, init: str | None = None,
-                  trajectory: bool = False, record_every: int = 10, dtype=torch.float32,
-                  device="cpu") -> list[AssembledShape]:
+def assemble_many(
+    graphs,
+    seed: int = 0,
+    config: AssemblyConfig | None = None,
+    *,
+    init: str | None = None,
+    trajectory: bool = False,
+    record_every: int = 10,
+    dtype=torch.float32,
+    device="cpu",
+) -> list[AssembledShape]:
     """Assemble several slot graphs in one vectorised batch; results do not depend on the batch.
 
     Each graph gets attempt 0 from ``init`` ("slots": the least-squares slot start, the default;
@@ -40,17 +48,29 @@ def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *
     init = init or config.init
     graphs = list(graphs)
     for g in graphs:
-        check_graph(g)          # refuse bad graphs before any work, with the graph's name
+        check_graph(g)  # refuse bad graphs before any work, with the graph's name
     record = record_every if trajectory else None
-    best = solve(graphs, [start(g, init, 0, seed, config) for g in graphs], config,
-                 dtype=dtype, device=device, record_every=record)
+    best = solve(
+        graphs,
+        [start(g, init, 0, seed, config) for g in graphs],
+        config,
+        dtype=dtype,
+        device=device,
+        record_every=record,
+    )
     attempts = [1] * len(graphs)
     for attempt in range(1, config.restarts + 1):
         stuck = [i for i, run in enumerate(best) if run.rms > config.restart_rms]
         if not stuck:
             break
-        runs = solve([graphs[i] for i in stuck], [start(graphs[i], init, attempt, seed, config) for i in stuck],
-                     config, dtype=dtype, device=device, record_every=record)
+        runs = solve(
+            [graphs[i] for i in stuck],
+            [start(graphs[i], init, attempt, seed, config) for i in stuck],
+            config,
+            dtype=dtype,
+            device=device,
+            record_every=record,
+        )
         for i, run in zip(stuck, runs):
             attempts[i] += 1
             if run.objective < best[i].objective:
@@ -59,8 +79,7 @@ def assemble_many(graphs, seed: int = 0, config: AssemblyConfig | None = None, *
     for g, run, n in zip(graphs, best, attempts):
         shift = placement_shift(g, run.translations, run.scales)
         frames = [(it, t + shift, s) for it, t, s in run.frames]
-        out.append(AssembledShape(g, run.translations + shift, run.scales, run.objective, run.curve,
-                                  init, n, frames))
+        out.append(AssembledShape(g, run.translations + shift, run.scales, run.objective, run.curve, init, n, frames))
     return out
 
 

@@ -48,18 +48,27 @@ class _Problem:
             self.partner[a], self.partner[b] = b, a
         self.slot_part = np.asarray(graph.slot_part, np.int64)
         self.point_part = np.repeat(self.slot_part, self.count)
-        self.frame_trees = [cKDTree(self.points[s:s + c]) for s, c in zip(self.start, self.count)]
+        self.frame_trees = [cKDTree(self.points[s : s + c]) for s, c in zip(self.start, self.count)]
         # unknowns are [t.ravel(), s.ravel()]; per slot the 12 it touches: t_i, t_j, s_i, s_j
         i, j, ax = self.slot_part, self.slot_part[self.partner], np.arange(3)
-        self.slot_index = np.concatenate([3 * i[:, None] + ax, 3 * j[:, None] + ax,
-                                          3 * self.P + 3 * i[:, None] + ax, 3 * self.P + 3 * j[:, None] + ax], 1)
+        self.slot_index = np.concatenate(
+            [
+                3 * i[:, None] + ax,
+                3 * j[:, None] + ax,
+                3 * self.P + 3 * i[:, None] + ax,
+                3 * self.P + 3 * j[:, None] + ax,
+            ],
+            1,
+        )
 
     def rows(self, per_slot: int | None):
         """The point rows used as p: all, or an even spread of at most ``per_slot`` of each slot."""
         if per_slot is None or per_slot >= self.count.max():
             return _Rows(self, np.arange(len(self.points)), self.count)
-        picks = [s + np.unique(np.linspace(0, c - 1, min(c, per_slot)).round().astype(np.int64))
-                 for s, c in zip(self.start, self.count)]
+        picks = [
+            s + np.unique(np.linspace(0, c - 1, min(c, per_slot)).round().astype(np.int64))
+            for s, c in zip(self.start, self.count)
+        ]
         return _Rows(self, np.concatenate(picks), np.array([len(p) for p in picks], np.int64))
 
 
@@ -73,7 +82,7 @@ class _Rows:
         self.points, self.d_o = prob.points[rows], prob.d_o[rows]
         self.part = prob.point_part[rows]
         self.other = prob.slot_part[prob.partner][np.repeat(np.arange(len(count)), count)]
-        self.share = len(prob.points) / len(rows)            # to report the subset sum at full scale
+        self.share = len(prob.points) / len(rows)  # to report the subset sum at full scale
 
 
 def _nearest(prob: _Problem, sub: _Rows, t, s):
@@ -84,10 +93,10 @@ def _nearest(prob: _Problem, sub: _Rows, t, s):
         b = int(prob.partner[a])
         j = int(prob.slot_part[b])
         x = world[sl]
-        if np.all(s[j] == 1.0):                               # partner unscaled: its frame tree holds
+        if np.all(s[j] == 1.0):  # partner unscaled: its frame tree holds
             idx = prob.frame_trees[b].query(x - t[j])[1]
         else:
-            partner = prob.points[prob.start[b]:prob.start[b] + prob.count[b]]
+            partner = prob.points[prob.start[b] : prob.start[b] + prob.count[b]]
             idx = cKDTree(partner * s[j] + t[j]).query(x)[1]
         q[sl] = prob.points[prob.start[b] + idx]
     return world, q
@@ -100,9 +109,9 @@ class _State:
         self.t, self.s = t, s
         world, self.q = _nearest(prob, sub, t, s)
         self.delta = world - (self.q * s[sub.other] + t[sub.other])
-        self.dist = np.sqrt((self.delta ** 2).sum(1))
+        self.dist = np.sqrt((self.delta**2).sum(1))
         self.r = self.dist - sub.d_o
-        self.objective = float((self.r ** 2).sum())
+        self.objective = float((self.r**2).sum())
         self.loss = self.objective + prior_weight * float(((1 - s) ** 4).sum())
 
 
@@ -115,36 +124,37 @@ def _system(prob: _Problem, sub: _Rows, st: _State, prior_weight: float):
     w = 1.0 - c
     # dΔ/dθ for the local unknowns [t_i, t_j, s_i, s_j]: I, -I, diag(p), -diag(q*); coef[:, b, k]
     # is block b's coefficient on axis k (local column 3b + k)
-    coef = np.stack([np.ones_like(sub.points), -np.ones_like(sub.points), sub.points, -st.q], 1)   # (n, 4, 3)
-    v = (coef * n[:, None, :]).reshape(-1, 12)                              # Jᵀ n per point
+    coef = np.stack([np.ones_like(sub.points), -np.ones_like(sub.points), sub.points, -st.q], 1)  # (n, 4, 3)
+    v = (coef * n[:, None, :]).reshape(-1, 12)  # Jᵀ n per point
     # rows whose Gram matrix, per slot, is the curvature: sqrt(w) Jᵀn, and sqrt(c) coef per axis
-    rows = np.concatenate([np.sqrt(w)[:, None] * v,
-                           (np.sqrt(c)[:, None, None] * coef).transpose(0, 2, 1).reshape(-1, 12)], 1)
+    rows = np.concatenate(
+        [np.sqrt(w)[:, None] * v, (np.sqrt(c)[:, None, None] * coef).transpose(0, 2, 1).reshape(-1, 12)], 1
+    )
     g_slot = np.add.reduceat(st.r[:, None] * v, sub.start, axis=0)
     size = 6 * prob.P
     H, g = np.zeros((size, size)), np.zeros(size)
     for slot, sl in enumerate(sub.slices):
         m = rows[sl]
-        gram = m.T @ m                                                      # (24, 24)
+        gram = m.T @ m  # (24, 24)
         block = gram[:12, :12].copy()
-        for k in range(3):                                                 # the c I part: axis k only
+        for k in range(3):  # the c I part: axis k only
             o = 12 + 4 * k
-            block[k::3, k::3] += gram[o:o + 4, o:o + 4]
+            block[k::3, k::3] += gram[o : o + 4, o : o + 4]
         idx = prob.slot_index[slot]
         H[np.ix_(idx, idx)] += block
     np.add.at(g, prob.slot_index, g_slot)
     # scale prior w (1 - s)^4: half-gradient -2w(1 - s)^3, half-curvature 6w(1 - s)^2
     u = (1 - st.s).ravel()
     diag = np.arange(3 * prob.P, size)
-    g[diag] += -2 * prior_weight * u ** 3
-    H[diag, diag] += 6 * prior_weight * u ** 2
+    g[diag] += -2 * prior_weight * u**3
+    H[diag, diag] += 6 * prior_weight * u**2
     return H, g
 
 
 def _phase(prob, sub, st, active, config, log):
     """Damped Gauss–Newton steps on the ``active`` unknowns until the loss stops falling."""
     lam, P = config.gn_damping, prob.P
-    floor = config.gn_stop_rms ** 2 * len(sub.rows)
+    floor = config.gn_stop_rms**2 * len(sub.rows)
     eye = np.eye(len(active))
     for _ in range(config.gn_iterations):
         if st.loss <= floor:
@@ -155,19 +165,19 @@ def _phase(prob, sub, st, active, config, log):
         while lam < 1e8:
             step = np.zeros(6 * P)
             step[active] = np.linalg.solve(Ha + lam * (np.diag(np.diag(Ha)) + config.gn_ridge * eye), -ga)
-            t = st.t + step[:3 * P].reshape(P, 3)
-            s = np.maximum(st.s + step[3 * P:].reshape(P, 3), config.min_scale)
+            t = st.t + step[: 3 * P].reshape(P, 3)
+            s = np.maximum(st.s + step[3 * P :].reshape(P, 3), config.min_scale)
             trial = _State(prob, sub, t, s, config.scale_prior_weight)
             if trial.loss < st.loss:
                 break
             lam, trial = lam * 4, None
-        if trial is None:                                     # no damping lowers the loss: a minimum
+        if trial is None:  # no damping lowers the loss: a minimum
             break
         base = st
-        for k in range(config.gn_extrapolate):                # the step went down: try it longer
+        for k in range(config.gn_extrapolate):  # the step went down: try it longer
             f = 2.0 ** (k + 1)
-            t = base.t + f * step[:3 * P].reshape(P, 3)
-            s = np.maximum(base.s + f * step[3 * P:].reshape(P, 3), config.min_scale)
+            t = base.t + f * step[: 3 * P].reshape(P, 3)
+            s = np.maximum(base.s + f * step[3 * P :].reshape(P, 3), config.min_scale)
             longer = _State(prob, sub, t, s, config.scale_prior_weight)
             if longer.loss >= trial.loss:
                 break
@@ -199,7 +209,7 @@ def gauss_newton_run(graph, t0, config, record_every: int | None = None) -> Run:
     for sub in stages:
         st = _State(prob, sub, t, s, config.scale_prior_weight)
         log(st, sub)
-        for active in (phases if sub is stages[-1] else phases[:1]):   # the subset: translations only
+        for active in phases if sub is stages[-1] else phases[:1]:  # the subset: translations only
             st = _phase(prob, sub, st, active, config, log)
         t, s = st.t, st.s
     return Run(t, s, st.objective, len(prob.points), np.array(curve), frames)

@@ -16,7 +16,7 @@ import torch
 
 from .problem import Problem
 
-MAX_BLOCK = 1 << 22          # distance entries per cdist call (about 16 MB in float32)
+MAX_BLOCK = 1 << 22  # distance entries per cdist call (about 16 MB in float32)
 
 
 def _size_bin(k: int) -> int:
@@ -24,7 +24,7 @@ def _size_bin(k: int) -> int:
     return int(math.ceil(2 ** (math.ceil(2 * math.log2(max(k, 1))) / 2)))
 
 
-FAR = 1e3                    # padding points sit this far away, so they are never anyone's nearest
+FAR = 1e3  # padding points sit this far away, so they are never anyone's nearest
 
 
 def _padded_rows(problem: Problem, slots, width: int):
@@ -51,7 +51,7 @@ class NearestMatcher:
         for (ka, kb), pairs in sorted(keys.items()):
             per_call = max(1, MAX_BLOCK // (ka * kb))
             for i in range(0, len(pairs), per_call):
-                chunk = np.array(pairs[i:i + per_call])
+                chunk = np.array(pairs[i : i + per_call])
                 rows_a, mask_a = _padded_rows(problem, chunk[:, 0], ka)
                 rows_b, mask_b = _padded_rows(problem, chunk[:, 1], kb)
                 self.blocks.append((rows_a, mask_a, rows_b, mask_b))
@@ -60,14 +60,14 @@ class NearestMatcher:
     def __call__(self, world: torch.Tensor) -> torch.Tensor:
         """(N,) row of the nearest partner point of each row of ``world`` (N, 3), posed points."""
         match = torch.empty(len(world), dtype=torch.long, device=world.device)
-        world = torch.cat([world, world.new_full((1, 3), FAR)])     # row N: the far padding point
+        world = torch.cat([world, world.new_full((1, 3), FAR)])  # row N: the far padding point
         for rows_a, mask_a, rows_b, mask_b in self.blocks:
             a, b = world[rows_a], world[rows_b]
             # |a - b|^2 = |a|^2 + |b|^2 - 2 a.b in one BLAS call; the argmin over b ignores |a|^2 and
             # vice versa.  Matched distances themselves are recomputed exactly in objective.py.
             ab = torch.bmm(a, b.transpose(1, 2))
-            near_b = ((b * b).sum(-1)[:, None, :] - 2 * ab).argmin(2)          # for each a point
-            near_a = ((a * a).sum(-1)[:, None, :] - 2 * ab.transpose(1, 2)).argmin(2)   # for each b point
+            near_b = ((b * b).sum(-1)[:, None, :] - 2 * ab).argmin(2)  # for each a point
+            near_a = ((a * a).sum(-1)[:, None, :] - 2 * ab.transpose(1, 2)).argmin(2)  # for each b point
             match[rows_a[mask_a]] = rows_b.gather(1, near_b)[mask_a]
             match[rows_b[mask_b]] = rows_a.gather(1, near_a)[mask_b]
         return match
@@ -82,12 +82,15 @@ class TreeMatcher:
 
     def __init__(self, problem: Problem):
         self.problem = problem
-        self.pairs = [(problem.slot_rows(a), problem.slot_rows(int(problem.slot_partner[a])))
-                      for a in np.flatnonzero(np.arange(len(problem.slot_partner)) < problem.slot_partner)]
+        self.pairs = [
+            (problem.slot_rows(a), problem.slot_rows(int(problem.slot_partner[a])))
+            for a in np.flatnonzero(np.arange(len(problem.slot_partner)) < problem.slot_partner)
+        ]
 
     @torch.no_grad()
     def __call__(self, world: torch.Tensor) -> torch.Tensor:
         from scipy.spatial import cKDTree
+
         posed = world.detach().cpu().numpy().astype(np.float64)
         match = np.empty(len(posed), np.int64)
         for ra, rb in self.pairs:

@@ -72,17 +72,17 @@ def loss_and_grad(problem: Problem, t, s, match, prior_weight: float, matched=No
     dist = torch.linalg.vector_norm(offset, dim=1)
     r = dist - problem.d_o
     weight = torch.where(dist > 0, 2 * r / dist.clamp_min(torch.finfo(dist.dtype).tiny), torch.zeros_like(r))
-    terms = torch.empty(r.shape[0], 10, dtype=r.dtype, device=r.device)    # per point: g, g p, g q*, r^2
-    g = torch.mul(offset, weight[:, None], out=terms[:, :3])   # d loss / d (T_i p), per point
+    terms = torch.empty(r.shape[0], 10, dtype=r.dtype, device=r.device)  # per point: g, g p, g q*, r^2
+    g = torch.mul(offset, weight[:, None], out=terms[:, :3])  # d loss / d (T_i p), per point
     torch.mul(g, problem.points, out=terms[:, 3:6])
     torch.mul(g, q, out=terms[:, 6:9])
     torch.mul(r, r, out=terms[:, 9])
     per_slot = problem.slot_sum @ terms
     part = torch.zeros(t.shape[0], 6, dtype=t.dtype, device=t.device)
     part.index_add_(0, problem.slot_part, per_slot[:, :6])
-    part[:, :3].index_add_(0, problem.slot_other, per_slot[:, :3], alpha=-1)     # ... and q* pulls back
+    part[:, :3].index_add_(0, problem.slot_other, per_slot[:, :3], alpha=-1)  # ... and q* pulls back
     part[:, 3:6].index_add_(0, problem.slot_other, per_slot[:, 6:9], alpha=-1)
-    u = torch.rsub(s, 1)                  # 1 - s; method calls here skip torch's Python operator wrappers
+    u = torch.rsub(s, 1)  # 1 - s; method calls here skip torch's Python operator wrappers
     part_s = part[:, 3:6] - 4 * prior_weight * u.pow(3)
     loss = torch.zeros(problem.num_shapes, dtype=t.dtype, device=t.device)
     loss.index_add_(0, problem.slot_shape, per_slot[:, 9])
@@ -100,13 +100,13 @@ def reference_objective(graph: SlotGraph, t: torch.Tensor, s: torch.Tensor, matc
     check_graph(graph)
     total = t.new_zeros(())
     for a, b in graph.contact_edges:
-        for u, v in ((a, b), (b, a)):                         # both slots u_ij and u_ji of the contact
+        for u, v in ((a, b), (b, a)):  # both slots u_ij and u_ji of the contact
             i, j = int(graph.slot_part[u]), int(graph.slot_part[v])
             p = torch.as_tensor(graph.slot_points[u], dtype=t.dtype) * s[i] + t[i]
             q = torch.as_tensor(graph.slot_points[v], dtype=t.dtype) * s[j] + t[j]
             d_o = torch.as_tensor(graph.slot_dists[u], dtype=t.dtype)
             if matches is None:
-                nearest = torch.cdist(p, q).min(1).values        # cdist's gradient is 0 at distance 0
+                nearest = torch.cdist(p, q).min(1).values  # cdist's gradient is 0 at distance 0
             else:
                 nearest = safe_norm(p - q[matches[u]])
             total = total + ((nearest - d_o) ** 2).sum()

@@ -26,12 +26,12 @@ REPACK_SHARE = 1 / 3
 class Run:
     """The outcome of one attempt for one graph."""
 
-    translations: np.ndarray            # (N, 3)
-    scales: np.ndarray                  # (N, 3)
-    objective: float                    # Sec. 6 objective at the end, exact nearest neighbours
-    points: int                         # slot points (for the RMS residual)
-    curve: np.ndarray                   # loss (objective + prior) before each iteration run
-    frames: list = field(default_factory=list)   # (iteration, translations, scales) snapshots
+    translations: np.ndarray  # (N, 3)
+    scales: np.ndarray  # (N, 3)
+    objective: float  # Sec. 6 objective at the end, exact nearest neighbours
+    points: int  # slot points (for the RMS residual)
+    curve: np.ndarray  # loss (objective + prior) before each iteration run
+    frames: list = field(default_factory=list)  # (iteration, translations, scales) snapshots
 
     @property
     def rms(self) -> float:
@@ -64,7 +64,9 @@ class _Batch:
     def moved(self) -> float:
         """The largest displacement of any part's slot points since the last search (a bound)."""
         t0, s0 = self.matched_at
-        shift = torch.linalg.vector_norm(self.t - t0, dim=1) + torch.linalg.vector_norm((self.s - s0) * self.reach, dim=1)
+        shift = torch.linalg.vector_norm(self.t - t0, dim=1) + torch.linalg.vector_norm(
+            (self.s - s0) * self.reach, dim=1
+        )
         return float(shift.max()) if shift.shape[0] else 0.0
 
     def remember(self, loss: np.ndarray) -> None:
@@ -80,12 +82,13 @@ class _Batch:
             self.best_t = torch.where(rows, self.t, self.best_t)
             self.best_s = torch.where(rows, self.s, self.best_s)
 
-    def keep(self, local: list[int], dtype, device) -> "_Batch":
+    def keep(self, local: list[int], dtype, device) -> _Batch:
         off = self.problem.part_offset
         parts = torch.as_tensor(np.concatenate([np.arange(off[b], off[b + 1]) for b in local]))
         at, as_ = self.adam_t.take(parts), self.adam_s.take(parts)
-        out = _Batch(self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device,
-                     self.matcher_kind)
+        out = _Batch(
+            self.graphs, [self.ids[b] for b in local], at.param, as_.param, at, as_, dtype, device, self.matcher_kind
+        )
         out.best_loss = self.best_loss[local]
         out.best_t, out.best_s = self.best_t[parts], self.best_s[parts]
         return out
@@ -156,14 +159,14 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
     for i, g in enumerate(graphs):
         (tr, sc), best = results[i]
         obj = _exact_objective(g, tr, sc, dtype, device)
-        if config.keep_best:        # the lowest-loss pose seen, unless the pose after the last step is lower
+        if config.keep_best:  # the lowest-loss pose seen, unless the pose after the last step is lower
             best_obj = _exact_objective(g, *best, dtype, device)
             prior = lambda x: config.scale_prior_weight * float(((1 - x) ** 4).sum())  # noqa: E731
             if best_obj + prior(best[1]) < obj + prior(sc):
                 (tr, sc), obj = best, best_obj
         if record_every:
             frames[i].append((int(its[i]), tr, sc))
-        out.append(Run(tr, sc, obj, int(sum(len(x) for x in g.slot_points)), curves[i, :its[i]], frames[i]))
+        out.append(Run(tr, sc, obj, int(sum(len(x) for x in g.slot_points)), curves[i, : its[i]], frames[i]))
     return out
 
 
@@ -182,15 +185,15 @@ def _finished(i, its, curves, config, total) -> bool:
     tol, every = config.early_stop_tol, config.alternate_every
     if tol is None or it % every or it < 2 * every:
         return False
-    earlier = curves[i, :it - every]
-    earlier = earlier[~np.isnan(earlier)]            # iterations skipped by an early jump hold NaN
+    earlier = curves[i, : it - every]
+    earlier = earlier[~np.isnan(earlier)]  # iterations skipped by an early jump hold NaN
     if not len(earlier):
         return False
     old, new = earlier[-1], curves[i, it - 1]
     if old - new >= tol * max(old, 1e-12):
         return False
     if it < config.translation_iterations:
-        its[i] = config.translation_iterations        # translation has converged: go on to the turns
+        its[i] = config.translation_iterations  # translation has converged: go on to the turns
         return False
     return True
 

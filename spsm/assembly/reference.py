@@ -46,7 +46,7 @@ def reference_optimize(graph, start_translations, config, dtype=torch.float64):
             s.clamp_(min=config.min_scale)
         since += 1
     t, s = t.detach(), s.detach()
-    if config.keep_best and best[1] is not None:      # the lower of the best pose seen and the last one
+    if config.keep_best and best[1] is not None:  # the lower of the best pose seen and the last one
         if _exact_loss(graph, *best[1:], config) < _exact_loss(graph, t, s, config):
             t, s = best[1], best[2]
     return t.numpy(), s.numpy(), np.array(curve)

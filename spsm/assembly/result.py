@@ -16,13 +16,13 @@ class AssembledShape:
     i.e. relative to its bounding-box centre).  ``loss`` is the Sec. 6 objective at this pose."""
 
     graph: SlotGraph
-    translations: np.ndarray                  # (N, 3)
-    scales: np.ndarray                        # (N, 3)
+    translations: np.ndarray  # (N, 3)
+    scales: np.ndarray  # (N, 3)
     loss: float
-    loss_curve: np.ndarray                    # loss (objective + scale prior) at each iteration of the kept attempt
+    loss_curve: np.ndarray  # loss (objective + scale prior) at each iteration of the kept attempt
     init: str = "slots"
     attempts: int = 1
-    trajectory: list = field(default_factory=list)   # (iteration, translations, scales), if asked for
+    trajectory: list = field(default_factory=list)  # (iteration, translations, scales), if asked for
 
     @property
     def num_parts(self) -> int:
@@ -54,11 +54,14 @@ class AssembledShape:
     def export(self, path):
         """Write the assembled parts to .glb, .obj or .ply, coloured in insertion order (``spsm.export``)."""
         from ..export import export_assembled
+
         return export_assembled(self, path)
 
     def __repr__(self) -> str:
-        return (f"AssembledShape({self.graph.name!r}: {self.num_parts} parts, loss {self.loss:.3g}, "
-                f"init {self.init!r}, {self.attempts} attempt(s))")
+        return (
+            f"AssembledShape({self.graph.name!r}: {self.num_parts} parts, loss {self.loss:.3g}, "
+            f"init {self.init!r}, {self.attempts} attempt(s))"
+        )
 
 
 def placement_shift(graph: SlotGraph, translations, scales) -> np.ndarray:

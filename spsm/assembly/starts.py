@@ -43,7 +43,7 @@ def contact_translations(slot_part, anchors: np.ndarray, contacts, num_parts: in
 def slot_centroid_start(graph: SlotGraph, core_share: float = 0.3) -> np.ndarray:
     """(N, 3) translations that best make every pair of touching slots share a contact-core centroid."""
     cores = np.zeros((graph.num_slots, 3))
-    for v in {int(v) for v in np.asarray(graph.contact_edges).ravel()}:      # only slots that touch need one
+    for v in {int(v) for v in np.asarray(graph.contact_edges).ravel()}:  # only slots that touch need one
         cores[v] = contact_core(graph.slot_points[v], graph.slot_dists[v], core_share)
     return contact_translations(graph.slot_part, cores, graph.contact_edges, graph.num_parts)[0]
 

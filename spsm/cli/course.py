@@ -22,7 +22,9 @@ def add_course(sub) -> None:
     from ..course.install import DEFAULT_DIR
 
     sp = sub.add_parser("course", help="copy the course notebooks (with their outputs) into DIR to run in JupyterLab")
-    sp.add_argument("dir", nargs="?", default=str(DEFAULT_DIR), help=f"folder for the notebooks (default ./{DEFAULT_DIR})")
+    sp.add_argument(
+        "dir", nargs="?", default=str(DEFAULT_DIR), help=f"folder for the notebooks (default ./{DEFAULT_DIR})"
+    )
     sp.add_argument("--force", action="store_true", help="overwrite notebooks that differ from the packaged ones")
     sp.add_argument("--open", action="store_true", help="start JupyterLab on the first notebook afterwards")
     common(sp)

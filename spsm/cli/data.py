@@ -31,16 +31,20 @@ def cmd_toy_data(args) -> dict:
     from ..data.toy_io import regenerate_category
 
     out = data_dir(args.out)[0]
-    return {category: regenerate_category(category, out, args.seed, args.write, progress=not args.quiet)
-            for category in categories(args.category)}
+    return {
+        category: regenerate_category(category, out, args.seed, args.write, progress=not args.quiet)
+        for category in categories(args.category)
+    }
 
 
 def cmd_graphs(args) -> dict:
     """Extract every toy shape and write the slot-graph files the networks train on."""
     from ..slots.cache import write_toy_graphs
 
-    return {c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
-            for c in categories(args.category)}
+    return {
+        c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
+        for c in categories(args.category)
+    }
 
 
 def cmd_partnet(args) -> dict:
@@ -51,8 +55,9 @@ def cmd_partnet(args) -> dict:
     if args.limit is not None and args.limit <= 0:
         raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
     config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
-    return convert_partnet(args.root, args.category, args.out, splits=args.splits, config=config,
-                           limit=args.limit, progress=not args.quiet)
+    return convert_partnet(
+        args.root, args.category, args.out, splits=args.splits, config=config, limit=args.limit, progress=not args.quiet
+    )
 
 
 def add_data(sub) -> None:
@@ -85,11 +90,16 @@ def add_graphs_and_toy_data(sub) -> None:
 
 def add_partnet(sub) -> None:
     sp = sub.add_parser("partnet", help="convert PartNet shape folders to the toy_data format (supp. A filters)")
-    sp.add_argument("--root", required=True, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)")
+    sp.add_argument(
+        "--root", required=True, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)"
+    )
     sp.add_argument("--category", required=True, help="Chair, Table, StorageFurniture or Lamp")
     sp.add_argument("--out", required=True, help="folder to write <category>.npz to (then --data DIR reads it)")
-    sp.add_argument("--splits", default=None, help="folder of PartNet split lists <Category>.<split>.json "
-                    "(default: every shape goes to train)")
+    sp.add_argument(
+        "--splits",
+        default=None,
+        help="folder of PartNet split lists <Category>.<split>.json (default: every shape goes to train)",
+    )
     sp.add_argument("--limit", type=int, default=None, help="only the first N shape folders")
     sp.add_argument("--points", type=int, default=None, help="points per part for the filters (default: 3000)")
     common(sp)

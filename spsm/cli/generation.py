@@ -17,8 +17,15 @@ def cmd_demo(args) -> dict:
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     check_positive(max_attempts=args.max_attempts)
-    return run_demo(categories(args.category), args.per_category, args.seed, args.out, gallery,
-                    max_attempts=args.max_attempts, progress=not args.quiet)
+    return run_demo(
+        categories(args.category),
+        args.per_category,
+        args.seed,
+        args.out,
+        gallery,
+        max_attempts=args.max_attempts,
+        progress=not args.quiet,
+    )
 
 
 def cmd_generate(args) -> dict:
@@ -32,10 +39,25 @@ def cmd_generate(args) -> dict:
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
-    return per_category(args.category, lambda category: generate_to_folder(
-        category, args.n, args.seed, args.out, args.checkpoints, args.data, gallery, progress=not args.quiet,
-        sample=args.sample, symmetry=not args.no_symmetry, duplicates=not args.no_duplicate,
-        assemble=not args.no_assemble, consistent_edges=args.consistent_edges, max_attempts=args.max_attempts))
+    return per_category(
+        args.category,
+        lambda category: generate_to_folder(
+            category,
+            args.n,
+            args.seed,
+            args.out,
+            args.checkpoints,
+            args.data,
+            gallery,
+            progress=not args.quiet,
+            sample=args.sample,
+            symmetry=not args.no_symmetry,
+            duplicates=not args.no_duplicate,
+            assemble=not args.no_assemble,
+            consistent_edges=args.consistent_edges,
+            max_attempts=args.max_attempts,
+        ),
+    )
 
 
 def cmd_evaluate(args) -> dict:
@@ -46,12 +68,13 @@ def cmd_evaluate(args) -> dict:
 
     if args.n <= 1:
         raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
-    method_options(args.method)          # an unknown method fails before anything loads
+    method_options(args.method)  # an unknown method fails before anything loads
 
     def run(category):
         model = load_pretrained(category, data=args.data)
-        row = evaluate_method(category, args.method, args.n, args.seed, model=model, fool=not args.no_fool,
-                              progress=not args.quiet)
+        row = evaluate_method(
+            category, args.method, args.n, args.seed, model=model, fool=not args.no_fool, progress=not args.quiet
+        )
         return rounded(row, 2)
 
     return per_category(args.category, run)
@@ -61,8 +84,12 @@ def add_demo(sub) -> None:
     sp = sub.add_parser("demo", help="the main job: new shapes from the shipped checkpoints, assembled, in out/demo/")
     sp.add_argument("--category", default="all")
     sp.add_argument("--per-category", type=int, default=3, help="generated shapes per category (default 3)")
-    sp.add_argument("--max-attempts", type=int, default=40,
-                    help="attempts per category before showing what was accepted (default 40)")
+    sp.add_argument(
+        "--max-attempts",
+        type=int,
+        default=40,
+        help="attempts per category before showing what was accepted (default 40)",
+    )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     sp.add_argument("--seed", type=int, default=0)
     common(sp)
@@ -70,7 +97,9 @@ def add_demo(sub) -> None:
 
 
 def add_generate_and_evaluate(sub) -> None:
-    sp = sub.add_parser("generate", help="generate new shapes: where / what / how with supp. B's rejection rules, assembled")
+    sp = sub.add_parser(
+        "generate", help="generate new shapes: where / what / how with supp. B's rejection rules, assembled"
+    )
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
     sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")
     sp.add_argument("--seed", type=int, default=0)
@@ -78,14 +107,22 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument("--sample", action="store_true", help="sample the modules instead of MAP inference")
     sp.add_argument("--no-symmetry", action="store_true", help="no symmetry-aware re-ranking (Sec. 5)")
     sp.add_argument("--no-duplicate", action="store_true", help="never two parts from one source shape")
-    sp.add_argument("--consistent-edges", action="store_true",
-                    help="not in the paper: a part joining at two or more slots takes the admissible edges that "
-                         "lay out best (spsm/generate/consistency.py)")
+    sp.add_argument(
+        "--consistent-edges",
+        action="store_true",
+        help="not in the paper: a part joining at two or more slots takes the admissible edges that "
+        "lay out best (spsm/generate/consistency.py)",
+    )
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
-    sp.add_argument("--checkpoints", default=None,
-                    help="folder with <category>/modules.pt or <category>.pt (default: the shipped checkpoints)")
-    sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)")
+    sp.add_argument(
+        "--checkpoints",
+        default=None,
+        help="folder with <category>/modules.pt or <category>.pt (default: the shipped checkpoints)",
+    )
+    sp.add_argument(
+        "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
+    )
     common(sp)
     sp.set_defaults(run=cmd_generate)
 
@@ -93,8 +130,14 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
     sp.add_argument("-n", "--n", type=int, default=50, help="generated shapes to score (default 50)")
     sp.add_argument("--seed", type=int, default=0)
-    sp.add_argument("--method", default="ours", help="ours (default), no-symmetry, no-duplicate, random or consistent-edges (not in the paper)")
+    sp.add_argument(
+        "--method",
+        default="ours",
+        help="ours (default), no-symmetry, no-duplicate, random or consistent-edges (not in the paper)",
+    )
     sp.add_argument("--no-fool", action="store_true", help="skip training the real-vs-generated PointNet (fool = null)")
-    sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)")
+    sp.add_argument(
+        "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
+    )
     common(sp)
     sp.set_defaults(run=cmd_evaluate)

@@ -25,8 +25,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
     p.add_argument("--version", action="version", version=f"spsm {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for add in (add_data, add_demo, add_modules, add_generate_and_evaluate, add_graphs_and_toy_data, add_partnet,
-                add_course):
+    for add in (
+        add_data,
+        add_demo,
+        add_modules,
+        add_generate_and_evaluate,
+        add_graphs_and_toy_data,
+        add_partnet,
+        add_course,
+    ):
         add(sub)
     return p
 

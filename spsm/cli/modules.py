@@ -16,12 +16,29 @@ def cmd_train(args) -> dict:
     from ..viz.still import plot_training_curves
 
     check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
-    module_names(args.module)            # an unknown module fails before anything loads
-    tc = TrainConfig(epochs=args.epochs, steps_per_epoch=args.steps, val_steps=args.val_steps, seed=args.seed,
-                     **({"lr": args.lr} if args.lr is not None else {}))
-    return per_category(args.category, lambda category: train_category(
-        category, args.out, args.module, tc, update=args.update, resume=args.resume, eval_steps=args.eval_steps,
-        data=args.data, progress=not args.quiet, plot_curves=plot_training_curves))
+    module_names(args.module)  # an unknown module fails before anything loads
+    tc = TrainConfig(
+        epochs=args.epochs,
+        steps_per_epoch=args.steps,
+        val_steps=args.val_steps,
+        seed=args.seed,
+        **({"lr": args.lr} if args.lr is not None else {}),
+    )
+    return per_category(
+        args.category,
+        lambda category: train_category(
+            category,
+            args.out,
+            args.module,
+            tc,
+            update=args.update,
+            resume=args.resume,
+            eval_steps=args.eval_steps,
+            data=args.data,
+            progress=not args.quiet,
+            plot_curves=plot_training_curves,
+        ),
+    )
 
 
 def cmd_eval_modules(args) -> dict:
@@ -29,8 +46,10 @@ def cmd_eval_modules(args) -> dict:
     from ..train.workflow import evaluate_checkpoint
 
     check_positive(eval_steps=args.eval_steps)
-    return per_category(args.category, lambda category: evaluate_checkpoint(
-        category, args.checkpoints, args.eval_steps, args.seed, data=args.data))
+    return per_category(
+        args.category,
+        lambda category: evaluate_checkpoint(category, args.checkpoints, args.eval_steps, args.seed, data=args.data),
+    )
 
 
 def add_modules(sub) -> None:
@@ -46,11 +65,17 @@ def add_modules(sub) -> None:
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
-    sp.add_argument("--update", action="store_true",
-                    help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules")
-    sp.add_argument("--resume", action="store_true",
-                    help="like --update, but --module continues from its weights in the checkpoint (a warm restart; "
-                         "use another --seed for fresh teacher-forcing steps)")
+    sp.add_argument(
+        "--update",
+        action="store_true",
+        help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules",
+    )
+    sp.add_argument(
+        "--resume",
+        action="store_true",
+        help="like --update, but --module continues from its weights in the checkpoint (a warm restart; "
+        "use another --seed for fresh teacher-forcing steps)",
+    )
     sp.add_argument("--lr", type=float, default=None, help=f"Adam's rate (default {defaults.lr})")
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
     common(sp)
@@ -58,11 +83,15 @@ def add_modules(sub) -> None:
 
     sp = sub.add_parser("eval-modules", help="module metrics (Attach Acc, Avg Rank, Edge Acc) of a checkpoint")
     sp.add_argument("--category", default="chair")
-    sp.add_argument("--checkpoints", default=None,
-                    help="folder with <category>/modules.pt (default: out/checkpoints if it exists, else the shipped ones)")
+    sp.add_argument(
+        "--checkpoints",
+        default=None,
+        help="folder with <category>/modules.pt (default: out/checkpoints if it exists, else the shipped ones)",
+    )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS)
-    sp.add_argument("--seed", type=int, default=EVAL_SEED,
-                    help="test steps of seed SEED + 2 (default: those spsm train scores)")
+    sp.add_argument(
+        "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
+    )
     sp.add_argument("--data", default=None)
     common(sp)
     sp.set_defaults(run=cmd_eval_modules)

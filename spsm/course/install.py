@@ -27,8 +27,10 @@ def course_files() -> list[Path]:
     files = sorted(source.glob("*.ipynb")) + [source / "sanitize.cfg"]
     missing = [f.name for f in files if not f.is_file()]
     if not files[:-1] or missing:
-        raise SpsmError(f"the packaged notebooks in {source} are incomplete (missing: "
-                        f"{', '.join(missing) or 'every notebook'}); reinstall spsm.")
+        raise SpsmError(
+            f"the packaged notebooks in {source} are incomplete (missing: "
+            f"{', '.join(missing) or 'every notebook'}); reinstall spsm."
+        )
     return files
 
 
@@ -42,8 +44,10 @@ def install_course(folder=DEFAULT_DIR, force: bool = False) -> dict:
     for f in files:
         target = folder / f.name
         if target.exists() and not force and target.read_bytes() != f.read_bytes():
-            raise CourseExists(f"{target} differs from the packaged {f.name} (an edited copy?); "
-                               "pass --force to overwrite it, or choose another folder.")
+            raise CourseExists(
+                f"{target} differs from the packaged {f.name} (an edited copy?); "
+                "pass --force to overwrite it, or choose another folder."
+            )
     copied, kept = [], []
     for f in files:
         target = folder / f.name

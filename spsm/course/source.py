@@ -47,7 +47,7 @@ class Source:
             from pygments import highlight
             from pygments.formatters import HtmlFormatter
             from pygments.lexers import PythonLexer
-        except ImportError:                             # plain listing without pygments
+        except ImportError:  # plain listing without pygments
             return f"<pre>{html.escape(repr(self))}</pre>"
         formatter = HtmlFormatter(linenos="inline", linenostart=self.first_line, noclasses=True, nobackground=True)
         return f"<p><code>{html.escape(self.header())}</code></p>" + highlight(self.text, PythonLexer(), formatter)
@@ -74,11 +74,14 @@ def show_source(obj, start: str | None = None, stop: str | None = None) -> Sourc
         path = Path(inspect.getsourcefile(obj)).resolve()
         lines, first = inspect.getsourcelines(obj)
     except (TypeError, OSError):
-        raise SpsmError(f"show_source: {obj!r} has no Python source to show (a function, method or class of "
-                        "spsm is expected).") from None
+        raise SpsmError(
+            f"show_source: {obj!r} has no Python source to show (a function, method or class of spsm is expected)."
+        ) from None
     if _PACKAGE not in path.parents:
-        raise SpsmError(f"show_source shows spsm's own code; {getattr(obj, '__qualname__', obj)!r} is defined "
-                        f"in {path.name}, outside the package.")
+        raise SpsmError(
+            f"show_source shows spsm's own code; {getattr(obj, '__qualname__', obj)!r} is defined "
+            f"in {path.name}, outside the package."
+        )
     lines = [line.rstrip("\n") for line in lines]
     begin, end = 0, len(lines)
     if start is not None:

@@ -70,12 +70,15 @@ def find(relative, data=None, what: str = "data file", make: str | None = None) 
     raise DataMissing(missing_message(f"{what} {relative}", folder, why, make))
 
 
-def missing_message(thing: str, folder: Path, why: str, make: str | None = None,
-                    first: str = "data= / --data DIR") -> str:
-    """"<thing> does not exist in <folder> (<why>); ..." with the lookup order and the fix.
+def missing_message(
+    thing: str, folder: Path, why: str, make: str | None = None, first: str = "data= / --data DIR"
+) -> str:
+    """ "<thing> does not exist in <folder> (<why>); ..." with the lookup order and the fix.
 
     ``first`` names the explicit folder of the lookup (the checkpoint commands take ``--checkpoints``).
     """
     fix = f"; or {make}" if make else ""
-    return (f"{thing} does not exist in {folder} ({why}); spsm looks in {first} first, "
-            f"then in the folder {ENV} names, then in its packaged data ({packaged_data()}){fix}.")
+    return (
+        f"{thing} does not exist in {folder} ({why}); spsm looks in {first} first, "
+        f"then in the folder {ENV} names, then in its packaged data ({packaged_data()}){fix}."
+    )

@@ -41,8 +41,12 @@ from .toy_io import hierarchy_tree
 
 HIERARCHY_FILE = "result_after_merging.json"
 # PartNet category -> (spsm category, text of PartNet's root node)
-CATEGORIES = {"Chair": ("chair", "chair"), "Table": ("table", "table"),
-              "StorageFurniture": ("storage", "storage_furniture"), "Lamp": ("lamp", "lamp")}
+CATEGORIES = {
+    "Chair": ("chair", "chair"),
+    "Table": ("table", "table"),
+    "StorageFurniture": ("storage", "storage_furniture"),
+    "Lamp": ("lamp", "lamp"),
+}
 # Supp. A: "For the chairs and tables dataset, we reject these inconsistent shapes."
 REJECT_INCONSISTENT = {"chair", "table"}
 
@@ -61,9 +65,9 @@ class Leaf:
     """One part of the finest level: a leaf node, or an inconsistent node kept whole."""
 
     label: str
-    parent: str            # semantic path of the parent node
+    parent: str  # semantic path of the parent node
     objs: tuple[str, ...]
-    node: str              # "'leg' (id 7)", for messages
+    node: str  # "'leg' (id 7)", for messages
 
 
 def read_hierarchy(folder) -> dict:
@@ -74,8 +78,11 @@ def read_hierarchy(folder) -> dict:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
-        raise PartNetError("malformed-json", f"{path} is not valid JSON (line {exc.lineno}, column "
-                           f"{exc.colno}: {exc.msg}); the file is malformed or truncated.") from None
+        raise PartNetError(
+            "malformed-json",
+            f"{path} is not valid JSON (line {exc.lineno}, column "
+            f"{exc.colno}: {exc.msg}); the file is malformed or truncated.",
+        ) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise PartNetError("malformed-json", f"{path} cannot be read ({type(exc).__name__}).") from None
     if isinstance(data, list) and len(data) == 1:
@@ -88,12 +95,14 @@ def read_hierarchy(folder) -> dict:
 
 def _check_node(node, path: Path, where: str) -> None:
     if not isinstance(node, dict) or not isinstance(node.get("text"), str):
-        raise PartNetError("malformed-json", f"{path}: {where} is not a node with a \"text\" name.")
+        raise PartNetError("malformed-json", f'{path}: {where} is not a node with a "text" name.')
     if "objs" in node and not (isinstance(node["objs"], list) and all(isinstance(o, str) for o in node["objs"])):
-        raise PartNetError("malformed-json", f"{path}: node {_node_name(node)} has \"objs\" that are not a list of names.")
+        raise PartNetError(
+            "malformed-json", f'{path}: node {_node_name(node)} has "objs" that are not a list of names.'
+        )
     children = node.get("children", [])
     if not isinstance(children, list):
-        raise PartNetError("malformed-json", f"{path}: node {_node_name(node)} has \"children\" that are not a list.")
+        raise PartNetError("malformed-json", f'{path}: node {_node_name(node)} has "children" that are not a list.')
     for i, child in enumerate(children):
         _check_node(child, path, f"child {i} of node {_node_name(node)}")
 
@@ -130,10 +139,13 @@ def finest_parts(root: dict, category: str, where: str = "shape") -> tuple[list[
         if children and own and own != below:
             if category in REJECT_INCONSISTENT:
                 only_own, only_leaves = sorted(own - below), sorted(below - own)
-                raise ShapeRejected("inconsistent", f"{where}: node {_node_name(node)} is not the union of its "
-                                    f"children (objs only in the node: {', '.join(only_own) or 'none'}; only in its "
-                                    f"children: {', '.join(only_leaves) or 'none'}); {category} shapes with such "
-                                    f"nodes are rejected (supp. A).")
+                raise ShapeRejected(
+                    "inconsistent",
+                    f"{where}: node {_node_name(node)} is not the union of its "
+                    f"children (objs only in the node: {', '.join(only_own) or 'none'}; only in its "
+                    f"children: {', '.join(only_leaves) or 'none'}); {category} shapes with such "
+                    f"nodes are rejected (supp. A).",
+                )
             kept += 1
             children = []
         if not children:
@@ -157,7 +169,7 @@ def read_obj(path: Path) -> trimesh.Trimesh:
         raise PartNetError("missing-obj", f"mesh file {path} is missing.")
     try:
         mesh = trimesh.load(path, file_type="obj", force="mesh", process=False)
-    except Exception as exc:   # trimesh raises index, value and parse errors alike
+    except Exception as exc:  # trimesh raises index, value and parse errors alike
         raise PartNetError("bad-mesh", f"mesh file {path} cannot be read ({type(exc).__name__}).") from None
     faces = np.asarray(mesh.faces)
     if len(mesh.vertices) == 0 or faces.ndim != 2 or len(faces) == 0:
@@ -167,8 +179,14 @@ def read_obj(path: Path) -> trimesh.Trimesh:
     return mesh
 
 
-def load_partnet_shape(folder, category: str, name: str | None = None,
-                       config: ExtractionConfig | None = None, *, details: dict | None = None) -> Shape:
+def load_partnet_shape(
+    folder,
+    category: str,
+    name: str | None = None,
+    config: ExtractionConfig | None = None,
+    *,
+    details: dict | None = None,
+) -> Shape:
     """The shape of one PartNet shape folder (``truth=None``), with the cheap filters applied.
 
     Raises ``PartNetError`` for an unreadable folder and ``ShapeRejected`` for the hierarchy and
@@ -184,12 +202,11 @@ def load_partnet_shape(folder, category: str, name: str | None = None,
         raise PartNetError("other-category", f"PartNet shape {folder} is a {root['text']!r}, not a {pn}.")
     leaves, parents, kept = finest_parts(root, ours, where=f"shape {name!r} ({folder / HIERARCHY_FILE})")
     check_part_count(name, len(leaves), config)
-    meshes = [trimesh.util.concatenate([read_obj(folder / "objs" / f"{o}.obj") for o in leaf.objs])
-              for leaf in leaves]
+    meshes = [trimesh.util.concatenate([read_obj(folder / "objs" / f"{o}.obj") for o in leaf.objs]) for leaf in leaves]
     lo = np.min([m.bounds[0] for m in meshes], 0)
     hi = np.max([m.bounds[1] for m in meshes], 0)
     shift = np.array([-(lo[0] + hi[0]) / 2, -lo[1], -(lo[2] + hi[2]) / 2])
-    for m in meshes:   # float32, as the file stores them, so a loaded shape is this very shape
+    for m in meshes:  # float32, as the file stores them, so a loaded shape is this very shape
         m.vertices = (np.asarray(m.vertices) + shift).astype(np.float32).astype(np.float64)
     try:
         shape = Shape.from_meshes(meshes, labels=[l.label for l in leaves], name=name, category=ours)
@@ -217,8 +234,9 @@ def read_split_lists(folder, category: str) -> dict[str, str]:
             records = json.loads(path.read_text(encoding="utf-8"))
             ids = [str(r["anno_id"]) for r in records]
         except (json.JSONDecodeError, TypeError, KeyError, UnicodeDecodeError):
-            raise PartNetError("malformed-json", f"split list {path} is not a JSON list of records with "
-                               f"\"anno_id\".") from None
+            raise PartNetError(
+                "malformed-json", f'split list {path} is not a JSON list of records with "anno_id".'
+            ) from None
         for a in ids:
             if a in out:
                 raise PartNetError("malformed-json", f"split list {path}: shape {a} is also in the {out[a]} list.")

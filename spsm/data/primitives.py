@@ -27,8 +27,22 @@ def rotation(rot_z: float, rot_y: float) -> np.ndarray:
 def _box(size):
     sx, sy, sz = np.asarray(size, float) / 2
     v = np.array([[x, y, z] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
-    f = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-                  [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    f = np.array(
+        [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+            [2, 3, 7],
+            [2, 7, 6],
+            [0, 2, 6],
+            [0, 6, 4],
+            [1, 5, 7],
+            [1, 7, 3],
+        ]
+    )
     return v, f
 
 
@@ -43,8 +57,7 @@ def _frustum(size):
     i = np.arange(n)
     j = (i + 1) % n
     side = np.concatenate([np.stack([i, n + j, j], 1), np.stack([i, n + i, n + j], 1)])
-    caps = np.concatenate([np.stack([np.full(n, 2 * n), i, j], 1),
-                           np.stack([np.full(n, 2 * n + 1), n + j, n + i], 1)])
+    caps = np.concatenate([np.stack([np.full(n, 2 * n), i, j], 1), np.stack([np.full(n, 2 * n + 1), n + j, n + i], 1)])
     return v, np.concatenate([side, caps])
 
 

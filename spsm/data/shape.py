@@ -69,7 +69,7 @@ class Shape:
     truth: GroundTruth | None = None
 
     @classmethod
-    def from_meshes(cls, meshes, labels=None, name: str = "", **kwargs) -> "Shape":
+    def from_meshes(cls, meshes, labels=None, name: str = "", **kwargs) -> Shape:
         """Build a shape from part meshes in world pose, checking that each one is usable."""
         meshes = list(meshes)
         if labels is not None and len(labels) != len(meshes):

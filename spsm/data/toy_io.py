@@ -13,22 +13,20 @@ import json
 from pathlib import Path
 
 import numpy as np
+import trimesh
 from tqdm.auto import tqdm
 
 from .._version import __version__
 from ..errors import DataFormatError, UnknownNameError
-import trimesh
-
 from .locate import find
 from .npz import offsets, read_npz, write_npz
-
 from .primitives import primitive_mesh
 from .shape import SYMMETRY_KINDS, GroundTruth, Part, Shape
 from .toy import CATEGORIES, DEFAULT_SEED, HIERARCHY, SPLIT_SIZES, SPLITS, generate_shape_record
 
-FORMAT_VERSION = 1          # primitives only: the toy files
-MESH_FORMAT_VERSION = 2     # format 1 plus the mesh block; written only when some part is a mesh
-MESH = 2                    # part_kind of a part stored as its own triangle mesh (real data)
+FORMAT_VERSION = 1  # primitives only: the toy files
+MESH_FORMAT_VERSION = 2  # format 1 plus the mesh block; written only when some part is a mesh
+MESH = 2  # part_kind of a part stored as its own triangle mesh (real data)
 
 
 def check_category(category: str) -> str:
@@ -44,22 +42,26 @@ def check_split(split: str) -> str:
 
 
 def _offsets32(counts) -> np.ndarray:
-    return offsets(counts).astype(np.int32)   # the toy format stores int32 offsets
+    return offsets(counts).astype(np.int32)  # the toy format stores int32 offsets
 
 
-def generate_category(category: str, seed: int = DEFAULT_SEED, sizes: dict | None = None,
-                      progress: bool = False) -> dict[str, np.ndarray]:
+def generate_category(
+    category: str, seed: int = DEFAULT_SEED, sizes: dict | None = None, progress: bool = False
+) -> dict[str, np.ndarray]:
     """All shapes of one category as the arrays of the file format (deterministic from ``seed``)."""
     check_category(category)
     sizes = dict(SPLIT_SIZES if sizes is None else sizes)
     splits = np.concatenate([np.full(sizes[s], i, np.int8) for i, s in enumerate(SPLITS)])
-    records = [generate_shape_record(category, i, seed)
-               for i in tqdm(range(len(splits)), desc=f"toy {category}", disable=not progress)]
+    records = [
+        generate_shape_record(category, i, seed)
+        for i in tqdm(range(len(splits)), desc=f"toy {category}", disable=not progress)
+    ]
     return _record_arrays(category, records, seed, splits)
 
 
-def _record_arrays(category: str, records: list[dict], seed, splits=None, hierarchy: dict | None = None,
-                   names: list[str] | None = None) -> dict[str, np.ndarray]:
+def _record_arrays(
+    category: str, records: list[dict], seed, splits=None, hierarchy: dict | None = None, names: list[str] | None = None
+) -> dict[str, np.ndarray]:
     """The arrays of the file format for shape records (a record may carry ``meshes``, see below).
 
     ``hierarchy`` maps node -> parent node (the toy hierarchy by default); ``names`` and records
@@ -74,10 +76,18 @@ def _record_arrays(category: str, records: list[dict], seed, splits=None, hierar
     families = sorted({r["family"] for r in records})
     groups = [g for r in records for g in r["groups"]]
     has_mesh = any(MESH in r["kinds"] for r in records)
-    meta = {"format": MESH_FORMAT_VERSION if has_mesh else FORMAT_VERSION, "spsm": __version__,
-            "category": category, "seed": seed,
-            "splits": list(SPLITS), "labels": labels, "nodes": nodes, "families": families,
-            "symmetry_kinds": list(SYMMETRY_KINDS), "hierarchy": hierarchy}
+    meta = {
+        "format": MESH_FORMAT_VERSION if has_mesh else FORMAT_VERSION,
+        "spsm": __version__,
+        "category": category,
+        "seed": seed,
+        "splits": list(SPLITS),
+        "labels": labels,
+        "nodes": nodes,
+        "families": families,
+        "symmetry_kinds": list(SYMMETRY_KINDS),
+        "hierarchy": hierarchy,
+    }
     if names is not None:
         meta["names"] = list(names)
     if not all(r.get("truth", True) for r in records):
@@ -134,8 +144,9 @@ def write_category(arrays: dict[str, np.ndarray], path) -> Path:
     return write_npz(arrays, path)
 
 
-def regenerate_category(category: str, folder, seed: int = DEFAULT_SEED, write: bool = False,
-                        progress: bool = False) -> dict:
+def regenerate_category(
+    category: str, folder, seed: int = DEFAULT_SEED, write: bool = False, progress: bool = False
+) -> dict:
     """Generate a category from ``seed``; write it to ``folder`` or check it against the file there."""
     arrays = generate_category(category, seed=seed, progress=progress)
     path = Path(folder) / f"{category}.npz"
@@ -153,8 +164,10 @@ def read_category(path) -> dict[str, np.ndarray]:
     arrays = read_npz(path, "data file", "write it with `spsm toy-data --write` or `spsm partnet`")
     meta = arrays["meta"]
     if meta.get("format") not in (FORMAT_VERSION, MESH_FORMAT_VERSION):
-        raise DataFormatError(f"data file {path} has format {meta.get('format')}, this spsm reads "
-                              f"{FORMAT_VERSION} and {MESH_FORMAT_VERSION}.")
+        raise DataFormatError(
+            f"data file {path} has format {meta.get('format')}, this spsm reads "
+            f"{FORMAT_VERSION} and {MESH_FORMAT_VERSION}."
+        )
     return arrays
 
 
@@ -180,12 +193,15 @@ def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
         counters[sp] = counters.get(sp, -1) + 1
         if wanted is not None and sp != wanted:
             continue
-        parts = [Part(_part_mesh(arrays, p), labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
-                 for p in range(ps[s], ps[s + 1])]
-        contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s]:cs[s + 1]]]
-        groups = [(SYMMETRY_KINDS[arrays["group_kind"][g]],
-                   tuple(int(v) for v in arrays["group_members"][ms[g]:ms[g + 1]]))
-                  for g in range(gs[s], gs[s + 1])]
+        parts = [
+            Part(_part_mesh(arrays, p), labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
+            for p in range(ps[s], ps[s + 1])
+        ]
+        contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s] : cs[s + 1]]]
+        groups = [
+            (SYMMETRY_KINDS[arrays["group_kind"][g]], tuple(int(v) for v in arrays["group_members"][ms[g] : ms[g + 1]]))
+            for g in range(gs[s], gs[s + 1])
+        ]
         tree = hierarchy_tree(sorted({p.parent for p in parts}), hierarchy)
         name = meta["names"][s] if "names" in meta else f"{category}-{meta['splits'][sp]}-{counters[sp]:04d}"
         truth = GroundTruth(families[arrays["family"][s]], groups, contacts) if with_truth else None
@@ -197,10 +213,11 @@ def _part_mesh(arrays: dict, p: int) -> trimesh.Trimesh:
     kind = int(arrays["part_kind"][p])
     if kind != MESH:
         return primitive_mesh(kind, arrays["part_params"][p])
-    v0, v1 = arrays["mesh_vertex_start"][p:p + 2]
-    f0, f1 = arrays["mesh_face_start"][p:p + 2]
-    return trimesh.Trimesh(vertices=arrays["mesh_vertices"][v0:v1].astype(np.float64),
-                           faces=arrays["mesh_faces"][f0:f1], process=False)
+    v0, v1 = arrays["mesh_vertex_start"][p : p + 2]
+    f0, f1 = arrays["mesh_face_start"][p : p + 2]
+    return trimesh.Trimesh(
+        vertices=arrays["mesh_vertices"][v0:v1].astype(np.float64), faces=arrays["mesh_faces"][f0:f1], process=False
+    )
 
 
 def toy_shape(category: str, index: int, seed: int = DEFAULT_SEED) -> Shape:

@@ -7,10 +7,17 @@ method's row), ``nearest.py`` (nearest dataset shape, Fig. 8), ``paper.py`` (the
 ``python -m spsm.evaluation`` retrains the shipped classifier and prints the ground-truth row.
 """
 
-from .classifiers import (CATEGORY_CHECKPOINT, Classifier, PointNetConfig, load_category_classifier,
-                          train_category_classifier, train_realism_classifier, write_category_classifier)
-from .frechet import frechet_distance
 from ..geometry import chamfer
+from .classifiers import (
+    CATEGORY_CHECKPOINT,
+    Classifier,
+    PointNetConfig,
+    load_category_classifier,
+    train_category_classifier,
+    train_realism_classifier,
+    write_category_classifier,
+)
+from .frechet import frechet_distance
 from .nearest import Neighbour, distance_matrix, nearest_shapes
 from .novelty import multi_source, novelty, structure_key
 from .paper import PAPER_TABLE1, PAPER_TABLE2, paper_row
@@ -20,10 +27,36 @@ from .stability import StabilityConfig, is_stable, stability_checks
 from .table import evaluate_shapes, ground_truth_row, markdown_table, rounded
 
 __all__ = [
-    "CATEGORY_CHECKPOINT", "Classifier", "EvalShape", "Neighbour", "PAPER_TABLE1", "PAPER_TABLE2", "PointNetConfig", "RootConfig",
-    "StabilityConfig", "as_eval_shape", "as_eval_shapes", "chamfer", "contact_pairs", "distance_matrix",
-    "evaluate_shapes", "frechet_distance", "ground_truth_row", "is_rooted", "is_stable", "load_category_classifier",
-    "markdown_table", "multi_source", "nearest_shapes", "novelty", "paper_row", "root_check", "rounded",
-    "stability_checks", "structure_key", "train_category_classifier", "train_realism_classifier",
+    "CATEGORY_CHECKPOINT",
+    "Classifier",
+    "EvalShape",
+    "Neighbour",
+    "PAPER_TABLE1",
+    "PAPER_TABLE2",
+    "PointNetConfig",
+    "RootConfig",
+    "StabilityConfig",
+    "as_eval_shape",
+    "as_eval_shapes",
+    "chamfer",
+    "contact_pairs",
+    "distance_matrix",
+    "evaluate_shapes",
+    "frechet_distance",
+    "ground_truth_row",
+    "is_rooted",
+    "is_stable",
+    "load_category_classifier",
+    "markdown_table",
+    "multi_source",
+    "nearest_shapes",
+    "novelty",
+    "paper_row",
+    "root_check",
+    "rounded",
+    "stability_checks",
+    "structure_key",
+    "train_category_classifier",
+    "train_realism_classifier",
     "write_category_classifier",
 ]

@@ -24,7 +24,9 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("classifier", help="retrain the shipped category PointNet")
     c.add_argument("--write", action="store_true", help="write the checkpoint (default: train and report only)")
-    c.add_argument("--out", default=None, help="checkpoint path (default: checkpoints/pointnet-category.pt of the data folder)")
+    c.add_argument(
+        "--out", default=None, help="checkpoint path (default: checkpoints/pointnet-category.pt of the data folder)"
+    )
     c.add_argument("--epochs", type=int, default=None)
     c.add_argument("--seed", type=int, default=0)
     g = sub.add_parser("ground-truth", help="the ground-truth row of Table 1")
@@ -34,7 +36,7 @@ def main(argv=None) -> int:
         sp.add_argument("--json", action="store_true")
         sp.add_argument("--quiet", action="store_true")
     args = p.parse_args(argv)
-    torch.set_num_threads(1)       # bit-identical training, and fair to a shared machine
+    torch.set_num_threads(1)  # bit-identical training, and fair to a shared machine
     start = time.perf_counter()
     try:
         if args.command == "classifier":

@@ -25,8 +25,8 @@ import torch
 import torch.nn.functional as F
 from tqdm.auto import tqdm
 
-from ..data.toy import CATEGORIES
 from ..data.locate import data_path, find
+from ..data.toy import CATEGORIES
 from ..errors import SpsmError
 from ..metrics.protocol import split_seed
 from ..nn.checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
@@ -40,14 +40,14 @@ REAL, GENERATED = 0, 1
 
 @dataclass(frozen=True)
 class PointNetConfig:
-    points: int = 512            # points per cloud the network sees
+    points: int = 512  # points per cloud the network sees
     widths: tuple = (32, 64, 128)
-    feature: int = 64            # width of the penultimate layer (FD's features)
+    feature: int = 64  # width of the penultimate layer (FD's features)
     epochs: int = 20
     batch: int = 32
     lr: float = 1e-3
-    scale_jitter: float = 0.1    # training augmentation: per-axis scale in [1 - s, 1 + s]
-    noise: float = 0.01          # training augmentation: Gaussian jitter of each point
+    scale_jitter: float = 0.1  # training augmentation: per-axis scale in [1 - s, 1 + s]
+    noise: float = 0.01  # training augmentation: Gaussian jitter of each point
     seed: int = 0
 
     def to_dict(self) -> dict:
@@ -59,7 +59,9 @@ class PointNetConfig:
 class Classifier:
     """A trained PointNet with its class names and the config it was trained with."""
 
-    def __init__(self, model: PointNet, classes: list[str], config: PointNetConfig, kind: str, info: dict | None = None):
+    def __init__(
+        self, model: PointNet, classes: list[str], config: PointNetConfig, kind: str, info: dict | None = None
+    ):
         self.model = model.eval()
         self.classes = list(classes)
         self.config = config
@@ -72,7 +74,7 @@ class Classifier:
 
     @torch.no_grad()
     def _batched(self, clouds: torch.Tensor, fn) -> torch.Tensor:
-        return torch.cat([fn(clouds[i:i + 64]) for i in range(0, len(clouds), 64)])
+        return torch.cat([fn(clouds[i : i + 64]) for i in range(0, len(clouds), 64)])
 
     def features(self, shapes, seed: int = 0) -> np.ndarray:
         """(n, feature) penultimate activations; shape k is sampled with seed ``seed + k``."""
@@ -98,8 +100,10 @@ class Classifier:
 
     def _need_realism(self):
         if self.kind != "pointnet-realism":
-            raise SpsmError(f"this is a {self.kind} classifier; Fool needs a real-vs-generated one "
-                            f"(spsm.evaluation.train_realism_classifier).")
+            raise SpsmError(
+                f"this is a {self.kind} classifier; Fool needs a real-vs-generated one "
+                f"(spsm.evaluation.train_realism_classifier)."
+            )
 
     # ---- files
     def save(self, path) -> Path:
@@ -107,12 +111,14 @@ class Classifier:
         return save_checkpoint(path, {"pointnet": self.model.state_dict()}, config, extra=self.info)
 
     @classmethod
-    def load(cls, path, kind: str | None = None) -> "Classifier":
+    def load(cls, path, kind: str | None = None) -> Classifier:
         payload = load_checkpoint(path)
         cfg = dict(payload["config"])
         found = cfg.pop("kind", None)
         if found not in ("pointnet-category", "pointnet-realism") or (kind is not None and found != kind):
-            raise CheckpointError(f"checkpoint {path} holds {found or 'no classifier'}, not a {kind or 'PointNet classifier'}.")
+            raise CheckpointError(
+                f"checkpoint {path} holds {found or 'no classifier'}, not a {kind or 'PointNet classifier'}."
+            )
         classes = cfg.pop("classes")
         cfg["widths"] = tuple(cfg["widths"])
         config = PointNetConfig(**cfg)
@@ -132,9 +138,17 @@ def _augment(clouds: torch.Tensor, config: PointNetConfig, gen: torch.Generator)
     return x / x.norm(dim=2).amax(1)[:, None, None]
 
 
-def fit_pointnet(clouds: np.ndarray, labels: np.ndarray, classes: list[str], config: PointNetConfig,
-                 val_clouds: np.ndarray | None = None, val_labels: np.ndarray | None = None,
-                 kind: str = "pointnet-category", progress: bool = True, desc: str = "pointnet") -> Classifier:
+def fit_pointnet(
+    clouds: np.ndarray,
+    labels: np.ndarray,
+    classes: list[str],
+    config: PointNetConfig,
+    val_clouds: np.ndarray | None = None,
+    val_labels: np.ndarray | None = None,
+    kind: str = "pointnet-category",
+    progress: bool = True,
+    desc: str = "pointnet",
+) -> Classifier:
     """Train a PointNet on (M, P, 3) clouds, P >= ``config.points``; keep the best validation epoch
     (highest accuracy, then lowest loss).
 
@@ -160,7 +174,7 @@ def fit_pointnet(clouds: np.ndarray, labels: np.ndarray, classes: list[str], con
         order = torch.randperm(len(x_all), generator=gen)
         total = 0.0
         for i in range(0, len(order), config.batch):
-            b = order[i:i + config.batch]
+            b = order[i : i + config.batch]
             loss = F.cross_entropy(model(_augment(x_all[b], config, gen)), y_all[b], weight=weight)
             opt.zero_grad()
             loss.backward()
@@ -171,13 +185,18 @@ def fit_pointnet(clouds: np.ndarray, labels: np.ndarray, classes: list[str], con
             with torch.no_grad():
                 logits = model(xv)
             acc = float(100.0 * (logits.argmax(1) == yv).float().mean())
-            score = (acc, -float(F.cross_entropy(logits, yv, weight=weight)))   # ties: lower validation loss
+            score = (acc, -float(F.cross_entropy(logits, yv, weight=weight)))  # ties: lower validation loss
         else:
             acc, score = float("nan"), (float(epoch), 0.0)
         has_val = val_clouds is not None
-        history.append({"epoch": epoch + 1, "loss": round(total / len(order), 4),
-                        "val_accuracy": round(acc, 2) if has_val else None,
-                        "val_loss": round(-score[1], 4) if has_val else None})
+        history.append(
+            {
+                "epoch": epoch + 1,
+                "loss": round(total / len(order), 4),
+                "val_accuracy": round(acc, 2) if has_val else None,
+                "val_loss": round(-score[1], 4) if has_val else None,
+            }
+        )
         bar.set_postfix(loss=f"{total / len(order):.3f}", val=f"{acc:.1f}")
         if best is None or score > best_score:
             best, best_score, best_acc, best_epoch = copy.deepcopy(model.state_dict()), score, acc, epoch + 1
@@ -190,7 +209,9 @@ def fit_pointnet(clouds: np.ndarray, labels: np.ndarray, classes: list[str], con
     return Classifier(model, classes, config, kind, info)
 
 
-def train_category_classifier(config: PointNetConfig = PointNetConfig(), root=None, progress: bool = True) -> Classifier:
+def train_category_classifier(
+    config: PointNetConfig = PointNetConfig(), root=None, progress: bool = True
+) -> Classifier:
     """The category classifier from the toy train splits (validation: the val splits), with test accuracy."""
     from ..data.toy_io import load_toy
 
@@ -213,8 +234,9 @@ def train_category_classifier(config: PointNetConfig = PointNetConfig(), root=No
     return model
 
 
-def write_category_classifier(path=None, config: PointNetConfig = PointNetConfig(),
-                              progress: bool = True) -> tuple[Path, dict]:
+def write_category_classifier(
+    path=None, config: PointNetConfig = PointNetConfig(), progress: bool = True
+) -> tuple[Path, dict]:
     """Retrain the shipped category classifier from its seed and write it (by default over the data
     folder's ``checkpoints/pointnet-category.pt``); returns (path, info)."""
     model = train_category_classifier(config, progress=progress)
@@ -224,13 +246,22 @@ def write_category_classifier(path=None, config: PointNetConfig = PointNetConfig
 def load_category_classifier(path=None) -> Classifier:
     """The shipped category classifier (found by ``spsm.data.locate``), or the one at ``path``."""
     if path is None:
-        path = find(CATEGORY_CHECKPOINT, what="category classifier",
-                    make="retrain it with `python -m spsm.evaluation classifier --write`")
+        path = find(
+            CATEGORY_CHECKPOINT,
+            what="category classifier",
+            make="retrain it with `python -m spsm.evaluation classifier --write`",
+        )
     return Classifier.load(path, "pointnet-category")
 
 
-def train_realism_classifier(real_shapes, generated_shapes, config: PointNetConfig = PointNetConfig(),
-                             val_real=None, val_generated=None, progress: bool = True) -> Classifier:
+def train_realism_classifier(
+    real_shapes,
+    generated_shapes,
+    config: PointNetConfig = PointNetConfig(),
+    val_real=None,
+    val_generated=None,
+    progress: bool = True,
+) -> Classifier:
     """A real-vs-generated PointNet for one category (class 0 "real", 1 "generated").
 
     ``real_shapes``: dataset shapes (normally the category's train split); ``generated_shapes``:
@@ -243,7 +274,8 @@ def train_realism_classifier(real_shapes, generated_shapes, config: PointNetConf
     xv = yv = None
     if val_real is not None and val_generated is not None:
         vr, vg = as_eval_shapes(val_real), as_eval_shapes(val_generated)
-        xv = np.concatenate([point_clouds(vr, config.points, config.seed + 1),
-                             point_clouds(vg, config.points, config.seed + 500_001)])
+        xv = np.concatenate(
+            [point_clouds(vr, config.points, config.seed + 1), point_clouds(vg, config.points, config.seed + 500_001)]
+        )
         yv = np.array([REAL] * len(vr) + [GENERATED] * len(vg))
     return fit_pointnet(x, y, ["real", "generated"], config, xv, yv, "pointnet-realism", progress, "realism PointNet")

@@ -23,12 +23,12 @@ def frechet_distance(a: np.ndarray, b: np.ndarray, eps: float = 1e-6) -> float:
         raise SpsmError(f"FD needs two (n, d) feature sets with the same d and n >= 2; got {a.shape} and {b.shape}.")
     mu_a, mu_b = a.mean(0), b.mean(0)
     s_a, s_b = np.cov(a, rowvar=False), np.cov(b, rowvar=False)
-    with warnings.catch_warnings():          # fewer shapes than feature dimensions: singular, as expected
+    with warnings.catch_warnings():  # fewer shapes than feature dimensions: singular, as expected
         warnings.simplefilter("ignore", linalg.LinAlgWarning)
         root = linalg.sqrtm(s_a @ s_b)
-        if not np.isfinite(root).all():      # nudge both diagonals (as FID's reference code does)
+        if not np.isfinite(root).all():  # nudge both diagonals (as FID's reference code does)
             off = eps * np.eye(len(s_a))
             root = linalg.sqrtm((s_a + off) @ (s_b + off))
-    root = np.real(root)                     # imaginary parts are numerical noise
+    root = np.real(root)  # imaginary parts are numerical noise
     diff = mu_a - mu_b
     return float(max(diff @ diff + np.trace(s_a) + np.trace(s_b) - 2.0 * np.trace(root), 0.0))

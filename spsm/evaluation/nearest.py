@@ -37,8 +37,9 @@ class Neighbour:
     rank: int = 0
 
 
-def distance_matrix(shapes, candidates, by: str = "chamfer", classifier=None, points: int = 1024,
-                    seed: int = 0) -> np.ndarray:
+def distance_matrix(
+    shapes, candidates, by: str = "chamfer", classifier=None, points: int = 1024, seed: int = 0
+) -> np.ndarray:
     """(len(shapes), len(candidates)) distances by ``"chamfer"`` or ``"features"``."""
     if by not in DISTANCES:
         raise SpsmError(f"unknown distance {by!r}; choose one of {', '.join(DISTANCES)}.")
@@ -62,8 +63,9 @@ def distance_matrix(shapes, candidates, by: str = "chamfer", classifier=None, po
     return out
 
 
-def nearest_shapes(shapes, candidates, by: str = "chamfer", k: int = 1, classifier=None, points: int = 1024,
-                   seed: int = 0) -> list[list[Neighbour]]:
+def nearest_shapes(
+    shapes, candidates, by: str = "chamfer", k: int = 1, classifier=None, points: int = 1024, seed: int = 0
+) -> list[list[Neighbour]]:
     """For each of ``shapes``, its ``k`` nearest ``candidates`` (closest first).
 
     ``shapes`` and ``candidates``: anything ``as_eval_shape`` takes (generated results, assembled

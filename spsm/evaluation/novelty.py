@@ -34,7 +34,7 @@ def structure_key(labels, contacts) -> str:
     rounds = [sorted(colours)]
     for _ in range(n):
         new = [_h(colours[i] + "|" + ",".join(sorted(colours[k] for k in nbrs[i]))) for i in range(n)]
-        stable = len(set(new)) == len(set(colours))    # no class split: later rounds add nothing
+        stable = len(set(new)) == len(set(colours))  # no class split: later rounds add nothing
         colours = new
         rounds.append(sorted(colours))
         if stable:
@@ -44,7 +44,7 @@ def structure_key(labels, contacts) -> str:
 
 def shape_key(shape) -> str:
     """The structure key of an ``EvalShape`` or a ``SlotGraph``."""
-    if hasattr(shape, "part_labels"):                     # a SlotGraph
+    if hasattr(shape, "part_labels"):  # a SlotGraph
         return structure_key(shape.part_labels, shape.contacts)
     return structure_key(shape.labels, shape.structure_contacts())
 

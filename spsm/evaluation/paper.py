@@ -39,8 +39,12 @@ PAPER_TABLE1: dict[str, dict[str, dict]] = {}
 for _c, _m, *_v in _ROWS:
     PAPER_TABLE1.setdefault(_c, {})[_m] = dict(zip(PAPER_COLUMNS, _v))
 
-PAPER_NAME = {"ours": "Ours", "no-symmetry": "Ours (no symmetry)", "no-duplicate": "Ours (no duplicate)",
-              "ground-truth": "Ground Truth"}
+PAPER_NAME = {
+    "ours": "Ours",
+    "no-symmetry": "Ours (no symmetry)",
+    "no-duplicate": "Ours (no duplicate)",
+    "ground-truth": "Ground Truth",
+}
 """Our method keys -> the paper's row names (the paper has no random-retrieval row)."""
 
 
@@ -52,8 +56,10 @@ def paper_row(category: str, method: str) -> dict | None:
 
 def paper_markdown(categories=None) -> str:
     """The paper's Table 1 as Markdown (all its rows, including the baselines we do not run)."""
-    lines = ["| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for category, rows in PAPER_TABLE1.items():
         if categories is not None and category not in categories:
             continue
@@ -68,8 +74,10 @@ def side_by_side_markdown(results: dict) -> str:
 
     ``results``: category -> method key -> row (as ``benchmarks/results/table.json``).
     """
-    lines = ["| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
 
     def cell(v):
         return "-" if v is None else f"{v:.1f}"

@@ -27,10 +27,10 @@ from ..geometry import box_gap
 
 @dataclass(frozen=True)
 class RootConfig:
-    tolerance: float = 0.02      # contact tolerance, share of the shape's bounding-box diagonal (ShapeAssembly)
-    spacing: float = 0.5         # sample spacing on each surface, share of the tolerance
-    min_points: int = 32         # per part
-    max_points: int = 20000      # per part
+    tolerance: float = 0.02  # contact tolerance, share of the shape's bounding-box diagonal (ShapeAssembly)
+    spacing: float = 0.5  # sample spacing on each surface, share of the tolerance
+    min_points: int = 32  # per part
+    max_points: int = 20000  # per part
     seed: int = 0
 
 
@@ -42,7 +42,7 @@ def contact_tolerance(meshes, config: RootConfig = RootConfig()) -> float:
 
 
 def _surface_points(mesh: trimesh.Trimesh, spacing: float, config: RootConfig) -> np.ndarray:
-    count = int(np.clip(np.ceil(mesh.area / spacing ** 2), config.min_points, config.max_points))
+    count = int(np.clip(np.ceil(mesh.area / spacing**2), config.min_points, config.max_points))
     points, _ = trimesh.sample.sample_surface(mesh, count, seed=config.seed)
     return np.concatenate([np.asarray(points, float), np.asarray(mesh.vertices, float)])
 
@@ -51,7 +51,7 @@ def _inside_hull(point: np.ndarray, vertices: np.ndarray) -> bool:
     """Whether ``point`` lies in the convex hull of ``vertices`` (a part's hull stands in for the part)."""
     try:
         eq = ConvexHull(vertices).equations
-    except Exception:      # flat or degenerate part: it has no inside
+    except Exception:  # flat or degenerate part: it has no inside
         return False
     return bool((eq[:, :3] @ point + eq[:, 3] <= 1e-9).all())
 
@@ -75,7 +75,7 @@ def contact_pairs(meshes, config: RootConfig = RootConfig(), tol: float | None =
     for i in range(len(meshes)):
         for j in range(i + 1, len(meshes)):
             if box_gap(boxes[i], boxes[j]) > tol:
-                continue                     # boxes apart: the parts are too
+                continue  # boxes apart: the parts are too
             ti, tj = tree(i), tree(j)
             small, big = (i, tj) if len(points[i]) <= len(points[j]) else (j, ti)
             d, _ = big.query(points[small], k=1, distance_upper_bound=tol)
@@ -84,8 +84,11 @@ def contact_pairs(meshes, config: RootConfig = RootConfig(), tol: float | None =
                 continue
             # no surface within tol: still in contact if one part sits wholly inside the other
             for a, b in ((i, j), (j, i)):
-                if (boxes[a][0] >= boxes[b][0] - tol).all() and (boxes[a][1] <= boxes[b][1] + tol).all() \
-                        and _inside_hull(np.asarray(meshes[a].vertices[0], float), np.asarray(meshes[b].vertices, float)):
+                if (
+                    (boxes[a][0] >= boxes[b][0] - tol).all()
+                    and (boxes[a][1] <= boxes[b][1] + tol).all()
+                    and _inside_hull(np.asarray(meshes[a].vertices[0], float), np.asarray(meshes[b].vertices, float))
+                ):
                     pairs.append((i, j))
                     break
     return pairs
@@ -94,8 +97,8 @@ def contact_pairs(meshes, config: RootConfig = RootConfig(), tol: float | None =
 @dataclass
 class RootResult:
     rooted: bool
-    grounded: list[int]          # parts standing on the ground
-    unreached: list[int]         # parts with no contact path to the ground
+    grounded: list[int]  # parts standing on the ground
+    unreached: list[int]  # parts with no contact path to the ground
     contacts: list[tuple[int, int]]
     tolerance: float
 

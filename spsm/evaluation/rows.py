@@ -33,12 +33,24 @@ def method_options(method: str) -> dict:
     """Keyword options of ``GenerationModel.run`` that make up a method."""
     if method not in METHODS:
         raise SpsmError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}.")
-    return {"ours": {}, "no-symmetry": {"symmetry": False}, "no-duplicate": {"duplicates": False},
-            "random": {"retrieval": "random"}, "consistent-edges": {"consistent_edges": True}}[method]
+    return {
+        "ours": {},
+        "no-symmetry": {"symmetry": False},
+        "no-duplicate": {"duplicates": False},
+        "random": {"retrieval": "random"},
+        "consistent-edges": {"consistent_edges": True},
+    }[method]
 
 
-def evaluate_method(category: str, method: str = "ours", n: int = 50, seed: int = 0, model=None,
-                    fool: bool = True, progress: bool = False) -> dict:
+def evaluate_method(
+    category: str,
+    method: str = "ours",
+    n: int = 50,
+    seed: int = 0,
+    model=None,
+    fool: bool = True,
+    progress: bool = False,
+) -> dict:
     """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
 
     The row has ``root, stab, fool, fd, parts, novel`` (0-100 where a share) and the generation
@@ -58,5 +70,11 @@ def evaluate_method(category: str, method: str = "ours", n: int = 50, seed: int 
     if fool and len(report.shapes) > 1:
         realism = train_realism_classifier(load_toy(category, "train"), report.shapes, REALISM, progress=progress)
     row = evaluate_shapes(category, report.shapes, realism=realism, seed=seed, progress=progress)
-    return {**row, "method": method, "attempts": report.attempts, "accepted": report.accepted,
-            "rejected": report.rejected, "generate_s": round(generate_s, 1)}
+    return {
+        **row,
+        "method": method,
+        "attempts": report.attempts,
+        "accepted": report.accepted,
+        "rejected": report.rejected,
+        "generate_s": round(generate_s, 1),
+    }

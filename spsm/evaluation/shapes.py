@@ -27,8 +27,8 @@ class EvalShape:
 
     meshes: list[trimesh.Trimesh]
     labels: list[str]
-    contacts: list[tuple[int, int]] | None = None     # sorted (i, j), i < j; None = not known
-    sources: list[tuple[str, int]] | None = None      # (source shape name, part index there)
+    contacts: list[tuple[int, int]] | None = None  # sorted (i, j), i < j; None = not known
+    sources: list[tuple[str, int]] | None = None  # (source shape name, part index there)
     name: str = ""
     _shape: Shape | None = field(default=None, repr=False)  # to extract contacts lazily
 
@@ -61,7 +61,7 @@ def _contacts_of(s: EvalShape) -> list[tuple[int, int]]:
         try:
             return list(extract_slot_graph(s._shape).contacts)
         except ShapeRejected:
-            pass    # e.g. a disconnected shape: fall back to the geometric contacts Root uses
+            pass  # e.g. a disconnected shape: fall back to the geometric contacts Root uses
     from .root import contact_pairs
 
     return contact_pairs(s.meshes)
@@ -83,18 +83,28 @@ def as_eval_shape(item, graph=None) -> EvalShape:
         contacts = None
         if graph is not None:
             if graph.num_parts != item.num_parts:
-                raise SpsmError(f"shape {item.name!r}: its graph has {graph.num_parts} parts, "
-                                f"the shape {item.num_parts}.")
+                raise SpsmError(
+                    f"shape {item.name!r}: its graph has {graph.num_parts} parts, the shape {item.num_parts}."
+                )
             contacts = list(graph.contacts)
-        return EvalShape(item.meshes, [p.label for p in item.parts], contacts,
-                         [(item.name, i) for i in range(item.num_parts)], item.name, _shape=item)
+        return EvalShape(
+            item.meshes,
+            [p.label for p in item.parts],
+            contacts,
+            [(item.name, i) for i in range(item.num_parts)],
+            item.name,
+            _shape=item,
+        )
     assembled = getattr(item, "assembled", item)
     if hasattr(assembled, "part_meshes") and hasattr(assembled, "graph"):
         g = assembled.graph
-        return EvalShape(list(assembled.part_meshes), list(g.part_labels), list(g.contacts),
-                         list(g.part_sources), g.name)
-    raise SpsmError(f"cannot evaluate a {type(item).__name__}: expected an spsm.Shape, an AssembledShape, "
-                    f"a result with .assembled, or an EvalShape.")
+        return EvalShape(
+            list(assembled.part_meshes), list(g.part_labels), list(g.contacts), list(g.part_sources), g.name
+        )
+    raise SpsmError(
+        f"cannot evaluate a {type(item).__name__}: expected an spsm.Shape, an AssembledShape, "
+        f"a result with .assembled, or an EvalShape."
+    )
 
 
 def as_eval_shapes(items, graphs=None) -> list[EvalShape]:

@@ -47,18 +47,19 @@ from .root import RootConfig, is_rooted
 _TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 # the push directions: the axes and diagonals of the y-up shape's ground plane, in pybullet's frame
 _DIRECTIONS = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+z": (0.0, -1.0, 0.0), "-z": (0.0, 1.0, 0.0)}
-_DIRECTIONS.update({a + b: tuple(np.add(_DIRECTIONS[a], _DIRECTIONS[b]) / np.sqrt(2))
-                    for a in ("+x", "-x") for b in ("+z", "-z")})
+_DIRECTIONS.update(
+    {a + b: tuple(np.add(_DIRECTIONS[a], _DIRECTIONS[b]) / np.sqrt(2)) for a in ("+x", "-x") for b in ("+z", "-z")}
+)
 
 
 @dataclass(frozen=True)
 class StabilityConfig:
-    push: float = 0.1            # horizontal force at the centre of mass, share of the shape's weight
-    push_steps: int = 60         # 0.25 s at 240 Hz
-    settle_steps: int = 120      # 0.5 s under gravity alone, before any push
-    release_steps: int = 240     # 1 s free after the push
-    drift: float = 0.025         # centre-of-mass displacement limit, share of the shape's height (ShapeAssembly)
-    tilt_degrees: float = 10.0   # rotation limit
+    push: float = 0.1  # horizontal force at the centre of mass, share of the shape's weight
+    push_steps: int = 60  # 0.25 s at 240 Hz
+    settle_steps: int = 120  # 0.5 s under gravity alone, before any push
+    release_steps: int = 240  # 1 s free after the push
+    drift: float = 0.025  # centre-of-mass displacement limit, share of the shape's height (ShapeAssembly)
+    tilt_degrees: float = 10.0  # rotation limit
     friction: float = 0.5
     gravity: float = 9.81
     time_step: float = 1.0 / 240.0
@@ -74,10 +75,10 @@ class StabilityConfig:
 @dataclass
 class StabilityResult:
     stable: bool
-    reason: str                  # "stable", "not-rooted", "tipped", "drifted"
-    direction: str = ""          # the push that failed it ("" when settling did, or when stable)
-    tilt_degrees: float = 0.0    # the worst over all pushes
-    drift: float = 0.0           # the worst centre-of-mass displacement, share of the height
+    reason: str  # "stable", "not-rooted", "tipped", "drifted"
+    direction: str = ""  # the push that failed it ("" when settling did, or when stable)
+    tilt_degrees: float = 0.0  # the worst over all pushes
+    drift: float = 0.0  # the worst centre-of-mass displacement, share of the height
 
 
 def _mass_properties(hulls):
@@ -86,8 +87,10 @@ def _mass_properties(hulls):
     com = (vols[:, None] * coms).sum(0) / vols.sum()
     inertia = np.zeros((3, 3))
     for h, v, c in zip(hulls, vols, coms):
-        d = c - com     # parallel-axis theorem; trimesh's tensor is for density 1 about the hull's centroid
-        inertia += (np.asarray(h.moment_inertia) if h.volume > 1e-12 else 0.0) + v * (d @ d * np.eye(3) - np.outer(d, d))
+        d = c - com  # parallel-axis theorem; trimesh's tensor is for density 1 about the hull's centroid
+        inertia += (np.asarray(h.moment_inertia) if h.volume > 1e-12 else 0.0) + v * (
+            d @ d * np.eye(3) - np.outer(d, d)
+        )
     return vols.sum(), com, inertia
 
 
@@ -113,7 +116,7 @@ def _quiet():
             try:
                 yield
             finally:
-                ctypes.CDLL(None).fflush(None)   # what C buffered goes to /dev/null too
+                ctypes.CDLL(None).fflush(None)  # what C buffered goes to /dev/null too
     finally:
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
@@ -158,14 +161,21 @@ class _Simulator:
         for k, h in enumerate(hulls):
             files.append(os.path.join(self.tmp, f"s{self.count}_{k}.obj"))
             _write_obj(files[-1], np.asarray(h.vertices) - com, np.asarray(h.faces))
-        shape = p.createCollisionShapeArray([p.GEOM_MESH] * len(files), fileNames=files,
-                                            meshScales=[[1, 1, 1]] * len(files), physicsClientId=cid)
+        shape = p.createCollisionShapeArray(
+            [p.GEOM_MESH] * len(files), fileNames=files, meshScales=[[1, 1, 1]] * len(files), physicsClientId=cid
+        )
         for f in files:
             os.remove(f)
         z_min = min(float(h.vertices[:, 2].min()) for h in hulls)
         body = p.createMultiBody(mass, shape, basePosition=[com[0], com[1], com[2] - z_min], physicsClientId=cid)
-        p.changeDynamics(body, -1, lateralFriction=c.friction, restitution=0.0,
-                         localInertiaDiagonal=np.maximum(np.diag(inertia), 1e-12).tolist(), physicsClientId=cid)
+        p.changeDynamics(
+            body,
+            -1,
+            lateralFriction=c.friction,
+            restitution=0.0,
+            localInertiaDiagonal=np.maximum(np.diag(inertia), 1e-12).tolist(),
+            physicsClientId=cid,
+        )
         return body, mass
 
     def _pose(self, body):
@@ -179,7 +189,7 @@ class _Simulator:
 
         def judge():
             pos, rot = self._pose(body)
-            up = (rot @ rot0.T)[2, 2]       # the z part of where the body's initial up axis points now
+            up = (rot @ rot0.T)[2, 2]  # the z part of where the body's initial up axis points now
             tilt = float(np.degrees(np.arccos(np.clip(up, -1.0, 1.0))))
             return tilt, float(np.linalg.norm(pos - pos0) / max(height, 1e-9))
 
@@ -210,8 +220,13 @@ class _Simulator:
         return StabilityResult(True, "stable", "", *worst)
 
 
-def stability_checks(shapes, config: StabilityConfig = StabilityConfig(), root: RootConfig = RootConfig(),
-                     rooted: list[bool] | None = None, progress: bool = False) -> list[StabilityResult]:
+def stability_checks(
+    shapes,
+    config: StabilityConfig = StabilityConfig(),
+    root: RootConfig = RootConfig(),
+    rooted: list[bool] | None = None,
+    progress: bool = False,
+) -> list[StabilityResult]:
     """Stability of each shape (``EvalShape`` or anything with ``.meshes``); ``rooted`` skips the Root check."""
     from tqdm.auto import tqdm
 

@@ -37,9 +37,20 @@ def _test_split(category: str):
     return as_eval_shapes(shapes, [by_name.get(s.name) for s in shapes])
 
 
-def evaluate_shapes(category: str, shapes, *, reference=None, training=None, classifier: Classifier | None = None,
-                    realism: Classifier | None = None, fool_shapes=None, root: RootConfig = RootConfig(),
-                    stability: StabilityConfig = StabilityConfig(), seed: int = 0, progress: bool = False) -> dict:
+def evaluate_shapes(
+    category: str,
+    shapes,
+    *,
+    reference=None,
+    training=None,
+    classifier: Classifier | None = None,
+    realism: Classifier | None = None,
+    fool_shapes=None,
+    root: RootConfig = RootConfig(),
+    stability: StabilityConfig = StabilityConfig(),
+    seed: int = 0,
+    progress: bool = False,
+) -> dict:
     """The Table 1 row of ``shapes`` (generated or dataset shapes of ``category``).
 
     - ``reference``: the dataset shapes FD compares against (default: the category's toy test split);
@@ -78,8 +89,9 @@ def evaluate_shapes(category: str, shapes, *, reference=None, training=None, cla
     }
 
 
-def ground_truth_row(category: str, *, classifier: Classifier | None = None, seed: int = 0,
-                     progress: bool = False) -> dict:
+def ground_truth_row(
+    category: str, *, classifier: Classifier | None = None, seed: int = 0, progress: bool = False
+) -> dict:
     """The reference row: the toy test split scored like generated shapes.
 
     Differences from ``evaluate_shapes`` on the same shapes: ``fd`` is FD(val split, test split), the
@@ -104,8 +116,10 @@ def rounded(row: dict, digits: int = 1) -> dict:
 
 def markdown_table(rows: dict) -> str:
     """{(category, method): row} as a Markdown table in the paper's column order."""
-    lines = ["| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
     for (category, method), row in rows.items():
         cells = ["-" if row.get(k) is None else f"{row[k]:.1f}" for k in KEYS]
         lines.append(f"| {category} | {method} | " + " | ".join(cells) + " |")

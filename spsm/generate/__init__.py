@@ -13,5 +13,14 @@ from .model import GeneratedShape, GenerationModel, GenerationReport, Pretrained
 from .outliers import OutlierModel, graph_features
 from .trace import Trace
 
-__all__ = ["GenerationOptions", "GeneratedShape", "GenerationModel", "GenerationReport", "PretrainedMissing",
-           "load_pretrained", "OutlierModel", "graph_features", "Trace"]
+__all__ = [
+    "GenerationOptions",
+    "GeneratedShape",
+    "GenerationModel",
+    "GenerationReport",
+    "PretrainedMissing",
+    "load_pretrained",
+    "OutlierModel",
+    "graph_features",
+    "Trace",
+]

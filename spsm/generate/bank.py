@@ -27,7 +27,7 @@ class RetrievalBank:
             raise SpsmError(f"no training shape has fewer than {SOURCE_MAX_PARTS} parts; nothing to generate from.")
         self.cliques: list[SlotGraph] = []
         graph_of, part_of, group_of, neighbour_group = [], [], [], []
-        self.group_kind: list[str] = []                      # group id -> supp. A kind
+        self.group_kind: list[str] = []  # group id -> supp. A kind
         for gi, g in enumerate(self.graphs):
             member = -np.ones(g.num_parts, np.int64)
             for kind, parts in g.symmetry_groups:
@@ -39,10 +39,10 @@ class RetrievalBank:
                 part_of.append(p)
                 group_of.append(member[p])
                 neighbour_group.append(member[g.slot_other[g.slots_of(p)]])
-        self.graph_of = np.asarray(graph_of, np.int64)        # entry -> index into self.graphs
-        self.part_of = np.asarray(part_of, np.int64)          # entry -> part index in that graph
-        self.group_of = np.asarray(group_of, np.int64)        # entry -> symmetry group id, -1 if none
-        self.neighbour_group = neighbour_group                # entry -> (slots,) group id of each slot's neighbour
+        self.graph_of = np.asarray(graph_of, np.int64)  # entry -> index into self.graphs
+        self.part_of = np.asarray(part_of, np.int64)  # entry -> part index in that graph
+        self.group_of = np.asarray(group_of, np.int64)  # entry -> symmetry group id, -1 if none
+        self.neighbour_group = neighbour_group  # entry -> (slots,) group id of each slot's neighbour
         self.num_slots = np.array([c.num_slots for c in self.cliques], np.int64)
         self.extents = np.array([c.part_extents[0] for c in self.cliques], float).reshape(-1, 3)
         self.slot_start = np.concatenate([[0], np.cumsum(self.num_slots)])
@@ -63,8 +63,9 @@ class RetrievalBank:
         try:
             gi = self.names.index(name)
         except ValueError:
-            raise SpsmError(f"start part: {name!r} is not a training shape with fewer than "
-                            f"{SOURCE_MAX_PARTS} parts.") from None
+            raise SpsmError(
+                f"start part: {name!r} is not a training shape with fewer than {SOURCE_MAX_PARTS} parts."
+            ) from None
         if not 0 <= part < self.graphs[gi].num_parts:
             raise SpsmError(f"start part: shape {name!r} has {self.graphs[gi].num_parts} parts, no part {part}.")
         return int(np.flatnonzero((self.graph_of == gi) & (self.part_of == part))[0])

@@ -27,7 +27,7 @@ class GraphBuilder:
 
     def __init__(self, name: str = "generated"):
         self.name = name
-        self.part_bank: list[int] = []          # bank entry of each part, in insertion order
+        self.part_bank: list[int] = []  # bank entry of each part, in insertion order
         self._centres, self._extents, self._labels, self._meshes, self._sources = [], [], [], [], []
         self._features, self._slot_part, self._slot_other = [], [], []
         self._points, self._dists = [], []
@@ -35,7 +35,7 @@ class GraphBuilder:
         self.contact_edges: list[tuple[int, int]] = []
         self.slot_bank: list[int] = []
         self.slot_local: list[int] = []
-        self.partner: list[int] = []             # the slot each slot is joined to, -1 while unattached
+        self.partner: list[int] = []  # the slot each slot is joined to, -1 while unattached
         self._has_points = True
 
     # -- growing ---------------------------------------------------------------------------------
@@ -65,7 +65,7 @@ class GraphBuilder:
             self._points += list(clique.slot_points)
             self._dists += list(clique.slot_dists)
         else:
-            self._has_points = False            # one point-free clique makes the whole graph point-free
+            self._has_points = False  # one point-free clique makes the whole graph point-free
         self._part_edges += [(start + int(a), start + int(b)) for a, b in clique.part_edges]
         self.slot_bank += [int(bank_id)] * k
         self.slot_local += list(range(k))
@@ -101,11 +101,18 @@ class GraphBuilder:
         return SlotGraph(
             part_centres=np.asarray(self._centres, float).reshape(n, 3),
             part_extents=np.asarray(self._extents, float).reshape(n, 3),
-            part_labels=list(self._labels), part_meshes=list(self._meshes), part_sources=list(self._sources),
-            slot_part=slot_part, slot_other=np.asarray(self._slot_other, np.int64),
-            features=np.concatenate(self._features).astype(np.float32) if self._features else np.zeros((0, 12), np.float32),
+            part_labels=list(self._labels),
+            part_meshes=list(self._meshes),
+            part_sources=list(self._sources),
+            slot_part=slot_part,
+            slot_other=np.asarray(self._slot_other, np.int64),
+            features=np.concatenate(self._features).astype(np.float32)
+            if self._features
+            else np.zeros((0, 12), np.float32),
             slot_points=list(self._points) if self._has_points else [],
             slot_dists=list(self._dists) if self._has_points else [],
             contact_edges=np.asarray(self.contact_edges, np.int64).reshape(-1, 2),
             part_edges=np.asarray(sorted(self._part_edges), np.int64).reshape(-1, 2),
-            symmetry_groups=[], name=self.name)
+            symmetry_groups=[],
+            name=self.name,
+        )

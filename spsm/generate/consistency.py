@@ -61,7 +61,7 @@ def layout_residual(slot_part: np.ndarray, centres: np.ndarray, edges, num_parts
     if not edges:
         return 0.0
     gap = contact_translations(slot_part, centres, edges, num_parts)[1]
-    return float(np.sqrt((gap ** 2).sum(1).mean()))
+    return float(np.sqrt((gap**2).sum(1).mean()))
 
 
 def consistent_assignment(graph, targets, clique, p: np.ndarray, pairs, threshold: float):
@@ -69,7 +69,7 @@ def consistent_assignment(graph, targets, clique, p: np.ndarray, pairs, threshol
     (the how module's choice) unless an admissible assignment lays out better by more than the margin."""
     targets = [int(v) for v in targets]
     if len(targets) < 2:
-        return pairs                                   # one new edge closes no cycle: nothing to check
+        return pairs  # one new edge closes no cycle: nothing to check
     options = admissible_assignments(p, threshold)
     if not options or len(options) == 1:
         return pairs

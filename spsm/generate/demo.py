@@ -14,8 +14,9 @@ from .model import load_pretrained
 from .output import write_generated
 
 
-def run_demo(categories, per_category: int, seed: int, out, gallery, max_attempts: int | None = None,
-             progress: bool = True) -> dict:
+def run_demo(
+    categories, per_category: int, seed: int, out, gallery, max_attempts: int | None = None, progress: bool = True
+) -> dict:
     """Generate, assemble, write and draw; returns the counts and the files.
 
     ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature (passed in, so that
@@ -36,10 +37,21 @@ def run_demo(categories, per_category: int, seed: int, out, gallery, max_attempt
         found[category] = {"attempts": report.attempts, "accepted": report.accepted, "rejected": dict(report.rejected)}
     if not shapes:
         raise SpsmError("no generation attempt was accepted; nothing to show.")
-    titles = [f"{s.name}\n{s.graph.num_parts} parts from {len({src for src, _ in s.graph.part_sources})} shapes"
-              for _, s in shapes]
-    fig = gallery([s.assembled for _, s in shapes], ncols=min(len(shapes), max(4, per_category)),
-                  titles=titles, path=out / "gallery.png")
+    titles = [
+        f"{s.name}\n{s.graph.num_parts} parts from {len({src for src, _ in s.graph.part_sources})} shapes"
+        for _, s in shapes
+    ]
+    fig = gallery(
+        [s.assembled for _, s in shapes],
+        ncols=min(len(shapes), max(4, per_category)),
+        titles=titles,
+        path=out / "gallery.png",
+    )
     plt.close(fig)
-    return {"shapes": len(shapes), "out": str(out), "gallery": str(out / "gallery.png"), "meshes": meshes,
-            "categories": found}
+    return {
+        "shapes": len(shapes),
+        "out": str(out),
+        "gallery": str(out / "gallery.png"),
+        "meshes": meshes,
+        "categories": found,
+    }

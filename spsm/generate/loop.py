@@ -27,9 +27,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..nn.how import one_to_one
 from . import rules
 from .build import GraphBuilder
-from ..nn.how import one_to_one
 from .consistency import consistent_assignment
 from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
@@ -45,13 +45,13 @@ HOW_CHUNK_MAX = 512
 
 @dataclass(frozen=True)
 class GenerationOptions:
-    sample: bool = False           # sample the modules instead of MAP (Sec. 5: "support random sampling")
-    symmetry: bool = True          # re-rank by symmetry (Sec. 5); --no-symmetry switches it off
-    duplicates: bool = True        # False (--no-duplicate): never two parts from one source shape
-    retrieval: str = "what"        # "random": Table 1's baseline, the what module replaced by a uniform
-                                   # order over the bank (rule 2 then keeps the first with enough slots)
-    consistent_edges: bool = False # not in the paper: a multi-slot join takes the admissible assignment
-                                   # that lays out best (consistency.py); --consistent-edges
+    sample: bool = False  # sample the modules instead of MAP (Sec. 5: "support random sampling")
+    symmetry: bool = True  # re-rank by symmetry (Sec. 5); --no-symmetry switches it off
+    duplicates: bool = True  # False (--no-duplicate): never two parts from one source shape
+    retrieval: str = "what"  # "random": Table 1's baseline, the what module replaced by a uniform
+    # order over the bank (rule 2 then keeps the first with enough slots)
+    consistent_edges: bool = False  # not in the paper: a multi-slot join takes the admissible assignment
+    # that lays out best (consistency.py); --consistent-edges
 
     def __post_init__(self):
         if self.retrieval not in ("what", "random"):
@@ -60,8 +60,8 @@ class GenerationOptions:
 
 @dataclass
 class AttemptResult:
-    graph: SlotGraph               # partial or complete, point-free
-    builder: GraphBuilder          # provenance of every part and slot
+    graph: SlotGraph  # partial or complete, point-free
+    builder: GraphBuilder  # provenance of every part and slot
     trace: Trace
 
     @property
@@ -82,7 +82,7 @@ def assign_edges(p: np.ndarray, rng: np.random.Generator | None):
     Sampling: target slots in a random order, each drawing a free clique slot in proportion to p.
     """
     if rng is None:
-        if p.shape[0] == 1:                            # one target slot: its most probable partner
+        if p.shape[0] == 1:  # one target slot: its most probable partner
             return [(0, int(np.argmax(p[0])))]
         return one_to_one(p)
     free = list(range(p.shape[1]))
@@ -104,7 +104,7 @@ def select_where(graph, free, sample_rng, picks: list):
     while True:
         p_cont, logits = yield "where", (graph, list(chosen))
         if not chosen:
-            if rules.where_rejects(p_cont):           # rule 1: nothing selected and p_continue < 0.5
+            if rules.where_rejects(p_cont):  # rule 1: nothing selected and p_continue < 0.5
                 return None, p_cont
         elif (sample_rng.random() >= p_cont) if sample_rng is not None else p_cont < rules.WHERE_CONTINUE_MIN:
             return chosen, p_cont
@@ -113,7 +113,7 @@ def select_where(graph, free, sample_rng, picks: list):
         k = int(sample_rng.choice(len(cand), p=probs)) if sample_rng is not None else int(np.argmax(probs))
         chosen.append(cand[k])
         picks.append(WherePick(cand[k], float(probs[k]), float(p_cont)))
-        if len(chosen) == len(free):                  # nothing left to choose: no need to ask again
+        if len(chosen) == len(free):  # nothing left to choose: no need to ask again
             return chosen, None
 
 
@@ -138,8 +138,19 @@ class Attempt:
             free = builder.unattached()
             picks: list = []
             v_target, p_last = yield from select_where(graph, free, sample_rng, picks)
-            step = StepTrace(len(trace.steps), builder.num_parts, picks, None if p_last is None else float(p_last),
-                             [] if v_target is None else sorted(v_target), False, [], 0.0, 0, 0, None)
+            step = StepTrace(
+                len(trace.steps),
+                builder.num_parts,
+                picks,
+                None if p_last is None else float(p_last),
+                [] if v_target is None else sorted(v_target),
+                False,
+                [],
+                0.0,
+                0,
+                0,
+                None,
+            )
             trace.steps.append(step)
             if v_target is None:
                 return self._end(builder, trace, rules.WHERE_STOP, step)
@@ -158,7 +169,7 @@ class Attempt:
                 builder.connect(v[r], new[c])
                 step.edges.append((int(v[r]), int(new[c]), float(p)))
             step.chosen = int(entry)
-            if rules.too_many_parts(builder.num_parts):      # rule 4
+            if rules.too_many_parts(builder.num_parts):  # rule 4
                 step.outcome = rules.TOO_MANY_PARTS
                 return self._end(builder, trace, rules.TOO_MANY_PARTS, step)
         graph = builder.graph()
@@ -191,7 +202,7 @@ class Attempt:
         if not len(pool):
             step.outcome = rules.NO_CANDIDATES
             return None
-        use_symmetry = opts.symmetry and opts.retrieval == "what"      # the random baseline re-ranks nothing
+        use_symmetry = opts.symmetry and opts.retrieval == "what"  # the random baseline re-ranks nothing
         symmetric, siblings = targets_and_siblings(builder, bank, v) if use_symmetry else (False, set())
         step.symmetric, step.siblings = symmetric, sorted(int(s) for s in siblings)
         step.margin = rules.nll_margin(symmetric)
@@ -224,8 +235,16 @@ class Attempt:
 
     def _candidate(self, order, entry, nll, tier, evaluated) -> CandidateTrace:
         bank = self.bank
-        return CandidateTrace(order, entry, bank.source(entry), bank.cliques[entry].part_labels[0], float(nll[entry]),
-                              int(tier), int(bank.num_slots[entry]), evaluated)
+        return CandidateTrace(
+            order,
+            entry,
+            bank.source(entry),
+            bank.cliques[entry].part_labels[0],
+            float(nll[entry]),
+            int(tier),
+            int(bank.num_slots[entry]),
+            evaluated,
+        )
 
     def _try(self, graph, v, nll, seq, tier_of, step: StepTrace, rng):
         """Rule 2 on candidates in order, in growing chunks per how query; the first kept one, or None."""
@@ -233,11 +252,14 @@ class Attempt:
         sample_rng = rng if self.options.sample else None
         s, size = 0, HOW_CHUNK
         while s < len(seq):
-            chunk = [int(c) for c in seq[s:s + size]]
+            chunk = [int(c) for c in seq[s : s + size]]
             s, size = s + size, min(2 * size, HOW_CHUNK_MAX)
             # the how module is skipped when both sides have one slot: they must connect (Sec. 5)
-            ask = [c for c in chunk if not rules.too_few_slots(len(v), bank.num_slots[c])
-                   and not (len(v) == 1 and bank.num_slots[c] == 1)]
+            ask = [
+                c
+                for c in chunk
+                if not rules.too_few_slots(len(v), bank.num_slots[c]) and not (len(v) == 1 and bank.num_slots[c] == 1)
+            ]
             matrices = dict(zip(ask, (yield "how", (graph, v, ask)))) if ask else {}
             for c in chunk:
                 n_c = int(bank.num_slots[c])
@@ -250,8 +272,9 @@ class Attempt:
                     probs = [float(p[r, k]) for r, k in pairs]
                     reason = rules.candidate_rejection(len(v), n_c, probs)
                     if reason is None and self.options.consistent_edges:
-                        pairs = consistent_assignment(graph, v, bank.cliques[c], p, pairs,
-                                                      rules.edge_threshold(len(v), n_c))
+                        pairs = consistent_assignment(
+                            graph, v, bank.cliques[c], p, pairs, rules.edge_threshold(len(v), n_c)
+                        )
                         probs = [float(p[r, k]) for r, k in pairs]
                 if reason is None or len(step.candidates) < TRACE_TRIED:
                     cand = self._candidate(step.tried, c, nll, tier_of.get(c, 0), True)

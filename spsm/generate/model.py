@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
-from ..assembly.optimize import one_thread   # module queries are small tensors: one thread is faster
+from ..assembly.optimize import one_thread  # module queries are small tensors: one thread is faster
 from ..config import AssemblyConfig
 from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category
@@ -52,11 +52,11 @@ class GeneratedShape:
     """One accepted generation: its slot graph (with points and meshes), assembled pose, trace."""
 
     name: str
-    graph: object                    # SlotGraph, hydrated (slot points, meshes)
-    assembled: object | None         # AssembledShape, or None with assemble=False
-    trace: object                    # Trace
-    part_bank: list                  # bank entry of each part
-    slot_bank: list                  # bank entry and index inside its clique of each slot
+    graph: object  # SlotGraph, hydrated (slot points, meshes)
+    assembled: object | None  # AssembledShape, or None with assemble=False
+    trace: object  # Trace
+    part_bank: list  # bank entry of each part
+    slot_bank: list  # bank entry and index inside its clique of each slot
     slot_local: list
 
     @property
@@ -70,13 +70,13 @@ class GeneratedShape:
 
 @dataclass
 class GenerationReport:
-    shapes: list                                    # the first n accepted GeneratedShape, attempt order
+    shapes: list  # the first n accepted GeneratedShape, attempt order
     attempts: int
-    accepted: int                                   # all accepted attempts (may exceed n in the last wave)
-    rejected: dict = field(default_factory=dict)    # reason -> count
+    accepted: int  # all accepted attempts (may exceed n in the last wave)
+    rejected: dict = field(default_factory=dict)  # reason -> count
     rejected_traces: list = field(default_factory=list)
-    seconds_generation: float = 0.0                 # the Sec. 5 loop, rejected attempts included
-    seconds_assembly: float = 0.0                   # re-attaching points + Sec. 6 optimisation
+    seconds_generation: float = 0.0  # the Sec. 5 loop, rejected attempts included
+    seconds_assembly: float = 0.0  # re-attaching points + Sec. 6 optimisation
 
     @property
     def shapes_per_s(self) -> float:
@@ -84,9 +84,14 @@ class GenerationReport:
         return self.accepted / self.seconds_generation if self.seconds_generation > 0 else float("nan")
 
     def summary(self) -> dict:
-        return {"attempts": self.attempts, "accepted": self.accepted, "rejected": dict(self.rejected),
-                "shapes_per_s": round(self.shapes_per_s, 2), "generation_s": round(self.seconds_generation, 2),
-                "assembly_s": round(self.seconds_assembly, 2)}
+        return {
+            "attempts": self.attempts,
+            "accepted": self.accepted,
+            "rejected": dict(self.rejected),
+            "shapes_per_s": round(self.shapes_per_s, 2),
+            "generation_s": round(self.seconds_generation, 2),
+            "assembly_s": round(self.seconds_assembly, 2),
+        }
 
 
 class GenerationModel:
@@ -115,8 +120,12 @@ class GenerationModel:
         """The ``AttemptResult`` of each attempt index (one lockstep batch)."""
         runner = Attempt(self.bank, self.outliers, self.sources.points_of, options, self.approx)
         start = self._start(start)
-        gens = [runner.run(np.random.default_rng([seed, int(i)]), start, int(i), seed,
-                           f"{self.category}-gen-s{seed}-{int(i):04d}") for i in indices]
+        gens = [
+            runner.run(
+                np.random.default_rng([seed, int(i)]), start, int(i), seed, f"{self.category}-gen-s{seed}-{int(i):04d}"
+            )
+            for i in indices
+        ]
         with torch.inference_mode(), one_thread():
             return run_lockstep(gens, self.scorer)
 
@@ -128,9 +137,21 @@ class GenerationModel:
         name, part = start
         return self.bank.entry_of(name, int(part))
 
-    def run(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True,
-            start=None, assemble: bool = True, max_attempts: int | None = None, progress: bool = False,
-            wave: int = WAVE, retrieval: str = "what", consistent_edges: bool = False) -> GenerationReport:
+    def run(
+        self,
+        n: int = 8,
+        seed: int = 0,
+        sample: bool = False,
+        symmetry: bool = True,
+        duplicates: bool = True,
+        start=None,
+        assemble: bool = True,
+        max_attempts: int | None = None,
+        progress: bool = False,
+        wave: int = WAVE,
+        retrieval: str = "what",
+        consistent_edges: bool = False,
+    ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
@@ -141,8 +162,13 @@ class GenerationModel:
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
         if retrieval not in ("what", "random"):
             raise SpsmError(f"retrieval must be 'what' or 'random', got {retrieval!r}.")
-        options = GenerationOptions(sample=sample, symmetry=symmetry, duplicates=duplicates, retrieval=retrieval,
-                                    consistent_edges=consistent_edges)
+        options = GenerationOptions(
+            sample=sample,
+            symmetry=symmetry,
+            duplicates=duplicates,
+            retrieval=retrieval,
+            consistent_edges=consistent_edges,
+        )
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0
         t0 = time.perf_counter()
@@ -161,11 +187,19 @@ class GenerationModel:
         bar.close()
         t1 = time.perf_counter()
         shapes = self._finish(accepted[:n], seed, assemble)
-        return GenerationReport(shapes, done, len(accepted), dict(sorted(reasons.items())), rejected_traces,
-                                t1 - t0, time.perf_counter() - t1)
+        return GenerationReport(
+            shapes,
+            done,
+            len(accepted),
+            dict(sorted(reasons.items())),
+            rejected_traces,
+            t1 - t0,
+            time.perf_counter() - t1,
+        )
 
-    def generate(self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True,
-                 duplicates: bool = True, **options) -> list[GeneratedShape]:
+    def generate(
+        self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True, **options
+    ) -> list[GeneratedShape]:
         """``n`` accepted generated shapes (fewer if ``max_attempts`` ran out); see ``run``."""
         return self.run(n, seed, sample, symmetry, duplicates, **options).shapes
 
@@ -174,9 +208,14 @@ class GenerationModel:
         assembled = [None] * len(graphs)
         if assemble and graphs:
             from ..assembly import assemble_many
+
             assembled = assemble_many(graphs, seed=seed, config=ASSEMBLY)
-        return [GeneratedShape(g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank),
-                               list(r.builder.slot_local)) for g, a, r in zip(graphs, assembled, results)]
+        return [
+            GeneratedShape(
+                g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank), list(r.builder.slot_local)
+            )
+            for g, a, r in zip(graphs, assembled, results)
+        ]
 
 
 # ------------------------------------------------------------------------------------ loading
@@ -186,8 +225,10 @@ def _category_of(path: Path, category: str | None) -> str:
     for guess in (path.stem, path.parent.name):
         if guess in CATEGORIES:
             return guess
-    raise SpsmError(f"cannot tell the category of checkpoint {path} from its name; pass category=... "
-                    f"(one of {', '.join(CATEGORIES)}).")
+    raise SpsmError(
+        f"cannot tell the category of checkpoint {path} from its name; pass category=... "
+        f"(one of {', '.join(CATEGORIES)})."
+    )
 
 
 def load_pretrained(category_or_path, category: str | None = None, data=None) -> GenerationModel:

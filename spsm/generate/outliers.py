@@ -70,8 +70,10 @@ def graph_features(num_parts: int, contacts, name: str = "") -> np.ndarray:
     for v in range(n):
         d = distances_from(nbr, v)
         if (d < 0).any():
-            raise GraphError(f"slot graph {name or 'unnamed'!r} is not connected (part {int(np.flatnonzero(d < 0)[0])} "
-                             f"cannot be reached from part {v}); the outlier features need a connected graph.")
+            raise GraphError(
+                f"slot graph {name or 'unnamed'!r} is not connected (part {int(np.flatnonzero(d < 0)[0])} "
+                f"cannot be reached from part {v}); the outlier features need a connected graph."
+            )
         degree = len(nbr[v])
         within_two = int(((d >= 1) & (d <= 2)).sum())
         furthest = int(d.max())

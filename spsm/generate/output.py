@@ -24,20 +24,39 @@ def graph_dict(shape, category: str = "") -> dict:
     """A GeneratedShape as JSON-ready data."""
     g = shape.graph
     out = {
-        "format": FORMAT, "name": shape.name, "category": category,
-        "parts": [{"label": g.part_labels[i], "source": list(g.part_sources[i]), "bank_entry": int(shape.part_bank[i]),
-                   "centre": [float(x) for x in g.part_centres[i]], "extent": [float(x) for x in g.part_extents[i]]}
-                  for i in range(g.num_parts)],
-        "slots": [{"part": int(g.slot_part[s]), "other_in_source": int(g.slot_other[s]),
-                   "bank_entry": int(shape.slot_bank[s]), "clique_slot": int(shape.slot_local[s]),
-                   "features": [float(x) for x in g.features[s]]} for s in range(g.num_slots)],
+        "format": FORMAT,
+        "name": shape.name,
+        "category": category,
+        "parts": [
+            {
+                "label": g.part_labels[i],
+                "source": list(g.part_sources[i]),
+                "bank_entry": int(shape.part_bank[i]),
+                "centre": [float(x) for x in g.part_centres[i]],
+                "extent": [float(x) for x in g.part_extents[i]],
+            }
+            for i in range(g.num_parts)
+        ],
+        "slots": [
+            {
+                "part": int(g.slot_part[s]),
+                "other_in_source": int(g.slot_other[s]),
+                "bank_entry": int(shape.slot_bank[s]),
+                "clique_slot": int(shape.slot_local[s]),
+                "features": [float(x) for x in g.features[s]],
+            }
+            for s in range(g.num_slots)
+        ],
         "contact_edges": [[int(a), int(b)] for a, b in g.contact_edges],
         "trace": shape.trace.to_dict(),
     }
     if shape.assembled is not None:
         a = shape.assembled
-        out["assembled"] = {"translations": np.asarray(a.translations, float).tolist(),
-                            "scales": np.asarray(a.scales, float).tolist(), "loss": float(a.loss)}
+        out["assembled"] = {
+            "translations": np.asarray(a.translations, float).tolist(),
+            "scales": np.asarray(a.scales, float).tolist(),
+            "loss": float(a.loss),
+        }
     return out
 
 
@@ -49,13 +68,18 @@ def graph_from_dict(d: dict, where: str = "generated graph") -> SlotGraph:
         return SlotGraph(
             part_centres=np.array([p["centre"] for p in parts], float).reshape(-1, 3),
             part_extents=np.array([p["extent"] for p in parts], float).reshape(-1, 3),
-            part_labels=[p["label"] for p in parts], part_meshes=[None] * len(parts),
+            part_labels=[p["label"] for p in parts],
+            part_meshes=[None] * len(parts),
             part_sources=[(p["source"][0], int(p["source"][1])) for p in parts],
-            slot_part=slot_part, slot_other=np.array([s["other_in_source"] for s in slots], np.int64),
+            slot_part=slot_part,
+            slot_other=np.array([s["other_in_source"] for s in slots], np.int64),
             features=np.array([s["features"] for s in slots], np.float32).reshape(-1, 12),
-            slot_points=[], slot_dists=[],
+            slot_points=[],
+            slot_dists=[],
             contact_edges=np.array(d["contact_edges"], np.int64).reshape(-1, 2),
-            part_edges=part_edges_for(slot_part), name=d.get("name", ""))
+            part_edges=part_edges_for(slot_part),
+            name=d.get("name", ""),
+        )
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise DataFormatError(f"{where} is not a generated slot graph ({type(exc).__name__}: {exc}).") from None
 

@@ -31,12 +31,12 @@ if TYPE_CHECKING:
 
 @dataclass
 class Frame:
-    step: int | None          # index into trace.steps, None for the end state
-    graph: SlotGraph          # G' before the step (after the last step for the end state)
-    part_bank: list           # bank entry of each part of ``graph``
-    trace: StepTrace | None   # None for the end state
-    new_part: int | None      # part index the step added (in the next frame), None if it attached nothing
-    new_slots: np.ndarray     # slot ids of that part in the next frame (empty if none)
+    step: int | None  # index into trace.steps, None for the end state
+    graph: SlotGraph  # G' before the step (after the last step for the end state)
+    part_bank: list  # bank entry of each part of ``graph``
+    trace: StepTrace | None  # None for the end state
+    new_part: int | None  # part index the step added (in the next frame), None if it attached nothing
+    new_slots: np.ndarray  # slot ids of that part in the next frame (empty if none)
 
     @property
     def v_target(self) -> list:
@@ -54,8 +54,10 @@ def _builder_steps(trace, bank):
         new = builder.add_part(st.chosen, bank.cliques[st.chosen])
         for a, b, _ in st.edges:
             if not 0 <= int(b) - int(new[0]) < len(new):
-                raise SpsmError(f"trace step {st.step}: edge ({a}, {b}) does not reach the attached part "
-                                f"(its slots are {int(new[0])}..{int(new[-1])}); is this the bank the trace came from?")
+                raise SpsmError(
+                    f"trace step {st.step}: edge ({a}, {b}) does not reach the attached part "
+                    f"(its slots are {int(new[0])}..{int(new[-1])}); is this the bank the trace came from?"
+                )
             builder.connect(a, b)
         yield builder, st, new
 
@@ -63,7 +65,7 @@ def _builder_steps(trace, bank):
 def replay_builder(trace, bank) -> tuple:
     """``(graph, builder)`` after the whole trace: what ``SourceStore.hydrate`` takes."""
     builder = None
-    for builder, _, _ in _builder_steps(trace, bank):
+    for builder, _, _ in _builder_steps(trace, bank):  # noqa: B007 (the last step's builder is the graph)
         pass
     return builder.graph(), builder
 
@@ -73,9 +75,13 @@ def with_meshes(graph, geometry):
     n = graph.num_parts
     if geometry.num_parts < n:
         raise SpsmError(f"geometry has {geometry.num_parts} parts, fewer than the {n} of the partial graph.")
-    return replace(graph, name=geometry.name or graph.name, part_meshes=list(geometry.part_meshes[:n]),
-                   part_centres=np.asarray(geometry.part_centres[:n], float).copy(),
-                   part_extents=np.asarray(geometry.part_extents[:n], float).copy())
+    return replace(
+        graph,
+        name=geometry.name or graph.name,
+        part_meshes=list(geometry.part_meshes[:n]),
+        part_centres=np.asarray(geometry.part_centres[:n], float).copy(),
+        part_extents=np.asarray(geometry.part_extents[:n], float).copy(),
+    )
 
 
 def replay(trace, bank, geometry=None) -> list[Frame]:

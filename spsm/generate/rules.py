@@ -36,17 +36,17 @@ MAX_PARTS = 20
 """Supp. B: "We also reject the generated slot graph if ... the slot graph contains more than 20 parts"."""
 
 # reasons a whole attempt ends rejected (the keys of ``rejected`` in ``spsm generate --json``)
-WHERE_STOP = "where-stop"                    # rule 1
-ALL_CANDIDATES_REJECTED = "all-candidates-rejected"   # rule 3
-NO_CANDIDATES = "no-candidates"              # nothing left to retrieve (--no-duplicate emptied the bank)
-TOO_MANY_PARTS = "too-many-parts"            # rule 4
-OUTLIER = "outlier"                          # the OCSVM of its part count flags it (supp. B)
-UNSEEN_SIZE = "outlier-unseen-size"          # no training graph has this many parts: no OCSVM to pass
+WHERE_STOP = "where-stop"  # rule 1
+ALL_CANDIDATES_REJECTED = "all-candidates-rejected"  # rule 3
+NO_CANDIDATES = "no-candidates"  # nothing left to retrieve (--no-duplicate emptied the bank)
+TOO_MANY_PARTS = "too-many-parts"  # rule 4
+OUTLIER = "outlier"  # the OCSVM of its part count flags it (supp. B)
+UNSEEN_SIZE = "outlier-unseen-size"  # no training graph has this many parts: no OCSVM to pass
 REASONS = (WHERE_STOP, ALL_CANDIDATES_REJECTED, NO_CANDIDATES, TOO_MANY_PARTS, OUTLIER, UNSEEN_SIZE)
 
 # reasons one candidate is rejected (rule 2), kept in the trace
-FEWER_SLOTS = "fewer-slots-than-targets"     # |V_target| > |C_target|
-WEAK_EDGE = "weak-edge"                      # a chosen edge below the threshold
+FEWER_SLOTS = "fewer-slots-than-targets"  # |V_target| > |C_target|
+WEAK_EDGE = "weak-edge"  # a chosen edge below the threshold
 
 
 def where_rejects(p_continue: float) -> bool:

@@ -17,10 +17,9 @@ The maths is the modules' own (``spsm.nn``); this file only re-groups the calls:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
-
-import math
 
 import numpy as np
 import torch
@@ -31,8 +30,8 @@ from .bank import RetrievalBank
 if TYPE_CHECKING:
     from ..slots.graph import SlotGraph
 
-BANK_CHUNK = 512          # cliques per encoder pass while the bank is encoded (memory only)
-TARGET_CACHE = 256        # how-encoder features of recent (G', V_target) kept for the next candidate chunk
+BANK_CHUNK = 512  # cliques per encoder pass while the bank is encoded (memory only)
+TARGET_CACHE = 256  # how-encoder features of recent (G', V_target) kept for the next candidate chunk
 
 
 def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
@@ -43,9 +42,9 @@ def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma:
     differences are never formed: sum_d (x_d - mu_kd)^2 / s_kd^2 = x^2 . (1/s^2) - 2 x . (mu/s^2) + c_k.
     """
     x = x.double()
-    inv = torch.exp(-2 * log_sigma.double())                                  # (K, D) 1 / sigma^2
+    inv = torch.exp(-2 * log_sigma.double())  # (K, D) 1 / sigma^2
     mu = mu.double()
-    sq = (x * x) @ inv.T - 2 * x @ (mu * inv).T + (mu * mu * inv).sum(1)      # (M, K)
+    sq = (x * x) @ inv.T - 2 * x @ (mu * inv).T + (mu * mu * inv).sum(1)  # (M, K)
     log_n = -0.5 * sq - log_sigma.double().sum(1) - 0.5 * x.shape[1] * math.log(2 * math.pi)
     return -torch.logsumexp(log_pi.double() + log_n, dim=1)
 
@@ -66,18 +65,22 @@ class BankScorer:
         emb, hq = [], []
         with torch.inference_mode():
             for k in range(0, len(bank), BANK_CHUNK):
-                chunk = bank.cliques[k:k + BANK_CHUNK]
+                chunk = bank.cliques[k : k + BANK_CHUNK]
                 emb.append(self.what.embed(chunk))
                 hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False))[0])
         self.embeddings = torch.cat(emb).double()  # (M, D): X_C of every bank entry
-        self.clique_slots = torch.cat(hq)         # (sum of slots, node_dim): h' of every bank slot
-        self._targets: dict = {}                  # (G', V_target) -> h of the target slots (how encoder)
+        self.clique_slots = torch.cat(hq)  # (sum of slots, node_dim): h' of every bank slot
+        self._targets: dict = {}  # (G', V_target) -> h of the target slots (how encoder)
 
     @staticmethod
     def _key(graph, v) -> tuple:
         """Everything the how encoder reads of (G', V_target): slot features, parts, contacts, targets."""
-        return (graph.features.tobytes(), np.asarray(graph.slot_part, np.int64).tobytes(),
-                np.asarray(graph.contact_edges, np.int64).tobytes(), np.asarray(v, np.int64).tobytes())
+        return (
+            graph.features.tobytes(),
+            np.asarray(graph.slot_part, np.int64).tobytes(),
+            np.asarray(graph.contact_edges, np.int64).tobytes(),
+            np.asarray(v, np.int64).tobytes(),
+        )
 
     # -- where: p_continue and f_next ------------------------------------------------------------
     @torch.inference_mode()
@@ -88,7 +91,7 @@ class BankScorer:
         cont, nxt, off = self.where.score(graphs, nodes, [list(c) for _, c in queries])
         p = torch.sigmoid(cont).double().numpy()
         nxt = nxt.double().numpy()
-        return [(float(p[k]), nxt[int(off[k]):int(off[k + 1])]) for k in range(len(queries))]
+        return [(float(p[k]), nxt[int(off[k]) : int(off[k + 1])]) for k in range(len(queries))]
 
     # -- what: NLL of every bank clique ----------------------------------------------------------
     @torch.inference_mode()
@@ -110,16 +113,20 @@ class BankScorer:
         held = {key: self._targets[key] for key in keys if key in self._targets}
         if todo:
             graphs = [queries[k][0] for k in todo]
-            hl = [np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)]
+            hl = [
+                np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)
+            ]
             b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs])
             h, _, _ = self.how.encoder(b)
             off = b.offsets()
             for j, k in enumerate(todo):
-                held[keys[k]] = self._targets[keys[k]] = h[torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]]
+                held[keys[k]] = self._targets[keys[k]] = h[
+                    torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]
+                ]
             while len(self._targets) > TARGET_CACHE:
                 self._targets.pop(next(iter(self._targets)))
         out = []
-        for k, (_, v, cands) in enumerate(queries):
+        for k, (_, _v, cands) in enumerate(queries):
             hv = held[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])

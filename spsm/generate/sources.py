@@ -39,8 +39,9 @@ class SourceStore:
         try:
             return self._shapes[name]
         except KeyError:
-            raise DataFormatError(f"source shape {name!r} is not in the {self.category}/{self.split} data "
-                                  f"the generator was loaded with.") from None
+            raise DataFormatError(
+                f"source shape {name!r} is not in the {self.category}/{self.split} data the generator was loaded with."
+            ) from None
 
     def full_graph(self, name: str) -> SlotGraph:
         """The source shape's slot graph with points, distances and meshes (extracted once)."""
@@ -65,8 +66,10 @@ class SourceStore:
             slots = full.slots_of(p)
             mine = builder.slots_of(part)
             if len(slots) != len(mine) or not np.array_equal(full.features[slots], graph.features[mine]):
-                raise DataFormatError(f"the slots of part {p} of {name!r} re-extracted from the shape differ from "
-                                      f"the slot-graph file; rewrite it with `spsm graphs`.")
+                raise DataFormatError(
+                    f"the slots of part {p} of {name!r} re-extracted from the shape differ from "
+                    f"the slot-graph file; rewrite it with `spsm graphs`."
+                )
             meshes.append(full.part_meshes[p])
             centres.append(full.part_centres[p])
             extents.append(full.part_extents[p])
@@ -77,8 +80,18 @@ class SourceStore:
             points.append(full.slot_points[src])
             dists.append(full.slot_dists[src])
         return SlotGraph(
-            part_centres=np.asarray(centres, float).reshape(-1, 3), part_extents=np.asarray(extents, float).reshape(-1, 3),
-            part_labels=list(graph.part_labels), part_meshes=meshes, part_sources=list(graph.part_sources),
-            slot_part=graph.slot_part.copy(), slot_other=graph.slot_other.copy(), features=graph.features.copy(),
-            slot_points=points, slot_dists=dists, contact_edges=graph.contact_edges.copy(),
-            part_edges=graph.part_edges.copy(), symmetry_groups=[], name=graph.name)
+            part_centres=np.asarray(centres, float).reshape(-1, 3),
+            part_extents=np.asarray(extents, float).reshape(-1, 3),
+            part_labels=list(graph.part_labels),
+            part_meshes=meshes,
+            part_sources=list(graph.part_sources),
+            slot_part=graph.slot_part.copy(),
+            slot_other=graph.slot_other.copy(),
+            features=graph.features.copy(),
+            slot_points=points,
+            slot_dists=dists,
+            contact_edges=graph.contact_edges.copy(),
+            part_edges=graph.part_edges.copy(),
+            symmetry_groups=[],
+            name=graph.name,
+        )

@@ -75,7 +75,7 @@ def group_tiers(candidates: np.ndarray, bank, siblings: set[int], used=()) -> np
     for s in siblings:
         group = bank.group_of[s]
         if group < 0:
-            same |= candidates == s                      # no group: the part itself is its only copy
+            same |= candidates == s  # no group: the part itself is its only copy
         elif bank.group_kind[group] == "translation":
             same |= groups == group
         else:
@@ -144,13 +144,15 @@ class ApproxSymmetry:
         candidates = np.asarray(candidates, np.int64)
         out = np.full(len(candidates), TIER_OTHER)
         for s in sorted(siblings):
-            near = np.flatnonzero((out == TIER_OTHER) & similar_boxes(self.bank.extents[candidates], self.bank.extents[s]))
+            near = np.flatnonzero(
+                (out == TIER_OTHER) & similar_boxes(self.bank.extents[candidates], self.bank.extents[s])
+            )
             todo = [k for k in near if (s, int(candidates[k])) not in self._pairs]
             if todo:
                 ps, rs = self._sample(s)
                 images = _images(ps)
                 for c0 in range(0, len(todo), CHAMFER_CHUNK):
-                    chunk = todo[c0:c0 + CHAMFER_CHUNK]
+                    chunk = todo[c0 : c0 + CHAMFER_CHUNK]
                     samples = [self._sample(int(candidates[k])) for k in chunk]
                     dist = best_chamfer(np.stack([p for p, _ in samples]), images)
                     radius = 0.5 * (np.array([r for _, r in samples]) + rs)

@@ -9,8 +9,9 @@ from .model import load_pretrained
 from .output import write_generated
 
 
-def generate_to_folder(category: str, n: int, seed: int, out, checkpoints=None, data=None, gallery=None,
-                       progress: bool = True, **options) -> dict:
+def generate_to_folder(
+    category: str, n: int, seed: int, out, checkpoints=None, data=None, gallery=None, progress: bool = True, **options
+) -> dict:
     """Generate ``n`` accepted shapes (``GenerationModel.run`` options), write them to ``<out>/<category>/``.
 
     ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule), default the shipped checkpoints;

@@ -29,7 +29,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-
 FEATURE_TOLERANCE = (0.01, 0.05)
 """Not in the paper: two slots look alike when their first 6 features (the slot box in the part's frame,
 metres) differ by at most 0.01 each and their last 6 (the same box in the part's unit box) by at most
@@ -69,8 +68,10 @@ def equivalent_edge_sets(step) -> list[frozenset]:
     parts = [int(p) for p in step.partial_parts]
     inside = set(parts)
     v_set = {int(v) for v in step.target_slots}
-    maps = {p: {q: m for q in range(graph.num_parts) if q != target
-                for m in [_slot_map(graph, p, q)] if m is not None} for p in parts}
+    maps = {
+        p: {q: m for q in range(graph.num_parts) if q != target for m in [_slot_map(graph, p, q)] if m is not None}
+        for p in parts
+    }
     out = [truth]
     nodes = 0
 
@@ -78,10 +79,10 @@ def equivalent_edge_sets(step) -> list[frozenset]:
         for s, s2 in slot_map.items():
             o = int(partner[s])
             touches_t = int(partner[s2]) >= 0 and part_of[partner[s2]] == target
-            if (s in v_set) != touches_t:                      # V_target onto exactly the slots touching T
+            if (s in v_set) != touches_t:  # V_target onto exactly the slots touching T
                 return False
             if o >= 0 and part_of[o] in inside and part_of[o] in phi:
-                if int(partner[s2]) != slots[o]:               # contact edges inside G' kept
+                if int(partner[s2]) != slots[o]:  # contact edges inside G' kept
                     return False
         return True
 
@@ -137,6 +138,10 @@ def symmetric_edge_scores(steps, predicted) -> dict:
         ceiling += 1.0 / len(sets)
         ambiguous += len(sets) > 1
     n = max(len(steps), 1)
-    return {"steps": len(steps), "edge_acc": round(100.0 * exact / n, 1),
-            "edge_acc_up_to_twins": round(100.0 * sym / n, 1),
-            "exact_ceiling": round(100.0 * ceiling / n, 1), "ambiguous_steps": ambiguous}
+    return {
+        "steps": len(steps),
+        "edge_acc": round(100.0 * exact / n, 1),
+        "edge_acc_up_to_twins": round(100.0 * sym / n, 1),
+        "exact_ceiling": round(100.0 * ceiling / n, 1),
+        "ambiguous_steps": ambiguous,
+    }

@@ -27,7 +27,7 @@ def _ratio(hit: int, total: int) -> float:
 @dataclass
 class ExtractionScore:
     shapes: int = 0
-    scored: int = 0          # shapes with ground truth
+    scored: int = 0  # shapes with ground truth
     parts: int = 0
     sym_true: int = 0
     sym_found: int = 0
@@ -37,7 +37,7 @@ class ExtractionScore:
     adj_hit: int = 0
     seconds: float = 0.0
     rejected: Counter = field(default_factory=Counter)
-    misses: list = field(default_factory=list)   # (shape name, what differs)
+    misses: list = field(default_factory=list)  # (shape name, what differs)
 
     def add(self, shape, graph) -> None:
         truth = shape.truth
@@ -57,14 +57,21 @@ class ExtractionScore:
         self.adj_found += len(found_contacts)
         self.adj_hit += len(true_contacts & found_contacts)
         if graph is not None and (true_groups != found_groups or true_contacts != found_contacts):
-            self.misses.append((shape.name, {
-                "missing_contacts": sorted(true_contacts - found_contacts),
-                "extra_contacts": sorted(found_contacts - true_contacts),
-                "missing_groups": sorted(true_groups - found_groups),
-                "extra_groups": sorted(found_groups - true_groups)}))
+            self.misses.append(
+                (
+                    shape.name,
+                    {
+                        "missing_contacts": sorted(true_contacts - found_contacts),
+                        "extra_contacts": sorted(found_contacts - true_contacts),
+                        "missing_groups": sorted(true_groups - found_groups),
+                        "extra_groups": sorted(found_groups - true_groups),
+                    },
+                )
+            )
 
     def summary(self) -> dict:
         """The JSON object ``spsm data`` prints for one category."""
+
         def score(hit, total):
             return round(_ratio(hit, total), 4) if self.scored else None
 
@@ -80,8 +87,9 @@ class ExtractionScore:
         }
 
 
-def score_extraction(shapes, config: ExtractionConfig | None = None, progress: bool = True,
-                     desc: str = "extracting") -> ExtractionScore:
+def score_extraction(
+    shapes, config: ExtractionConfig | None = None, progress: bool = True, desc: str = "extracting"
+) -> ExtractionScore:
     """Extract every shape's slot graph and compare it with the shape's ground truth (if it has one)."""
     score = ExtractionScore()
     start = time.perf_counter()

@@ -29,13 +29,13 @@ def average_rank(what, steps, bank, chunk: int = 64) -> float:
     """Mean percentile rank: the share of bank cliques scored worse than the true one."""
     what.eval()
     names = {c.name: k for k, c in enumerate(bank)}
-    x = torch.cat([what.embed(bank[i:i + 256]) for i in range(0, len(bank), 256)])
+    x = torch.cat([what.embed(bank[i : i + 256]) for i in range(0, len(bank), 256)])
     ranks = []
     for i in range(0, len(steps), chunk):
-        part = steps[i:i + chunk]
+        part = steps[i : i + chunk]
         mix = what.mixture(part)
         for b, s in enumerate(part):
-            one = tuple(t[b:b + 1].expand(len(bank), *t.shape[1:]) for t in mix)
+            one = tuple(t[b : b + 1].expand(len(bank), *t.shape[1:]) for t in mix)
             nll = mixture_nll(x, *one)
             true = nll[names[f"{s.graph.name}[{s.target_part}]"]]
             ranks.append(float((nll > true).float().mean()))

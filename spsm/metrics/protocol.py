@@ -27,4 +27,4 @@ def test_steps(graphs, n: int = EVAL_STEPS, seed: int = EVAL_SEED) -> list:
     return fixed_steps(graphs, n, split_seed(seed, "test"))
 
 
-test_steps.__test__ = False       # a protocol function, not a pytest test
+test_steps.__test__ = False  # a protocol function, not a pytest test

@@ -2,3 +2,5 @@
 
 from .batch import GraphBatch, batch_graphs
 from .encoder import SlotGraphEncoder
+
+__all__ = ["GraphBatch", "SlotGraphEncoder", "batch_graphs"]

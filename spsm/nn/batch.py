@@ -10,15 +10,20 @@ import torch
 
 @dataclass
 class GraphBatch:
-    x: torch.Tensor              # (S, F) node inputs: the 12 slot features, then optional highlight bits
-    part_edges: torch.Tensor     # (2, E) node indices into the union, both directions
+    x: torch.Tensor  # (S, F) node inputs: the 12 slot features, then optional highlight bits
+    part_edges: torch.Tensor  # (2, E) node indices into the union, both directions
     contact_edges: torch.Tensor  # (2, C) both directions
-    graph: torch.Tensor          # (S,) which graph each node belongs to
+    graph: torch.Tensor  # (S,) which graph each node belongs to
     num_graphs: int
 
-    def to(self, device) -> "GraphBatch":
-        return GraphBatch(self.x.to(device), self.part_edges.to(device), self.contact_edges.to(device),
-                          self.graph.to(device), self.num_graphs)
+    def to(self, device) -> GraphBatch:
+        return GraphBatch(
+            self.x.to(device),
+            self.part_edges.to(device),
+            self.contact_edges.to(device),
+            self.graph.to(device),
+            self.num_graphs,
+        )
 
     @property
     def num_nodes(self) -> int:
@@ -58,6 +63,10 @@ def batch_graphs(graphs, highlights=None, nodes=None, use_contacts=True) -> Grap
             out.append(_both_ways(e) + start)
         gid.append(np.full(len(keep), g_index, np.int64))
         start += len(keep)
-    cat = lambda parts: torch.from_numpy(np.concatenate(parts, 1) if parts else np.zeros((2, 0), np.int64))
-    return GraphBatch(torch.from_numpy(np.concatenate(xs)), cat(pe), cat(ce),
-                      torch.from_numpy(np.concatenate(gid)), len(graphs))
+
+    def cat(parts):
+        return torch.from_numpy(np.concatenate(parts, 1) if parts else np.zeros((2, 0), np.int64))
+
+    return GraphBatch(
+        torch.from_numpy(np.concatenate(xs)), cat(pe), cat(ce), torch.from_numpy(np.concatenate(gid)), len(graphs)
+    )

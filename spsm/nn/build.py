@@ -11,8 +11,9 @@ from .where import WhereModule
 
 BUILDERS = {
     "where": lambda mc: WhereModule(mc.rounds, mc.node_dim, mc.graph_dim),
-    "what": lambda mc: WhatModule(mc.rounds, mc.clique_rounds, mc.emb_dim, mc.components, mc.margin, mc.node_dim,
-                                  mc.graph_dim),
+    "what": lambda mc: WhatModule(
+        mc.rounds, mc.clique_rounds, mc.emb_dim, mc.components, mc.margin, mc.node_dim, mc.graph_dim
+    ),
     "how": lambda mc: HowModule(mc.rounds, mc.clique_rounds, mc.node_dim, mc.graph_dim),
 }
 MODULES = tuple(BUILDERS)

@@ -21,11 +21,17 @@ class PretrainedMissing(CheckpointError):
 
 def save_checkpoint(path, states: dict, config: dict, extra: dict | None = None, half: bool = True) -> Path:
     """Write {module name: state dict} with the config; floats stored as fp16 when ``half``."""
+
     def pack(sd):
         return {k: (v.half() if half and v.is_floating_point() else v).contiguous() for k, v in sd.items()}
 
-    payload = {"spsm": __version__, "format": 1, "config": config, "extra": extra or {},
-               "states": {name: pack(sd) for name, sd in states.items()}}
+    payload = {
+        "spsm": __version__,
+        "format": 1,
+        "config": config,
+        "extra": extra or {},
+        "states": {name: pack(sd) for name, sd in states.items()},
+    }
     with atomic_path(path, suffix=".pt") as tmp:
         torch.save(payload, tmp)
     return Path(path)
@@ -48,9 +54,12 @@ def load_checkpoint(path) -> dict:
         raise CheckpointError(f"checkpoint {path} does not exist.")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as exc:   # unpickling errors, truncated zips, unsafe globals
-        kind = "holds code or objects that are not plain tensors" if "weights_only" in str(exc) or "global" in str(exc) \
+    except Exception as exc:  # unpickling errors, truncated zips, unsafe globals
+        kind = (
+            "holds code or objects that are not plain tensors"
+            if "weights_only" in str(exc) or "global" in str(exc)
             else "is corrupt or not a torch file"
+        )
         raise CheckpointError(f"checkpoint {path} {kind}; refusing to load it.") from None
     if not isinstance(payload, dict) or payload.get("format") != 1 or "states" not in payload:
         raise CheckpointError(f"checkpoint {path} is not an spsm checkpoint.")

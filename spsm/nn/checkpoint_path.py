@@ -20,13 +20,24 @@ def checkpoint_path(category: str, folder=None) -> Path:
     check_category(category)
     if folder is None:
         base, why = data_dir()
-        base, why = base / "checkpoints", f"checkpoints/ of {why}" if why.startswith("the ") else \
-            f"checkpoints/ of the data folder {why}"
+        base, why = (
+            base / "checkpoints",
+            f"checkpoints/ of {why}" if why.startswith("the ") else f"checkpoints/ of the data folder {why}",
+        )
     else:
         base, why = Path(folder), "given by --checkpoints / folder="
     for path in (base / category / "modules.pt", base / f"{category}.pt"):
         if path.exists():
             return path
-    raise PretrainedMissing("no trained checkpoint for " + repr(category) + ": " + missing_message(
-        f"{category}/modules.pt or {category}.pt", base, why,
-        f"train one with `spsm train --category {category} --out {base}`", first="--checkpoints DIR"))
+    raise PretrainedMissing(
+        "no trained checkpoint for "
+        + repr(category)
+        + ": "
+        + missing_message(
+            f"{category}/modules.pt or {category}.pt",
+            base,
+            why,
+            f"train one with `spsm train --category {category} --out {base}`",
+            first="--checkpoints DIR",
+        )
+    )

@@ -13,19 +13,19 @@ from ..errors import SpsmError
 
 @dataclass(frozen=True)
 class ModelConfig:
-    rounds: int = 10                 # supp. D: T = 10 on partial slot graphs
-    clique_rounds: int = 4           # supp. D: T = 4 on part cliques
-    node_dim: int = 64               # supp. D
-    graph_dim: int = 128             # supp. D
-    components: int = 10             # supp. D: a mixture of 10 Gaussians
-    margin: float = 20.0             # supp. D: triplet margin m = 20
-    emb_dim: int = 32                # not in the paper: size of the clique embedding space
+    rounds: int = 10  # supp. D: T = 10 on partial slot graphs
+    clique_rounds: int = 4  # supp. D: T = 4 on part cliques
+    node_dim: int = 64  # supp. D
+    graph_dim: int = 128  # supp. D
+    components: int = 10  # supp. D: a mixture of 10 Gaussians
+    margin: float = 20.0  # supp. D: triplet margin m = 20
+    emb_dim: int = 32  # not in the paper: size of the clique embedding space
 
     def to_dict(self) -> dict:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict) -> "ModelConfig":
+    def from_dict(cls, d: dict) -> ModelConfig:
         names = {f.name for f in fields(cls)}
         unknown = set(d) - names
         if unknown:

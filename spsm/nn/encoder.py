@@ -37,7 +37,7 @@ class SlotGraphEncoder(nn.Module):
         # Not in the paper: a LayerNorm after each update keeps ten rounds of summed messages at
         # one scale (without it, node states grow by orders of magnitude and training stalls).
         self.norm = nn.ModuleList(nn.LayerNorm(n) for _ in range(rounds))
-        readouts = rounds // 2 + 1          # rounds 0, 2, ..., T
+        readouts = rounds // 2 + 1  # rounds 0, 2, ..., T
         self.f_node = mlp(readouts * n, n, hidden=n)
         self.f_project = nn.ModuleList(mlp(n, g, hidden=g) for _ in range(readouts))
         self.f_gate = nn.ModuleList(mlp(n, g, hidden=g) for _ in range(readouts))
@@ -71,15 +71,18 @@ class SlotGraphEncoder(nn.Module):
         h0 = self.f_init(batch.x)
         h, kept = h0, [h0]
         for t in range(self.rounds):
-            edges = batch.part_edges if t % 2 == 0 else batch.contact_edges   # round t+1: odd -> part edges
+            edges = batch.part_edges if t % 2 == 0 else batch.contact_edges  # round t+1: odd -> part edges
             m = self.aggregate(self.message(t, h, h0, edges), edges, batch.num_nodes)
             h = self.update(t, h, m, h0)
             if t % 2 == 1:
                 kept.append(h)
         nodes = self.f_node(torch.cat(kept, 1))
-        g = self.f_graph(torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs) for k, hk in enumerate(kept)], 1))
+        g = self.f_graph(
+            torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs) for k, hk in enumerate(kept)], 1)
+        )
         sub = None
         if subset is not None:
-            sub = self.f_graph(torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs, subset)
-                                          for k, hk in enumerate(kept)], 1))
+            sub = self.f_graph(
+                torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs, subset) for k, hk in enumerate(kept)], 1)
+            )
         return nodes, g, sub

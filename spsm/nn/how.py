@@ -46,7 +46,7 @@ class HowModule(nn.Module):
         for k, (p, v) in enumerate(zip(partial_slots, v_slots)):
             local = torch.from_numpy(np.searchsorted(p, v)) + off[k]
             hv = h[local]
-            hq = hc[offc[k]:offc[k + 1]]
+            hq = hc[offc[k] : offc[k + 1]]
             pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
             out.append(self.f_edge(pairs).squeeze(2))
         return out

@@ -23,16 +23,16 @@ from .batch import GraphBatch, batch_graphs
 class EncoderTrace:
     """All tensors of one pass of a ``SlotGraphEncoder`` over a batch (no gradients)."""
 
-    x: torch.Tensor                  # (S, 12 + highlight) inputs
-    h: list                          # h^0 ... h^T, each (S, node_dim)
-    kinds: list                      # kinds[t-1] = "part" or "contact": the edge set of round t
-    edges: list                      # edges[t-1]: (2, E_t) directed edges (receiver, sender) of round t
-    messages: list                   # messages[t-1]: (E_t, node_dim), one per directed edge
-    summed: list                     # summed[t-1]: (S, node_dim) messages summed at each receiver
-    nodes: torch.Tensor              # (S, node_dim) h_u = f_node(h^0, h^2, ..., h^T)
-    readouts: list                   # h_G^t for t = 0, 2, ..., T, each (B, graph_dim)
-    graph: torch.Tensor              # (B, graph_dim) h_G = f_graph(h_G^0, h_G^2, ..., h_G^T)
-    subset: torch.Tensor | None = None   # (B, graph_dim) the same readout over a subset of slots
+    x: torch.Tensor  # (S, 12 + highlight) inputs
+    h: list  # h^0 ... h^T, each (S, node_dim)
+    kinds: list  # kinds[t-1] = "part" or "contact": the edge set of round t
+    edges: list  # edges[t-1]: (2, E_t) directed edges (receiver, sender) of round t
+    messages: list  # messages[t-1]: (E_t, node_dim), one per directed edge
+    summed: list  # summed[t-1]: (S, node_dim) messages summed at each receiver
+    nodes: torch.Tensor  # (S, node_dim) h_u = f_node(h^0, h^2, ..., h^T)
+    readouts: list  # h_G^t for t = 0, 2, ..., T, each (B, graph_dim)
+    graph: torch.Tensor  # (B, graph_dim) h_G = f_graph(h_G^0, h_G^2, ..., h_G^T)
+    subset: torch.Tensor | None = None  # (B, graph_dim) the same readout over a subset of slots
 
     @property
     def rounds(self) -> int:
@@ -42,9 +42,11 @@ class EncoderTrace:
         """(name, shape) of every tensor in the order the encoder makes them."""
         out = [("x", tuple(self.x.shape)), ("h^0 = f_init(x)", tuple(self.h[0].shape))]
         for t in range(1, self.rounds + 1):
-            out += [(f"round {t} ({self.kinds[t - 1]} edges) messages", tuple(self.messages[t - 1].shape)),
-                    (f"round {t} summed messages", tuple(self.summed[t - 1].shape)),
-                    (f"h^{t}", tuple(self.h[t].shape))]
+            out += [
+                (f"round {t} ({self.kinds[t - 1]} edges) messages", tuple(self.messages[t - 1].shape)),
+                (f"round {t} summed messages", tuple(self.summed[t - 1].shape)),
+                (f"h^{t}", tuple(self.h[t].shape)),
+            ]
         kept = ", ".join(f"h^{t}" for t in range(0, self.rounds + 1, 2))
         out.append((f"h_u = f_node({kept})", tuple(self.nodes.shape)))
         for k, r in enumerate(self.readouts):
@@ -75,7 +77,7 @@ def trace_encoder(encoder, graphs, highlights=None, subset=None, use_contacts=Tr
     h0 = encoder.f_init(b.x)
     h, kinds, edges, messages, summed, kept = [h0], [], [], [], [], [h0]
     for t in range(encoder.rounds):
-        kind = "part" if t % 2 == 0 else "contact"          # round t + 1: odd rounds use part edges
+        kind = "part" if t % 2 == 0 else "contact"  # round t + 1: odd rounds use part edges
         e = b.part_edges if kind == "part" else b.contact_edges
         msg = encoder.message(t, h[-1], h0, e)
         m = encoder.aggregate(msg, e, b.num_nodes)
@@ -92,8 +94,9 @@ def trace_encoder(encoder, graphs, highlights=None, subset=None, use_contacts=Tr
     sub = None
     if subset is not None:
         mask = torch.as_tensor(np.asarray(subset, bool))
-        sub = encoder.f_graph(torch.cat([encoder.readout(k, hk, b.graph, b.num_graphs, mask)
-                                         for k, hk in enumerate(kept)], 1))
+        sub = encoder.f_graph(
+            torch.cat([encoder.readout(k, hk, b.graph, b.num_graphs, mask) for k, hk in enumerate(kept)], 1)
+        )
     return EncoderTrace(b.x, h, kinds, edges, messages, summed, nodes, readouts, graph, sub)
 
 
@@ -101,15 +104,20 @@ def permute_slots(graph, perm):
     """The same slot graph with its slots listed in the order ``perm`` (new slot k = old slot perm[k])."""
     perm = np.asarray(perm, np.int64)
     if sorted(perm.tolist()) != list(range(graph.num_slots)):
-        raise SpsmError(f"a slot order of {graph.name or 'this graph'} must list each of its {graph.num_slots} "
-                        "slots once.")
+        raise SpsmError(
+            f"a slot order of {graph.name or 'this graph'} must list each of its {graph.num_slots} slots once."
+        )
     inv = np.argsort(perm)
     return dataclasses.replace(
-        graph, features=graph.features[perm], slot_part=graph.slot_part[perm], slot_other=graph.slot_other[perm],
+        graph,
+        features=graph.features[perm],
+        slot_part=graph.slot_part[perm],
+        slot_other=graph.slot_other[perm],
         slot_points=[graph.slot_points[k] for k in perm] if graph.slot_points else [],
         slot_dists=[graph.slot_dists[k] for k in perm] if graph.slot_dists else [],
         contact_edges=inv[np.asarray(graph.contact_edges, np.int64)],
-        part_edges=np.sort(inv[np.asarray(graph.part_edges, np.int64)], axis=1).reshape(-1, 2))
+        part_edges=np.sort(inv[np.asarray(graph.part_edges, np.int64)], axis=1).reshape(-1, 2),
+    )
 
 
 def reachable(graph, slot: int, rounds: int) -> np.ndarray:
@@ -127,7 +135,7 @@ def reachable(graph, slot: int, rounds: int) -> np.ndarray:
         e = pe if t % 2 == 1 else ce
         now = known[t - 1].copy()
         if len(e):
-            np.logical_or.at(now, e[:, 0], known[t - 1, e[:, 1]])      # (.at: a slot has many edges)
+            np.logical_or.at(now, e[:, 0], known[t - 1, e[:, 1]])  # (.at: a slot has many edges)
             np.logical_or.at(now, e[:, 1], known[t - 1, e[:, 0]])
         known[t] = now
     return known

@@ -25,7 +25,7 @@ def with_meshes(obj, shapes):
     Graphs read from ``toy_data/graphs`` carry no meshes; each part's ``part_sources`` entry
     (source shape name, part index) finds its mesh among ``shapes`` (e.g. ``spsm.load_toy(cat, split)``).
     """
-    if hasattr(obj, "partial_slots"):                        # a Step: replace its graph
+    if hasattr(obj, "partial_slots"):  # a Step: replace its graph
         return dataclasses.replace(obj, graph=with_meshes(obj.graph, shapes))
     by_name = shapes if isinstance(shapes, dict) else {s.name: s for s in shapes}
     meshes = []

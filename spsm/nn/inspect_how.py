@@ -12,12 +12,12 @@ import torch
 class PairMatrix:
     """The how module's pair probabilities for one step, with the cells worth marking."""
 
-    rows: np.ndarray                # slot ids of G' (V_target, plus any extra slots), sorted
-    cols: np.ndarray                # slot ids of the target part (the clique's slot order)
-    probs: np.ndarray               # (len(rows), len(cols)) p(e_ij)
-    truth: list                     # (row, col) cells of E_target
-    chosen: list                    # (row, col) cells of the one-to-one assignment
-    pairs: list                     # the assignment as (slot of G', slot of the target part) ids
+    rows: np.ndarray  # slot ids of G' (V_target, plus any extra slots), sorted
+    cols: np.ndarray  # slot ids of the target part (the clique's slot order)
+    probs: np.ndarray  # (len(rows), len(cols)) p(e_ij)
+    truth: list  # (row, col) cells of E_target
+    chosen: list  # (row, col) cells of the one-to-one assignment
+    pairs: list  # the assignment as (slot of G', slot of the target part) ids
 
     @property
     def correct(self) -> bool:
@@ -36,8 +36,7 @@ def pair_matrix(how, step, extra=()) -> PairMatrix:
     where_row = {int(v): i for i, v in enumerate(rows)}
     truth = [(where_row[int(a)], int(np.flatnonzero(cols == b)[0])) for a, b in step.target_edges]
     chosen = [(where_row[int(v)], int(c)) for v, c in pairs]
-    return PairMatrix(rows, cols, np.asarray(probs, float), truth, chosen,
-                      [(int(v), int(cols[c])) for v, c in pairs])
+    return PairMatrix(rows, cols, np.asarray(probs, float), truth, chosen, [(int(v), int(cols[c])) for v, c in pairs])
 
 
 @torch.no_grad()

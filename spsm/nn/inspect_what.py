@@ -22,11 +22,11 @@ FIG4_RANKS = (1, 2, 5, 25, "50%")
 class Ranking:
     """The what module's ranking of a bank for one step: lowest NLL l(X_C) first."""
 
-    order: np.ndarray               # bank indices, best first
-    nll: np.ndarray                 # l(X_C) of every bank clique (bank order)
-    true_index: int                 # the target clique's index in the bank (-1 if absent)
-    true_position: int              # its 0-based position in ``order`` (-1 if absent)
-    percentile: float               # share of the bank scored worse than the target (Sec. 7 Avg Rank)
+    order: np.ndarray  # bank indices, best first
+    nll: np.ndarray  # l(X_C) of every bank clique (bank order)
+    true_index: int  # the target clique's index in the bank (-1 if absent)
+    true_position: int  # its 0-based position in ``order`` (-1 if absent)
+    percentile: float  # share of the bank scored worse than the target (Sec. 7 Avg Rank)
 
     def position_of(self, rank) -> int:
         """0-based position of a Fig. 4 rank: an int k (k-th best) or "p%" (the p-th percentile)."""
@@ -48,7 +48,7 @@ def rank_label(rank) -> str:
 @torch.no_grad()
 def bank_embeddings(what, bank, chunk: int = 256) -> torch.Tensor:
     """(len(bank), emb_dim) X_C = f_emb(h_C) of every bank clique."""
-    return torch.cat([what.embed(bank[i:i + chunk]) for i in range(0, len(bank), chunk)])
+    return torch.cat([what.embed(bank[i : i + chunk]) for i in range(0, len(bank), chunk)])
 
 
 @torch.no_grad()
@@ -87,7 +87,7 @@ class Candidate:
     clique: object
     nll: float
     is_target: bool = False
-    position: int = -1              # 0-based rank in the bank
+    position: int = -1  # 0-based rank in the bank
 
 
 def retrieval_row(ranking: Ranking, bank, shapes, ranks=FIG4_RANKS) -> list[Candidate]:
@@ -95,11 +95,19 @@ def retrieval_row(ranking: Ranking, bank, shapes, ranks=FIG4_RANKS) -> list[Cand
     out = []
     if ranking.true_index >= 0:
         k = ranking.true_index
-        out.append(Candidate(f"GT (rank {ranking.true_position + 1})", with_meshes(bank[k], shapes),
-                             float(ranking.nll[k]), True, ranking.true_position))
+        out.append(
+            Candidate(
+                f"GT (rank {ranking.true_position + 1})",
+                with_meshes(bank[k], shapes),
+                float(ranking.nll[k]),
+                True,
+                ranking.true_position,
+            )
+        )
     for r in ranks:
         pos = ranking.position_of(r)
         k = int(ranking.order[pos])
-        out.append(Candidate(rank_label(r), with_meshes(bank[k], shapes), float(ranking.nll[k]),
-                             k == ranking.true_index, pos))
+        out.append(
+            Candidate(rank_label(r), with_meshes(bank[k], shapes), float(ranking.nll[k]), k == ranking.true_index, pos)
+        )
     return out

@@ -15,10 +15,10 @@ import torch
 class WhereStep:
     """One step of the where module's autoregression."""
 
-    chosen: list                    # slot ids (of the graph) chosen before this step, V^i_target
-    p_continue: float               # p_continue(h_G' | V^i_target)
-    p_next: dict                    # slot id -> p_next over the unattached, unchosen slots
-    pick: int | None                # the slot chosen next (argmax p_next), None when the module stops
+    chosen: list  # slot ids (of the graph) chosen before this step, V^i_target
+    p_continue: float  # p_continue(h_G' | V^i_target)
+    p_next: dict  # slot id -> p_next over the unattached, unchosen slots
+    pick: int | None  # the slot chosen next (argmax p_next), None when the module stops
 
 
 @torch.no_grad()

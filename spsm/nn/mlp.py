@@ -7,10 +7,14 @@ from torch import nn
 
 def mlp(in_dim: int, out_dim: int, hidden: int | None = None) -> nn.Sequential:
     """Linear -> LeakyReLU -> Linear -> LeakyReLU -> Linear ("all MLPs have 2 hidden layers", supp. D)."""
-    hidden = hidden or max(out_dim, min(in_dim, 128))   # hidden width: not given in the paper
-    net = nn.Sequential(nn.Linear(in_dim, hidden), nn.LeakyReLU(0.2),
-                        nn.Linear(hidden, hidden), nn.LeakyReLU(0.2),
-                        nn.Linear(hidden, out_dim))
+    hidden = hidden or max(out_dim, min(in_dim, 128))  # hidden width: not given in the paper
+    net = nn.Sequential(
+        nn.Linear(in_dim, hidden),
+        nn.LeakyReLU(0.2),
+        nn.Linear(hidden, hidden),
+        nn.LeakyReLU(0.2),
+        nn.Linear(hidden, out_dim),
+    )
     # He initialisation for leaky ReLU keeps the signal's scale through the encoder's many stacked
     # MLPs; PyTorch's default shrinks it by about 3x a layer, and 10 rounds then make every graph
     # look alike (measured: clique embeddings differed by 1e-4 of their size).

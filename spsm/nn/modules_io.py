@@ -11,8 +11,12 @@ from .config import ModelConfig
 
 def save_modules(path, modules: dict, model_config: ModelConfig, metrics: dict | None = None) -> Path:
     """Write {name: module} with the model config (fp16 weights, ``torch.load(weights_only=True)``)."""
-    return save_checkpoint(path, {n: m.state_dict() for n, m in modules.items()},
-                           {"model": model_config.to_dict()}, extra={"metrics": metrics or {}})
+    return save_checkpoint(
+        path,
+        {n: m.state_dict() for n, m in modules.items()},
+        {"model": model_config.to_dict()},
+        extra={"metrics": metrics or {}},
+    )
 
 
 def load_modules(path) -> tuple[dict, ModelConfig, dict]:

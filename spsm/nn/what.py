@@ -1,9 +1,9 @@
 """What to attach? (Sec. 5, supp. B): an embedding of part cliques and a mixture density over it.
 
-    X_C = f_emb(h_C)                                  h_C: graph feature of the clique alone
-    P(X | G', V_target) = MDN(h_G', h_G'_target)      V_target highlighted; h_G'_target = readout over V_target
-    l(X_C) = -log sum_k pi_k N(X_C | mu_k, sigma_k^2) (supp. B)
-    L = max(m + l(X_target) - l(X_negative), 0),  m = 20, semi-hard negatives among 32 random cliques
+X_C = f_emb(h_C)                                  h_C: graph feature of the clique alone
+P(X | G', V_target) = MDN(h_G', h_G'_target)      V_target highlighted; h_G'_target = readout over V_target
+l(X_C) = -log sum_k pi_k N(X_C | mu_k, sigma_k^2) (supp. B)
+L = max(m + l(X_target) - l(X_negative), 0),  m = 20, semi-hard negatives among 32 random cliques
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def mixture_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sig
     """l(X) = -log sum_k pi_k N(X | mu_k, diag sigma_k^2) (supp. B), for x (B, D) against (B, K, ...)."""
     d = x.shape[-1]
     z = (x.unsqueeze(1) - mu) / log_sigma.exp()
-    log_n = -0.5 * (z ** 2).sum(-1) - log_sigma.sum(-1) - 0.5 * d * math.log(2 * math.pi)
+    log_n = -0.5 * (z**2).sum(-1) - log_sigma.sum(-1) - 0.5 * d * math.log(2 * math.pi)
     return -torch.logsumexp(log_pi + log_n, dim=1)
 
 
@@ -33,8 +33,16 @@ def triplet_loss(nll_pos: torch.Tensor, nll_neg: torch.Tensor, margin: float = 2
 
 
 class WhatModule(nn.Module):
-    def __init__(self, rounds: int = 10, clique_rounds: int = 4, emb_dim: int = 32, components: int = 10,
-                 margin: float = 20.0, node_dim: int = 64, graph_dim: int = 128):
+    def __init__(
+        self,
+        rounds: int = 10,
+        clique_rounds: int = 4,
+        emb_dim: int = 32,
+        components: int = 10,
+        margin: float = 20.0,
+        node_dim: int = 64,
+        graph_dim: int = 128,
+    ):
         super().__init__()
         self.k, self.d, self.margin = components, emb_dim, margin
         self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
@@ -45,8 +53,10 @@ class WhatModule(nn.Module):
         # sigma = 1, pi uniform.  With the default start, |mu| was ~20 against embeddings of size ~1:
         # every NLL was ~1e4 and the triplet loss collapsed to the margin (measured on toy chairs).
         # Its hidden width (graph_dim, not the output's 650) is ours too: it keeps a checkpoint under 10 MB.
-        self.mdn = nn.Sequential(nn.LayerNorm(2 * graph_dim, elementwise_affine=False),
-                                 *mlp(2 * graph_dim, components * (1 + 2 * emb_dim), hidden=graph_dim))
+        self.mdn = nn.Sequential(
+            nn.LayerNorm(2 * graph_dim, elementwise_affine=False),
+            *mlp(2 * graph_dim, components * (1 + 2 * emb_dim), hidden=graph_dim),
+        )
         nn.init.zeros_(self.mdn[-1].weight)
         nn.init.zeros_(self.mdn[-1].bias)
 
@@ -66,8 +76,8 @@ class WhatModule(nn.Module):
         _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0))
         out = self.mdn(torch.cat([g, g_target], 1))
         log_pi = torch.log_softmax(out[:, : self.k], 1)
-        mu = out[:, self.k: self.k * (1 + self.d)].reshape(-1, self.k, self.d)
-        log_sigma = out[:, self.k * (1 + self.d):].reshape(-1, self.k, self.d).clamp(-3.0, 3.0)
+        mu = out[:, self.k : self.k * (1 + self.d)].reshape(-1, self.k, self.d)
+        log_sigma = out[:, self.k * (1 + self.d) :].reshape(-1, self.k, self.d).clamp(-3.0, 3.0)
         return log_pi, mu, log_sigma
 
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
@@ -87,10 +97,12 @@ class WhatModule(nn.Module):
         pos = self.embed([s.graph.clique(s.target_part) for s in steps])
         pick = rng.integers(len(bank), size=negatives)
         neg = self.embed([bank[int(i)] for i in pick])
-        nll_pos = self.nll(mix, pos)                                                       # (B,)
-        nll_neg = mixture_nll(neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
-                              *(t.repeat_interleave(negatives, 0) for t in mix)).reshape(len(steps), negatives)
-        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)                  # (B, negatives)
+        nll_pos = self.nll(mix, pos)  # (B,)
+        nll_neg = mixture_nll(
+            neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
+            *(t.repeat_interleave(negatives, 0) for t in mix),
+        ).reshape(len(steps), negatives)
+        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
         same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
         usable = (losses.detach() > 0) & ~torch.from_numpy(same)
         if use == "all":

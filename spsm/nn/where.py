@@ -41,8 +41,9 @@ def sequence_log_prob(p_continue, p_next) -> float:
     """
     p_continue, p_next = [float(p) for p in p_continue], [float(p) for p in p_next]
     if len(p_continue) != len(p_next) + 1:
-        raise ValueError(f"p_continue needs one more factor than p_next (the stop), got {len(p_continue)} and "
-                         f"{len(p_next)}.")
+        raise ValueError(
+            f"p_continue needs one more factor than p_next (the stop), got {len(p_continue)} and {len(p_next)}."
+        )
     picks = sum(np.log(c) + np.log(n) for c, n in zip(p_continue, p_next))
     return float(picks + np.log1p(-p_continue[-1]))
 
@@ -54,7 +55,7 @@ class WhereModule(nn.Module):
         # p_continue(h_G' | V^i): the graph feature and the readout over the chosen slots V^i
         # (Sec. 4.3's subset readout; empty when nothing is chosen yet)
         self.f_continue = mlp(2 * graph_dim, 1)
-        self.f_next = mlp(node_dim + graph_dim, 1)   # f_next(h_u | V^i): h_u beside h_V^i (see above)
+        self.f_next = mlp(node_dim + graph_dim, 1)  # f_next(h_u | V^i): h_u beside h_V^i (see above)
 
     def score(self, graphs, nodes, chosen):
         """For each (graph, kept slots, chosen local indices): continue logit and per-slot next logits."""
@@ -92,12 +93,17 @@ class WhereModule(nn.Module):
         # -log(1 - p_continue) for the last factor, -log p_continue - log p_next otherwise
         terms = torch.where(is_last, F.softplus(cont), F.softplus(-cont))
         q_of = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0 for _ in cands[q]], dtype=torch.long)
-        node_of = torch.tensor([int(off[q]) + c for q in range(len(graphs)) if nexts[q] >= 0 for c in cands[q]],
-                               dtype=torch.long)
-        target_node = torch.tensor([int(off[q]) + nexts[q] for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long)
+        node_of = torch.tensor(
+            [int(off[q]) + c for q in range(len(graphs)) if nexts[q] >= 0 for c in cands[q]], dtype=torch.long
+        )
+        target_node = torch.tensor(
+            [int(off[q]) + nexts[q] for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long
+        )
         picked = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long)
         if len(picked):
-            terms = terms.index_add(0, picked, segment_logsumexp(nxt[node_of], q_of, len(graphs))[picked] - nxt[target_node])
+            terms = terms.index_add(
+                0, picked, segment_logsumexp(nxt[node_of], q_of, len(graphs))[picked] - nxt[target_node]
+            )
         per_step = torch.zeros(len(steps)).index_add_(0, torch.tensor(owner), terms)
         return per_step.mean()
 

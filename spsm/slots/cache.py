@@ -15,9 +15,9 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from .._version import __version__
+from ..data.locate import data_path, find
 from ..data.npz import offsets, read_npz, write_npz
 from ..data.toy import SPLITS
-from ..data.locate import data_path, find
 from ..data.toy_io import check_category, check_split, load_toy
 from ..errors import ShapeRejected
 from .extract import extract_slot_graph
@@ -31,8 +31,14 @@ def save_graphs(graphs: list[SlotGraph], splits: list[str], path) -> Path:
     labels = sorted({l for g in graphs for l in g.part_labels})
     kinds = sorted({k for g in graphs for k, _ in g.symmetry_groups})
     groups = [(k, m) for g in graphs for k, m in g.symmetry_groups]
-    meta = {"format": CACHE_FORMAT, "spsm": __version__, "names": [g.name for g in graphs], "splits": splits,
-            "labels": labels, "kinds": kinds}
+    meta = {
+        "format": CACHE_FORMAT,
+        "spsm": __version__,
+        "names": [g.name for g in graphs],
+        "splits": splits,
+        "labels": labels,
+        "kinds": kinds,
+    }
     arrays = {
         "meta": np.array(json.dumps(meta)),
         "part_start": offsets([g.num_parts for g in graphs]),
@@ -62,23 +68,37 @@ def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
     for k, name in enumerate(meta["names"]):
         if split is not None and meta["splits"][k] != split:
             continue
-        p0, p1 = a["part_start"][k:k + 2]
-        s0, s1 = a["slot_start"][k:k + 2]
-        c0, c1 = a["contact_start"][k:k + 2]
-        g0, g1 = a["group_start"][k:k + 2]
+        p0, p1 = a["part_start"][k : k + 2]
+        s0, s1 = a["slot_start"][k : k + 2]
+        c0, c1 = a["contact_start"][k : k + 2]
+        g0, g1 = a["group_start"][k : k + 2]
         slot_part = a["slot_part"][s0:s1].astype(np.int64)
-        groups = [(meta["kinds"][a["group_kind"][g]],
-                   tuple(int(v) for v in a["group_members"][a["group_member_start"][g]:a["group_member_start"][g + 1]]))
-                  for g in range(g0, g1)]
+        groups = [
+            (
+                meta["kinds"][a["group_kind"][g]],
+                tuple(int(v) for v in a["group_members"][a["group_member_start"][g] : a["group_member_start"][g + 1]]),
+            )
+            for g in range(g0, g1)
+        ]
         n = int(p1 - p0)
-        out.append(SlotGraph(
-            part_centres=a["part_centres"][p0:p1], part_extents=a["part_extents"][p0:p1],
-            part_labels=[meta["labels"][i] for i in a["part_label"][p0:p1]], part_meshes=[None] * n,
-            part_sources=[(name, i) for i in range(n)],
-            slot_part=slot_part, slot_other=a["slot_other"][s0:s1].astype(np.int64),
-            features=a["features"][s0:s1], slot_points=[], slot_dists=[],
-            contact_edges=a["contact_edges"][c0:c1].astype(np.int64), part_edges=part_edges_for(slot_part),
-            symmetry_groups=groups, name=name))
+        out.append(
+            SlotGraph(
+                part_centres=a["part_centres"][p0:p1],
+                part_extents=a["part_extents"][p0:p1],
+                part_labels=[meta["labels"][i] for i in a["part_label"][p0:p1]],
+                part_meshes=[None] * n,
+                part_sources=[(name, i) for i in range(n)],
+                slot_part=slot_part,
+                slot_other=a["slot_other"][s0:s1].astype(np.int64),
+                features=a["features"][s0:s1],
+                slot_points=[],
+                slot_dists=[],
+                contact_edges=a["contact_edges"][c0:c1].astype(np.int64),
+                part_edges=part_edges_for(slot_part),
+                symmetry_groups=groups,
+                name=name,
+            )
+        )
     return out
 
 
@@ -95,7 +115,7 @@ def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
             try:
                 graphs.append(extract_slot_graph(shape))
             except ShapeRejected:
-                continue      # rejected shapes have no slot graph (supp. A filters)
+                continue  # rejected shapes have no slot graph (supp. A filters)
             splits.append(split)
     return save_graphs(graphs, splits, graphs_path(category, root))
 
@@ -103,6 +123,7 @@ def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
 def toy_graphs(category: str, split: str, root=None) -> list[SlotGraph]:
     """The shipped slot graphs (without points) of one toy split."""
     check_split(split)
-    path = find(Path("graphs") / f"{check_category(category)}.npz", root, "slot-graph file",
-                "write it with `spsm graphs`")
+    path = find(
+        Path("graphs") / f"{check_category(category)}.npz", root, "slot-graph file", "write it with `spsm graphs`"
+    )
     return load_graphs(path, split)

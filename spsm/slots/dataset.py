@@ -24,8 +24,14 @@ def extract_shapes(shapes, config: ExtractionConfig | None = None, progress: boo
     return graphs, kept, dict(rejected)
 
 
-def extract_split(category: str, split: str, config: ExtractionConfig | None = None, progress: bool = True,
-                  limit: int | None = None, root=None):
+def extract_split(
+    category: str,
+    split: str,
+    config: ExtractionConfig | None = None,
+    progress: bool = True,
+    limit: int | None = None,
+    root=None,
+):
     """Slot graphs of one toy split: (graphs, shapes kept, rejections by reason)."""
     shapes = load_toy(category, split, root=root)[:limit]
     return extract_shapes(shapes, config, progress, desc=f"{category}/{split} slot graphs")

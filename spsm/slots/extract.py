@@ -14,7 +14,7 @@ from .graph import SlotGraph, part_edges_for
 from .pruning import PartFacts, prune_adjacency
 from .symmetry import PartCloud, detect_symmetry_groups, prune_symmetry_groups
 
-PROBE_POINTS = 400   # query side of the symmetry chamfer tests (the other side uses every point)
+PROBE_POINTS = 400  # query side of the symmetry chamfer tests (the other side uses every point)
 
 
 def part_clouds(shape: Shape, config: ExtractionConfig) -> list[PartCloud]:
@@ -24,8 +24,11 @@ def part_clouds(shape: Shape, config: ExtractionConfig) -> list[PartCloud]:
         pts = part.sample_points(config.points_per_part, seed=config.seed * 100_003 + i)
         centre = part.centre
         step = max(1, len(pts) // PROBE_POINTS)
-        clouds.append(PartCloud(pts, cKDTree(pts), centre, part.extent,
-                                bounding_sphere_radius(part.mesh.vertices, centre), pts[::step]))
+        clouds.append(
+            PartCloud(
+                pts, cKDTree(pts), centre, part.extent, bounding_sphere_radius(part.mesh.vertices, centre), pts[::step]
+            )
+        )
     return clouds
 
 
@@ -50,7 +53,9 @@ class _SlotMasks:
         return any((self.mask(x, y) & self.mask(x, z)).any() for x, y, z in ((a, b, c), (b, a, c), (c, a, b)))
 
 
-def extract_slot_graph(shape: Shape, config: ExtractionConfig | None = None, *, details: dict | None = None) -> SlotGraph:
+def extract_slot_graph(
+    shape: Shape, config: ExtractionConfig | None = None, *, details: dict | None = None
+) -> SlotGraph:
     """The slot graph of ``shape`` (Sec. 4.2, supp. A).
 
     Raises ``ShapeRejected`` (with ``.reason``) when the shape fails a filter of supp. A.
@@ -72,13 +77,14 @@ def extract_slot_graph(shape: Shape, config: ExtractionConfig | None = None, *, 
     check_connected(name, n, thetas)
     taus = {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
     masks = _SlotMasks(clouds, taus)
-    facts = PartFacts(parent=[p.parent for p in shape.parts],
-                      centroid=np.stack([c.points.mean(0) for c in clouds]),
-                      area=areas)
+    facts = PartFacts(
+        parent=[p.parent for p in shape.parts], centroid=np.stack([c.points.mean(0) for c in clouds]), area=areas
+    )
     kept, log = prune_adjacency(n, set(thetas), raw_groups, groups, facts, masks.overlap, config)
     if details is not None:
-        details.update(raw_symmetry_groups=raw_groups, adjacency=dict(thetas), taus=dict(taus),
-                       pruned=log, clouds=clouds)
+        details.update(
+            raw_symmetry_groups=raw_groups, adjacency=dict(thetas), taus=dict(taus), pruned=log, clouds=clouds
+        )
     return _build_graph(shape, clouds, sorted(kept), taus, masks, groups)
 
 
@@ -98,8 +104,8 @@ def _build_graph(shape, clouds, contacts, taus, masks, groups) -> SlotGraph:
     feats, pts, dists = [], [], []
     for s, (a, b) in enumerate(zip(slot_part, slot_other)):
         world = clouds[a].points[idx[s]]
-        partner = clouds[b].points[idx[s ^ 1]]           # slots come in pairs (2k, 2k+1)
-        d_o, _ = cKDTree(partner).query(world, k=1)     # Sec. 6: distance to the connected slot
+        partner = clouds[b].points[idx[s ^ 1]]  # slots come in pairs (2k, 2k+1)
+        d_o, _ = cKDTree(partner).query(world, k=1)  # Sec. 6: distance to the connected slot
         local = world - centres[a]
         lo, hi = local.min(0), local.max(0)
         ext = np.maximum(extents[a], 1e-9)
@@ -107,11 +113,19 @@ def _build_graph(shape, clouds, contacts, taus, masks, groups) -> SlotGraph:
         pts.append(local.astype(np.float32))
         dists.append(d_o.astype(np.float32))
     return SlotGraph(
-        part_centres=centres, part_extents=extents,
-        part_labels=[p.label for p in shape.parts], part_meshes=[p.mesh for p in shape.parts],
+        part_centres=centres,
+        part_extents=extents,
+        part_labels=[p.label for p in shape.parts],
+        part_meshes=[p.mesh for p in shape.parts],
         part_sources=[(shape.name, i) for i in range(shape.num_parts)],
-        slot_part=slot_part, slot_other=np.array(slot_other, np.int64),
-        features=np.array(feats, np.float32).reshape(-1, 12), slot_points=pts, slot_dists=dists,
-        contact_edges=np.array(contact_edges, np.int64).reshape(-1, 2), part_edges=part_edges_for(slot_part),
-        symmetry_groups=groups, taus={p: taus[p] for p in contacts}, name=shape.name,
+        slot_part=slot_part,
+        slot_other=np.array(slot_other, np.int64),
+        features=np.array(feats, np.float32).reshape(-1, 12),
+        slot_points=pts,
+        slot_dists=dists,
+        contact_edges=np.array(contact_edges, np.int64).reshape(-1, 2),
+        part_edges=part_edges_for(slot_part),
+        symmetry_groups=groups,
+        taus={p: taus[p] for p in contacts},
+        name=shape.name,
     )

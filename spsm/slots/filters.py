@@ -18,11 +18,16 @@ from .pruning import is_connected
 
 def check_part_count(name: str, n: int, config: ExtractionConfig) -> None:
     if n < config.min_parts:
-        raise ShapeRejected("too-few-parts", f"shape {name!r} has {n} part{'s' * (n != 1)}; "
-                            f"slot graphs need at least {config.min_parts} parts (supp. A).")
+        raise ShapeRejected(
+            "too-few-parts",
+            f"shape {name!r} has {n} part{'s' * (n != 1)}; "
+            f"slot graphs need at least {config.min_parts} parts (supp. A).",
+        )
     if n > config.max_parts:
-        raise ShapeRejected("too-many-parts", f"shape {name!r} has {n} parts; "
-                            f"the paper keeps shapes with at most {config.max_parts} (supp. A).")
+        raise ShapeRejected(
+            "too-many-parts",
+            f"shape {name!r} has {n} parts; the paper keeps shapes with at most {config.max_parts} (supp. A).",
+        )
 
 
 def cluster_sizes(points: np.ndarray, area: float, config: ExtractionConfig) -> list[int]:
@@ -39,13 +44,18 @@ def check_floating(name: str, clouds, areas, config: ExtractionConfig) -> None:
     for i, (c, area) in enumerate(zip(clouds, areas)):
         sizes = cluster_sizes(c.points, area, config)
         if len(sizes) > 1 and min(sizes) < config.floating_cluster_ratio * max(sizes):
-            raise ShapeRejected("floating-geometry", f"shape {name!r}, part {i}: its points form {len(sizes)} "
-                                f"clusters and one holds {min(sizes)} of {max(sizes)}: floating geometry (supp. A).")
+            raise ShapeRejected(
+                "floating-geometry",
+                f"shape {name!r}, part {i}: its points form {len(sizes)} "
+                f"clusters and one holds {min(sizes)} of {max(sizes)}: floating geometry (supp. A).",
+            )
 
 
 def check_connected(name: str, n: int, edges) -> None:
     if not is_connected(n, edges):
         touched = {p for e in edges for p in e}
         alone = sorted(set(range(n)) - touched)
-        detail = f"parts {', '.join(map(str, alone))} touch no other part" if alone else "its parts form separate pieces"
+        detail = (
+            f"parts {', '.join(map(str, alone))} touch no other part" if alone else "its parts form separate pieces"
+        )
         raise ShapeRejected("disconnected", f"shape {name!r} is disconnected: {detail} (supp. A).")

@@ -22,7 +22,7 @@ from ..data.toy_io import MESH, _record_arrays, write_category
 from ..errors import PartNetError, ShapeRejected, SpsmError
 from .extract import extract_slot_graph
 
-SKIPPED = {"other-category"}   # not rejections: folders of other PartNet categories
+SKIPPED = {"other-category"}  # not rejections: folders of other PartNet categories
 
 
 def _check_writable(out: Path) -> None:
@@ -36,14 +36,28 @@ def _check_writable(out: Path) -> None:
 
 def _record(shape: Shape) -> dict:
     n = shape.num_parts
-    return {"family": "partnet", "kinds": np.full(n, MESH, np.int8), "params": np.zeros((n, 8)),
-            "labels": [p.label for p in shape.parts], "parents": [p.parent for p in shape.parts],
-            "contacts": [], "groups": [], "truth": False,
-            "meshes": [(p.mesh.vertices, p.mesh.faces) for p in shape.parts]}
+    return {
+        "family": "partnet",
+        "kinds": np.full(n, MESH, np.int8),
+        "params": np.zeros((n, 8)),
+        "labels": [p.label for p in shape.parts],
+        "parents": [p.parent for p in shape.parts],
+        "contacts": [],
+        "groups": [],
+        "truth": False,
+        "meshes": [(p.mesh.vertices, p.mesh.faces) for p in shape.parts],
+    }
 
 
-def convert_partnet(root, category: str, out, splits=None, config: ExtractionConfig | None = None,
-                    limit: int | None = None, progress: bool = True) -> dict:
+def convert_partnet(
+    root,
+    category: str,
+    out,
+    splits=None,
+    config: ExtractionConfig | None = None,
+    limit: int | None = None,
+    progress: bool = True,
+) -> dict:
     """Convert the PartNet shapes of one category under ``root`` to ``out/<category>.npz``.
 
     ``splits`` is a folder of PartNet split lists (``Chair.train.json`` ...); without it every
@@ -70,7 +84,7 @@ def convert_partnet(root, category: str, out, splits=None, config: ExtractionCon
         try:
             details = {}
             shape = load_partnet_shape(root / anno_id, pn, config=config, details=details)
-            extract_slot_graph(shape, config)       # floating geometry, disconnected (supp. A)
+            extract_slot_graph(shape, config)  # floating geometry, disconnected (supp. A)
         except (ShapeRejected, PartNetError) as exc:
             (skipped if exc.reason in SKIPPED else rejected)[exc.reason] += 1
             continue
@@ -79,14 +93,27 @@ def convert_partnet(root, category: str, out, splits=None, config: ExtractionCon
         names.append(shape.name)
         parents.update((node, parent) for node, parent in shape.hierarchy if parent)
         inconsistent_kept += details["inconsistent_kept"]
-    summary = {"category": ours, "shapes": len(records),
-               "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
-               "rejected": dict(sorted(rejected.items())), "skipped": dict(sorted(skipped.items())),
-               "inconsistent_parts_kept": inconsistent_kept}
+    summary = {
+        "category": ours,
+        "shapes": len(records),
+        "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
+        "rejected": dict(sorted(rejected.items())),
+        "skipped": dict(sorted(skipped.items())),
+        "inconsistent_parts_kept": inconsistent_kept,
+    }
     if not records:
-        raise PartNetError("no-shapes", f"no {pn} shape under {root} passed the filters "
-                           f"(rejected: {summary['rejected'] or 'none'}, skipped: {summary['skipped'] or 'none'}).")
-    arrays = _record_arrays(ours, records, seed=None, splits=np.array(split_of, np.int8),
-                            hierarchy=dict(sorted(parents.items())), names=names)
+        raise PartNetError(
+            "no-shapes",
+            f"no {pn} shape under {root} passed the filters "
+            f"(rejected: {summary['rejected'] or 'none'}, skipped: {summary['skipped'] or 'none'}).",
+        )
+    arrays = _record_arrays(
+        ours,
+        records,
+        seed=None,
+        splits=np.array(split_of, np.int8),
+        hierarchy=dict(sorted(parents.items())),
+        names=names,
+    )
     summary["out"] = str(write_category(arrays, out / f"{ours}.npz"))
     return summary

@@ -61,9 +61,9 @@ def _path(a: int, b: int, edges, allowed: set) -> bool:
 class PartFacts:
     """Per-part facts the heuristics read."""
 
-    parent: list[str]         # hierarchy node of each part
-    centroid: np.ndarray      # (n, 3)
-    area: np.ndarray          # (n,) surface area
+    parent: list[str]  # hierarchy node of each part
+    centroid: np.ndarray  # (n, 3)
+    area: np.ndarray  # (n,) surface area
 
 
 def _greater(a: float, b: float, ratio: float) -> bool:
@@ -91,7 +91,7 @@ def triplet_candidate(tri, edges, facts: PartFacts, config: ExtractionConfig):
             continue
         db, dc = np.linalg.norm(cen[b] - cen[a]), np.linalg.norm(cen[c] - cen[a])
         for far_b, far_c in (
-            (_greater(db, dc, sig), _greater(dc, db, sig)),                # significantly farther from A
+            (_greater(db, dc, sig), _greater(dc, db, sig)),  # significantly farther from A
             (_greater(area[c], area[b], sig), _greater(area[b], area[c], sig)),  # smaller surface area
             (degree.get(b, 0) < degree.get(c, 0), degree.get(c, 0) < degree.get(b, 0)),  # fewer neighbours
         ):
@@ -133,11 +133,12 @@ def most_frequent_neighbours(group, edges, grouped: set) -> set[int]:
     best = max(count.values())
     top = sorted(y for y, v in count.items() if v == best)
     ungrouped = [y for y in top if y not in grouped]
-    return {(ungrouped or top)[0]}   # still several: keep one of them
+    return {(ungrouped or top)[0]}  # still several: keep one of them
 
 
-def prune_adjacency(n: int, edges: set, raw_groups, groups, facts: PartFacts, overlaps,
-                    config: ExtractionConfig) -> tuple[set, list]:
+def prune_adjacency(
+    n: int, edges: set, raw_groups, groups, facts: PartFacts, overlaps, config: ExtractionConfig
+) -> tuple[set, list]:
     """The pruned edge set and a log of (edge, rule) deletions.
 
     ``overlaps(a, b, c)`` tells whether three pairwise-adjacent parts overlap at one region.
@@ -187,8 +188,7 @@ def prune_adjacency(n: int, edges: set, raw_groups, groups, facts: PartFacts, ov
         if not keeps_neighbours:
             continue
         still_via_c = _key(a, c) in after and _key(b, c) in after
-        region = {x for x in range(n) if x not in (a, b, c)
-                  and sum(_key(x, y) in edges for y in (a, b, c)) >= 2}
+        region = {x for x in range(n) if x not in (a, b, c) and sum(_key(x, y) in edges for y in (a, b, c)) >= 2}
         if not (still_via_c or _path(a, b, after, region | {a, b})):
             continue
         edges = after

@@ -25,12 +25,12 @@ AXES = "xyz"
 class PartCloud:
     """What symmetry and adjacency tests need of one part."""
 
-    points: np.ndarray      # (n, 3) world-space surface samples
-    tree: cKDTree           # over ``points``
-    centre: np.ndarray      # box centre
-    extent: np.ndarray      # box size
-    radius: float           # bounding-sphere radius about ``centre``
-    probe: np.ndarray       # a subsample of ``points`` used as the query side of chamfer tests
+    points: np.ndarray  # (n, 3) world-space surface samples
+    tree: cKDTree  # over ``points``
+    centre: np.ndarray  # box centre
+    extent: np.ndarray  # box size
+    radius: float  # bounding-sphere radius about ``centre``
+    probe: np.ndarray  # a subsample of ``points`` used as the query side of chamfer tests
 
 
 def _close(a: np.ndarray, b: np.ndarray, tol: float) -> bool:

@@ -27,18 +27,27 @@ from .samples import TeacherForcingSamples, fixed_steps
 class Objective:
     """How one module trains and is scored: its Sec. 7 metric and its teacher-forcing loss."""
 
-    metric: str                  # the metric's key in checkpoints and command output
-    score: object                # (module, steps, bank) -> the metric, 0-100
-    loss: object                 # (module, steps, bank, rng, tc) -> the loss tensor
+    metric: str  # the metric's key in checkpoints and command output
+    score: object  # (module, steps, bank) -> the metric, 0-100
+    loss: object  # (module, steps, bank, rng, tc) -> the loss tensor
 
 
 OBJECTIVES = {
-    "where": Objective("attach_acc", lambda m, steps, bank: attach_accuracy(m, steps),
-                       lambda m, steps, bank, rng, tc: m.loss(steps, rng)),
-    "what": Objective("avg_rank", lambda m, steps, bank: average_rank(m, steps, bank),
-                      lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard)),
-    "how": Objective("edge_acc", lambda m, steps, bank: edge_accuracy(m, steps),
-                     lambda m, steps, bank, rng, tc: m.loss(steps, rng, tc.how_extra_slots)),
+    "where": Objective(
+        "attach_acc",
+        lambda m, steps, bank: attach_accuracy(m, steps),
+        lambda m, steps, bank, rng, tc: m.loss(steps, rng),
+    ),
+    "what": Objective(
+        "avg_rank",
+        lambda m, steps, bank: average_rank(m, steps, bank),
+        lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard),
+    ),
+    "how": Objective(
+        "edge_acc",
+        lambda m, steps, bank: edge_accuracy(m, steps),
+        lambda m, steps, bank, rng, tc: m.loss(steps, rng, tc.how_extra_slots),
+    ),
 }
 METRIC = {name: o.metric for name, o in OBJECTIVES.items()}
 
@@ -65,14 +74,22 @@ def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConf
 
 @dataclass
 class History:
-    losses: list = field(default_factory=list)         # one per optimisation step
-    val: list = field(default_factory=list)            # one per epoch
+    losses: list = field(default_factory=list)  # one per optimisation step
+    val: list = field(default_factory=list)  # one per epoch
     best_epoch: int = -1
     seconds: float = 0.0
 
 
-def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelConfig(), tc: TrainConfig = TrainConfig(),
-                 progress: bool = True, device: str = "cpu", start_from: torch.nn.Module | None = None):
+def train_module(
+    name: str,
+    train_graphs,
+    val_graphs,
+    mc: ModelConfig = ModelConfig(),
+    tc: TrainConfig = TrainConfig(),
+    progress: bool = True,
+    device: str = "cpu",
+    start_from: torch.nn.Module | None = None,
+):
     """(trained module with its best epoch's weights, History).
 
     ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
@@ -87,7 +104,8 @@ def train_module(name: str, train_graphs, val_graphs, mc: ModelConfig = ModelCon
     total = tc.epochs * tc.steps_per_epoch
     # Cosine decay (ours): at a constant rate the validation metric swung by +-5 points between epochs.
     schedule = torch.optim.lr_scheduler.LambdaLR(
-        opt, lambda k: tc.lr_floor + (1 - tc.lr_floor) * 0.5 * (1 + math.cos(math.pi * min(k, total) / total)))
+        opt, lambda k: tc.lr_floor + (1 - tc.lr_floor) * 0.5 * (1 + math.cos(math.pi * min(k, total) / total))
+    )
     samples = TeacherForcingSamples(train_graphs, seed=tc.seed, length=10**9)
     val_steps = fixed_steps(val_graphs, tc.val_steps, split_seed(tc.seed, "val"))
     bank = bank_of(train_graphs) if name == "what" else None

@@ -17,13 +17,13 @@ from ..slots.graph import SlotGraph
 @dataclass
 class Step:
     graph: SlotGraph
-    partial_parts: np.ndarray     # parts of G'
-    partial_slots: np.ndarray     # every slot of those parts (indices into graph)
-    target_part: int              # the part of C_target
-    target_slots: np.ndarray      # V_target: slots of G' whose partner is on the target part
-    clique_slots: np.ndarray      # slots of the target part (indices into graph)
-    target_edges: np.ndarray      # E_target as (slot in V_target, slot of C_target) pairs
-    partners: np.ndarray          # (S,) the slot each slot of the graph touches (SlotGraph.partners)
+    partial_parts: np.ndarray  # parts of G'
+    partial_slots: np.ndarray  # every slot of those parts (indices into graph)
+    target_part: int  # the part of C_target
+    target_slots: np.ndarray  # V_target: slots of G' whose partner is on the target part
+    clique_slots: np.ndarray  # slots of the target part (indices into graph)
+    target_edges: np.ndarray  # E_target as (slot in V_target, slot of C_target) pairs
+    partners: np.ndarray  # (S,) the slot each slot of the graph touches (SlotGraph.partners)
 
     def unattached(self) -> np.ndarray:
         """Slots of G' with no contact edge inside G' (their partner is not in G')."""
@@ -62,8 +62,16 @@ def make_step(graph: SlotGraph, partial_parts, target: int) -> Step:
     partner = graph.partners
     v_target = partial_slots[graph.slot_part[partner[partial_slots]] == target]
     clique = graph.slots_of(target)
-    return Step(graph, partial_parts, partial_slots, target, v_target, clique,
-                np.stack([v_target, partner[v_target]], 1), partner)
+    return Step(
+        graph,
+        partial_parts,
+        partial_slots,
+        target,
+        v_target,
+        clique,
+        np.stack([v_target, partner[v_target]], 1),
+        partner,
+    )
 
 
 def fixed_steps(graphs, n: int, seed: int) -> list[Step]:

@@ -45,9 +45,19 @@ def curves_name(names: list[str], merged: bool, resume: bool) -> str:
     return "curves_" + "_".join(names) + ("_resumed" if resume else "") + ".png"
 
 
-def train_category(category: str, out, module: str = "all", tc: TrainConfig = TrainConfig(),
-                   mc: ModelConfig = ModelConfig(), update: bool = False, resume: bool = False,
-                   eval_steps: int = EVAL_STEPS, data=None, progress: bool = True, plot_curves=None) -> dict:
+def train_category(
+    category: str,
+    out,
+    module: str = "all",
+    tc: TrainConfig = TrainConfig(),
+    mc: ModelConfig = ModelConfig(),
+    update: bool = False,
+    resume: bool = False,
+    eval_steps: int = EVAL_STEPS,
+    data=None,
+    progress: bool = True,
+    plot_curves=None,
+) -> dict:
     """Train ``module`` ("where", "what", "how" or "all") of ``category``; write ``<out>/<category>/modules.pt``.
 
     ``update`` replaces only the trained module(s) of the existing checkpoint; ``resume`` does the same
@@ -65,14 +75,16 @@ def train_category(category: str, out, module: str = "all", tc: TrainConfig = Tr
         # read the checkpoint before any training: a run that cannot merge fails at once
         kept, old_mc, _ = load_modules(folder / "modules.pt")
         if old_mc != mc:
-            raise CheckpointError(f"checkpoint {folder / 'modules.pt'} has another model configuration; "
-                                  f"train every module instead of --update.")
+            raise CheckpointError(
+                f"checkpoint {folder / 'modules.pt'} has another model configuration; "
+                f"train every module instead of --update."
+            )
     train, val, test = (toy_graphs(category, s, root=data) for s in ("train", "val", "test"))
     modules, histories = dict(kept), {}
     for name in names:
         start = kept[name] if resume else None
         modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=progress, start_from=start)
-        round_to_stored(modules[name])        # the metrics below then describe the fp16 file
+        round_to_stored(modules[name])  # the metrics below then describe the fp16 file
     # the protocol's test steps whatever seed trained: the stored metrics are comparable across checkpoints,
     # also for one continued with --resume --seed 1
     metrics = module_metrics(modules, test, eval_steps)
@@ -80,17 +92,22 @@ def train_category(category: str, out, module: str = "all", tc: TrainConfig = Tr
     curves = folder / curves_name(names, update or resume, resume) if plot_curves is not None else None
     if curves is not None:
         plot_curves(histories, path=curves)
-    return {**metrics, "seconds": round(sum(h.seconds for h in histories.values()), 1),
-            "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
-            "checkpoint": str(path), "curves": None if curves is None else str(curves)}
+    return {
+        **metrics,
+        "seconds": round(sum(h.seconds for h in histories.values()), 1),
+        "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
+        "checkpoint": str(path),
+        "curves": None if curves is None else str(curves),
+    }
 
 
 TRAINED = Path("out/checkpoints")
 """Where ``spsm train`` writes by default; ``evaluate_checkpoint`` prefers it to the shipped checkpoints."""
 
 
-def evaluate_checkpoint(category: str, checkpoints=None, eval_steps: int = EVAL_STEPS, seed: int = EVAL_SEED,
-                        data=None) -> dict:
+def evaluate_checkpoint(
+    category: str, checkpoints=None, eval_steps: int = EVAL_STEPS, seed: int = EVAL_SEED, data=None
+) -> dict:
     """Module metrics of a category's checkpoint on the protocol's test steps, and which checkpoint it was.
 
     ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule); by default ``out/checkpoints`` if it

@@ -12,9 +12,22 @@ from .still import gallery, plot_shape, plot_slot_graph, save_png
 def __getattr__(name):
     if name in ("show_shape", "show_slot_graph"):
         from . import widgets
+
         return getattr(widgets, name)
     raise AttributeError(f"module 'spsm.viz' has no attribute {name!r}")
 
 
-__all__ = ["PALETTE_HEX", "PALETTE_RGB", "TABLEAU_10", "TABLEAU_20_EXTRA", "part_colour", "part_colours",
-           "gallery", "plot_shape", "plot_slot_graph", "save_png", "show_shape", "show_slot_graph"]
+__all__ = [
+    "PALETTE_HEX",
+    "PALETTE_RGB",
+    "TABLEAU_10",
+    "TABLEAU_20_EXTRA",
+    "part_colour",
+    "part_colours",
+    "gallery",
+    "plot_shape",
+    "plot_slot_graph",
+    "save_png",
+    "show_shape",
+    "show_slot_graph",
+]

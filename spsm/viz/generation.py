@@ -68,7 +68,7 @@ def plot_generation_step(frame, next_frame=None, ax=None, top: int = 3, elev=ELE
     if any(m is None for m in after.part_meshes):
         raise ValueError("the replayed graphs have no meshes: replay the trace with geometry=<a hydrated graph>.")
     n = g.num_parts
-    meshes = list(after.part_meshes[:after.num_parts])
+    meshes = list(after.part_meshes[: after.num_parts])
     colours = [part_colour(i) for i in range(n)] + [GREEN] * (after.num_parts - n)
     alphas = [0.22] * n + [0.5] * (after.num_parts - n)
     draw_meshes(ax, meshes, colours, alphas=alphas, outline=False)
@@ -102,7 +102,7 @@ def plot_generation_steps(frames, ncols: int = 4, top: int = 3, size: float = 2.
     bounds = _frame_bounds(final.part_meshes)
     ncols = max(1, min(ncols, len(steps)))
     nrows = -(-len(steps) // ncols)
-    extra = 0.13 * (top + 1)          # room for the title lines, in inches
+    extra = 0.13 * (top + 1)  # room for the title lines, in inches
     fig = plt.figure(figsize=(size * ncols, (size + extra) * nrows))
     for k, frame in enumerate(steps):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d", computed_zorder=False)
@@ -110,8 +110,14 @@ def plot_generation_steps(frames, ncols: int = 4, top: int = 3, size: float = 2.
         plot_generation_step(frame, nxt, ax=ax, top=top, bounds=bounds)
     if suptitle:
         fig.suptitle(suptitle, fontsize=10)
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.0, top=1 - (0.35 if suptitle else 0.1) / ((size + extra) * nrows),
-                        wspace=0.05, hspace=0.35)
+    fig.subplots_adjust(
+        left=0.02,
+        right=0.98,
+        bottom=0.0,
+        top=1 - (0.35 if suptitle else 0.1) / ((size + extra) * nrows),
+        wspace=0.05,
+        hspace=0.35,
+    )
     return fig
 
 
@@ -130,8 +136,15 @@ def plot_outlier_features(rows, labels=None, ax=None, title=None, figsize=(7.0, 
     im = ax.imshow(x, cmap="Blues", aspect="auto", vmin=0)
     for (i, j), val in np.ndenumerate(x):
         if val:
-            ax.text(j, i, f"{int(val)}", ha="center", va="center", fontsize=7,
-                    color="white" if val > 0.6 * x.max() else "black")
+            ax.text(
+                j,
+                i,
+                f"{int(val)}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if val > 0.6 * x.max() else "black",
+            )
     for b in (m - 0.5, 2 * m - 0.5):
         ax.axvline(b, color=BLACK, lw=1.2)
     ax.set_xticks(range(3 * m), [str(k % m + 1) for k in range(3 * m)], fontsize=7)
@@ -153,13 +166,15 @@ def plot_decisions(groups: dict, ax=None, title=None, figsize=(6.0, 2.8), symlog
     else:
         fig = ax.figure
     names = list(groups)
-    colours = [GREEN if "accept" in k else RED if "reject" in k or "outlier" in k else (0.45, 0.45, 0.45)
-               for k in names]
-    rng = np.random.default_rng(0)           # fixed jitter: the picture is the same every run
+    colours = [
+        GREEN if "accept" in k else RED if "reject" in k or "outlier" in k else (0.45, 0.45, 0.45) for k in names
+    ]
+    rng = np.random.default_rng(0)  # fixed jitter: the picture is the same every run
     for r, (name, colour) in enumerate(zip(names, colours)):
         vals = np.asarray(groups[name], float)
-        ax.scatter(vals, r + rng.uniform(-0.18, 0.18, len(vals)), s=14, color=colour, alpha=0.7,
-                   label=f"{name} ({len(vals)})")
+        ax.scatter(
+            vals, r + rng.uniform(-0.18, 0.18, len(vals)), s=14, color=colour, alpha=0.7, label=f"{name} ({len(vals)})"
+        )
     ax.axvline(0.0, color=BLACK, ls="--", lw=1)
     if symlog:
         ax.set_xscale("symlog", linthresh=symlog)

@@ -45,7 +45,7 @@ PALETTE_HEX = TABLEAU_10 + TABLEAU_20_EXTRA
 def hex_to_rgb(colour: str) -> tuple[float, float, float]:
     """``"#rrggbb"`` as three floats in [0, 1]."""
     c = colour.lstrip("#")
-    return tuple(int(c[k:k + 2], 16) / 255.0 for k in (0, 2, 4))
+    return tuple(int(c[k : k + 2], 16) / 255.0 for k in (0, 2, 4))
 
 
 def rgb_to_hex(rgb) -> str:

@@ -25,12 +25,16 @@ def _step_lines(trace, step: int) -> dict[str, str]:
     """What one step of a generation trace chose, stage by stage."""
     s = trace.steps[step]
     chosen = next((c for c in s.candidates if c.entry == s.chosen), None)
-    what = f"C_target: {chosen.label}\nfrom {chosen.source[0]}\n({chosen.slots} slots)" if chosen else "nothing retrieved"
+    what = (
+        f"C_target: {chosen.label}\nfrom {chosen.source[0]}\n({chosen.slots} slots)" if chosen else "nothing retrieved"
+    )
     edges = ", ".join(f"{a}<->{b}" for a, b, _ in s.edges[:3]) + (" ..." if len(s.edges) > 3 else "")
-    return {"where": f"G': {s.parts_before} parts\nV_target: slots {', '.join(map(str, s.v_target))}",
-            "what": what,
-            "how": f"E_target (slot of G' <-> new slot):\n{edges or 'none'}",
-            "assemble": f"after step {len(trace.steps) - 1}:\nall parts posed"}
+    return {
+        "where": f"G': {s.parts_before} parts\nV_target: slots {', '.join(map(str, s.v_target))}",
+        "what": what,
+        "how": f"E_target (slot of G' <-> new slot):\n{edges or 'none'}",
+        "assemble": f"after step {len(trace.steps) - 1}:\nall parts posed",
+    }
 
 
 def plot_pipeline(trace=None, step: int | None = None, ax=None):
@@ -54,17 +58,47 @@ def plot_pipeline(trace=None, step: int | None = None, ax=None):
         ax.text(x + width / 2, y + 1.82, title, ha="center", va="top", fontsize=8.5, weight="bold", color=colour)
         ax.text(x + width / 2, y + 1.45, body, ha="center", va="top", fontsize=8)
         if key in notes:
-            ax.text(x + width / 2, y - 0.15, notes[key], ha="center", va="top", fontsize=7.5, color="#333333",
-                    family="monospace")
+            ax.text(
+                x + width / 2,
+                y - 0.15,
+                notes[key],
+                ha="center",
+                va="top",
+                fontsize=7.5,
+                color="#333333",
+                family="monospace",
+            )
         if k < len(STAGES) - 1:
-            ax.add_patch(FancyArrowPatch((x + width + 0.03, y + 1.0), (x + width + gap - 0.03, y + 1.0),
-                                         arrowstyle="-|>", mutation_scale=14, color="#555555"))
+            ax.add_patch(
+                FancyArrowPatch(
+                    (x + width + 0.03, y + 1.0),
+                    (x + width + gap - 0.03, y + 1.0),
+                    arrowstyle="-|>",
+                    mutation_scale=14,
+                    color="#555555",
+                )
+            )
     # The loop: how hands the grown G' back to where until p_continue says stop (then rejection rules, OCSVM).
     left, right = 0.2 + width / 2, 0.2 + 2 * (width + gap) + width / 2
-    ax.add_patch(FancyArrowPatch((right, y + 2.08), (left, y + 2.08), connectionstyle="arc3,rad=0.18",
-                                 arrowstyle="-|>", mutation_scale=14, color="#555555"))
-    ax.text((left + right) / 2, 4.68, "G' grows by C_target; repeat until no slot is open\n"
-            "(rejection rules 1-4 and the OCSVM can end an attempt: supp. C)", ha="center", va="top", fontsize=7.5)
+    ax.add_patch(
+        FancyArrowPatch(
+            (right, y + 2.08),
+            (left, y + 2.08),
+            connectionstyle="arc3,rad=0.18",
+            arrowstyle="-|>",
+            mutation_scale=14,
+            color="#555555",
+        )
+    )
+    ax.text(
+        (left + right) / 2,
+        4.68,
+        "G' grows by C_target; repeat until no slot is open\n"
+        "(rejection rules 1-4 and the OCSVM can end an attempt: supp. C)",
+        ha="center",
+        va="top",
+        fontsize=7.5,
+    )
     if step is not None and trace is not None:
         ax.set_title(f"step {step} of attempt {trace.attempt} (seed {trace.seed})", fontsize=9, loc="left")
     return fig, ax

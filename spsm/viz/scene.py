@@ -15,9 +15,9 @@ _BOX_EDGES = np.array([(a, b) for a in range(8) for b in range(8) if a < b and b
 
 def as_parts(obj):
     """``(meshes, labels, name)`` of a Shape, a SlotGraph, anything with ``part_meshes``, or a list of meshes."""
-    if hasattr(obj, "parts") and hasattr(obj, "num_parts"):            # Shape
+    if hasattr(obj, "parts") and hasattr(obj, "num_parts"):  # Shape
         return [p.mesh for p in obj.parts], [p.label for p in obj.parts], getattr(obj, "name", "")
-    if hasattr(obj, "part_meshes"):                                     # SlotGraph, AssembledShape
+    if hasattr(obj, "part_meshes"):  # SlotGraph, AssembledShape
         meshes = list(obj.part_meshes)
         labels = list(getattr(obj, "part_labels", None) or ["part"] * len(meshes))
         return meshes, labels, getattr(obj, "name", "")

@@ -12,8 +12,8 @@ import numpy as np
 
 from ..primitives import BOX, FRUSTUM
 
-OVERLAP = 0.004   # how far touching parts interpenetrate
-GAP = 0.05        # the least clearance between parts that do not touch
+OVERLAP = 0.004  # how far touching parts interpenetrate
+GAP = 0.05  # the least clearance between parts that do not touch
 PI = math.pi
 
 

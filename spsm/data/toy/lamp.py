@@ -39,8 +39,14 @@ def _standing(b: Builder):
     """A round base, one to three pole segments, a shade on top."""
     base_height = b.uniform(0.03, 0.05)
     base_radius = b.uniform(0.12, 0.2)
-    base = b.cylinder((0, base_height / 2, 0), base_radius, base_height, "base", "lamp_base",
-                      top_radius=base_radius * b.uniform(0.6, 1.0))
+    base = b.cylinder(
+        (0, base_height / 2, 0),
+        base_radius,
+        base_height,
+        "base",
+        "lamp_base",
+        top_radius=base_radius * b.uniform(0.6, 1.0),
+    )
     count = int(b.rng.integers(1, 4))
     segment = b.uniform(1.0, 1.5) / count
     pole_radius = b.uniform(0.012, 0.02)
@@ -52,8 +58,14 @@ def _standing(b: Builder):
         y += segment - OVERLAP
     b.group("translation", poles)
     shade_height = b.uniform(0.18, 0.3)
-    shade = b.cylinder((0, y + shade_height / 2, 0), b.uniform(0.15, 0.25), shade_height, "shade", "lamp_head",
-                       top_radius=b.uniform(0.06, 0.12))
+    shade = b.cylinder(
+        (0, y + shade_height / 2, 0),
+        b.uniform(0.15, 0.25),
+        shade_height,
+        "shade",
+        "lamp_head",
+        top_radius=b.uniform(0.06, 0.12),
+    )
     b.touch((shade, poles[-1]))
 
 
@@ -64,7 +76,12 @@ def _desk(b: Builder):
         base = b.cylinder((0, base_height / 2, 0), b.uniform(0.09, 0.14), base_height, "base", "lamp_base")
     else:
         base_width = b.uniform(0.16, 0.26)
-        base = b.box((-base_width / 2, 0, -base_width * 0.4), (base_width / 2, base_height, base_width * 0.4), "base", "lamp_base")
+        base = b.box(
+            (-base_width / 2, 0, -base_width * 0.4),
+            (base_width / 2, base_height, base_width * 0.4),
+            "base",
+            "lamp_base",
+        )
     count = int(b.rng.integers(2, 4))
     # from vertical, towards +x; the second and third arm are never mirror images (a2 + a3 != pi)
     second_angle = b.uniform(0.7, 1.2)
@@ -74,7 +91,7 @@ def _desk(b: Builder):
     previous = base
     for n_arm, angle in enumerate(angles):
         length = b.uniform(0.28, 0.4)
-        if n_arm == 2:   # the downward arm may not bring the head near the floor
+        if n_arm == 2:  # the downward arm may not bring the head near the floor
             length = min(length, (joint[1] - 0.3) / -math.cos(angle))
         direction = np.array([math.sin(angle), math.cos(angle), 0.0])
         centre = joint + direction * length / 2
@@ -86,8 +103,14 @@ def _desk(b: Builder):
     head_radius = b.uniform(0.05, 0.08)
     head_height = b.uniform(0.10, 0.16)
     # a cone opening downwards under the tip of the last arm
-    head = b.cylinder((joint[0], joint[1] - head_height / 2 + arm_width / 2, 0), head_radius, head_height,
-                      "head", "lamp_head", top_radius=0.4 * head_radius)
+    head = b.cylinder(
+        (joint[0], joint[1] - head_height / 2 + arm_width / 2, 0),
+        head_radius,
+        head_height,
+        "head",
+        "lamp_head",
+        top_radius=0.4 * head_radius,
+    )
     b.touch((head, previous))
 
 
@@ -98,8 +121,13 @@ def _canopy_and_cord(b: Builder) -> tuple[int, float]:
     canopy = b.cylinder((0, ceiling - canopy_height / 2, 0), b.uniform(0.06, 0.1), canopy_height, "canopy", "lamp_base")
     cord_length = b.uniform(0.25, 0.6)
     cord_radius = b.uniform(0.005, 0.01)
-    cord = b.cylinder((0, ceiling - canopy_height - cord_length / 2 + OVERLAP, 0), cord_radius, cord_length + 2 * OVERLAP,
-                      "cord", "lamp_body")
+    cord = b.cylinder(
+        (0, ceiling - canopy_height - cord_length / 2 + OVERLAP, 0),
+        cord_radius,
+        cord_length + 2 * OVERLAP,
+        "cord",
+        "lamp_body",
+    )
     b.touch((cord, canopy))
     return cord, ceiling - canopy_height - cord_length
 
@@ -107,8 +135,14 @@ def _canopy_and_cord(b: Builder) -> tuple[int, float]:
 def _hanging_shade(b: Builder, cord: int, cord_end: float):
     """One shade at the end of the cord."""
     shade_height = b.uniform(0.15, 0.3)
-    shade = b.cylinder((0, cord_end - shade_height / 2 + OVERLAP, 0), b.uniform(0.12, 0.3), shade_height, "shade", "lamp_head",
-                       top_radius=b.uniform(0.04, 0.08))
+    shade = b.cylinder(
+        (0, cord_end - shade_height / 2 + OVERLAP, 0),
+        b.uniform(0.12, 0.3),
+        shade_height,
+        "shade",
+        "lamp_head",
+        top_radius=b.uniform(0.04, 0.08),
+    )
     b.touch((shade, cord))
 
 
@@ -131,10 +165,16 @@ def _chandelier(b: Builder, cord: int, cord_end: float):
         arm = b.prim(BOX, (cx, arm_y, cz), (length, arm_thickness, arm_thickness), "arm", "lamp_body", 0.0, angle)
         tip = 0.8 * hub_radius + length - shade_radius
         sx, sz = tip * math.cos(angle), -tip * math.sin(angle)
-        shade = b.cylinder((sx, arm_y - arm_thickness / 2 - shade_height / 2 + OVERLAP, sz), shade_radius, shade_height,
-                           "shade", "lamp_head", top_radius=shade_radius * 0.7)
+        shade = b.cylinder(
+            (sx, arm_y - arm_thickness / 2 - shade_height / 2 + OVERLAP, sz),
+            shade_radius,
+            shade_height,
+            "shade",
+            "lamp_head",
+            top_radius=shade_radius * 0.7,
+        )
         b.touch((arm, hub), (shade, arm))
         arms.append(arm)
         shades.append(shade)
     b.group("rotation-y4", arms)
-    b.group("translation", shades)   # round shades: translation ties rotation, and wins
+    b.group("translation", shades)  # round shades: translation ties rotation, and wins

@@ -10,13 +10,50 @@ modules of Sec. 5.
 from .assembly import plot_assembly, plot_contact_objective, plot_loss_curves
 from .axes import AZIM, BLACK, DIM, ELEV, draw_boxes, draw_meshes, draw_segments, finish_axes, new_axes, save_png
 from .encoder import ACTIVE, plot_message_rounds, schematic_layout
-from .modules import (GREEN, GREY, RED, plot_attachment, plot_clique, plot_embedding, plot_pair_matrix,
-                      plot_retrieval, plot_step, plot_where_rollout)
+from .modules import (
+    GREEN,
+    GREY,
+    RED,
+    plot_attachment,
+    plot_clique,
+    plot_embedding,
+    plot_pair_matrix,
+    plot_retrieval,
+    plot_step,
+    plot_where_rollout,
+)
 from .shape import gallery, plot_shape, plot_slot_graph
 from .training import plot_training_curves
 
-__all__ = ["ACTIVE", "AZIM", "BLACK", "DIM", "ELEV", "GREEN", "GREY", "RED", "draw_boxes", "draw_meshes",
-           "draw_segments", "finish_axes", "gallery", "new_axes", "plot_assembly", "plot_attachment", "plot_clique",
-           "plot_contact_objective", "plot_embedding", "plot_loss_curves", "plot_message_rounds", "plot_pair_matrix",
-           "plot_retrieval", "plot_shape", "plot_slot_graph", "plot_step", "plot_training_curves",
-           "plot_where_rollout", "save_png", "schematic_layout"]
+__all__ = [
+    "ACTIVE",
+    "AZIM",
+    "BLACK",
+    "DIM",
+    "ELEV",
+    "GREEN",
+    "GREY",
+    "RED",
+    "draw_boxes",
+    "draw_meshes",
+    "draw_segments",
+    "finish_axes",
+    "gallery",
+    "new_axes",
+    "plot_assembly",
+    "plot_attachment",
+    "plot_clique",
+    "plot_contact_objective",
+    "plot_embedding",
+    "plot_loss_curves",
+    "plot_message_rounds",
+    "plot_pair_matrix",
+    "plot_retrieval",
+    "plot_shape",
+    "plot_slot_graph",
+    "plot_step",
+    "plot_training_curves",
+    "plot_where_rollout",
+    "save_png",
+    "schematic_layout",
+]

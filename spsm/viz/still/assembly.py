@@ -17,8 +17,9 @@ def _frame_pose(assembled, frame):
     return t, s
 
 
-def plot_assembly(assembled, ax=None, frame=None, alpha=0.55, title=None, elev=ELEV, azim=AZIM, bounds=None,
-                  figsize=(4.5, 4.5)):
+def plot_assembly(
+    assembled, ax=None, frame=None, alpha=0.55, title=None, elev=ELEV, azim=AZIM, bounds=None, figsize=(4.5, 4.5)
+):
     """An AssembledShape (Sec. 6): its parts in the assembled pose, or in trajectory frame ``frame``.
 
     Pass ``bounds`` to keep the same view across frames.  Returns ``(figure, axes)``.
@@ -32,12 +33,23 @@ def plot_assembly(assembled, ax=None, frame=None, alpha=0.55, title=None, elev=E
     return fig, ax
 
 
-def plot_contact_objective(graph, slot, translations=None, scales=None, ax=None, title=None, max_lines=150,
-                           elev=ELEV, azim=AZIM, figsize=(4.5, 4.5)):
+def plot_contact_objective(
+    graph,
+    slot,
+    translations=None,
+    scales=None,
+    ax=None,
+    title=None,
+    max_lines=150,
+    elev=ELEV,
+    azim=AZIM,
+    figsize=(4.5, 4.5),
+):
     """One term of the Sec. 6 objective drawn in 3D: slot ``slot`` (points p, coloured by the residual
     min_q |T_i p - T_j q| - d_o(p)) and its partner slot (grey points q), with a line from some p to
     its nearest q.  Poses default to the source pose.  Returns ``(figure, axes, residuals)``."""
     from scipy.spatial import cKDTree
+
     t = graph.part_centres if translations is None else np.asarray(translations)
     s = np.ones_like(t) if scales is None else np.asarray(scales)
     edge = [e for e in np.asarray(graph.contact_edges) if slot in e][0]
@@ -55,8 +67,13 @@ def plot_contact_objective(graph, slot, translations=None, scales=None, ax=None,
     step = max(1, len(p) // max_lines)
     draw_segments(ax, np.stack([p[::step], q[near[::step]]], 1), BLACK, 0.5, alpha=0.6, gid="nearest", zorder=4)
     both = np.concatenate([p, q])
-    finish_axes(ax, np.stack([both.min(0), both.max(0)]), elev, azim,
-                title or f"slot {slot} (part {i}) against slot {other} (part {j})")
+    finish_axes(
+        ax,
+        np.stack([both.min(0), both.max(0)]),
+        elev,
+        azim,
+        title or f"slot {slot} (part {i}) against slot {other} (part {j})",
+    )
     fig.colorbar(sc, ax=ax, shrink=0.6, label="residual |T_i p - T_j q*| - d_o(p)")
     return fig, ax, residual
 
@@ -67,8 +84,13 @@ def plot_loss_curves(curves, labels=None, ax=None, config=None, figsize=(6.0, 3.
         fig, ax = plt.subplots(figsize=figsize)
     fig = ax.figure
     for k, curve in enumerate(curves):
-        ax.semilogy(np.arange(len(curve)), np.maximum(curve, 1e-12), color=part_colour(k), lw=1.2,
-                    label=None if labels is None else labels[k])
+        ax.semilogy(
+            np.arange(len(curve)),
+            np.maximum(curve, 1e-12),
+            color=part_colour(k),
+            lw=1.2,
+            label=None if labels is None else labels[k],
+        )
     if config is not None:
         start = config.translation_iterations
         for b in range(start, start + config.alternating_iterations, 2 * config.alternate_every):

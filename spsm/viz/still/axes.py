@@ -16,9 +16,9 @@ from ...data.atomic import atomic_path
 from ..palette import mix, part_colour
 from ..scene import box_segments, outline_segments
 
-ELEV, AZIM = 18.0, -55.0     # default view: a little from above, front-left (x right, z towards you)
+ELEV, AZIM = 18.0, -55.0  # default view: a little from above, front-left (x right, z towards you)
 BLACK = (0.0, 0.0, 0.0)
-DIM = 0.85                    # how far dimmed colours move towards white
+DIM = 0.85  # how far dimmed colours move towards white
 
 
 def new_axes(ax=None, figsize=(4.5, 4.5)):
@@ -42,15 +42,17 @@ def draw_meshes(ax, meshes, colours=None, alpha=0.35, offsets=None, outline=True
         shift = np.zeros(3) if offsets is None else np.asarray(offsets[i], float)
         v = np.asarray(mesh.vertices, float) + shift
         a = alpha if alphas is None else alphas[i]
-        poly = Poly3DCollection(v[np.asarray(mesh.faces)], facecolors=[(*colours[i], a)],
-                                edgecolors="none", linewidths=0.0, zorder=1)
+        poly = Poly3DCollection(
+            v[np.asarray(mesh.faces)], facecolors=[(*colours[i], a)], edgecolors="none", linewidths=0.0, zorder=1
+        )
         poly.set_gid(f"part:{i}")
         ax.add_collection3d(poly, autolim=False)
         out.append(poly)
         if outline:
             seg = outline_segments(mesh) + shift
-            line = Line3DCollection(seg, colors=[(*mix(colours[i], BLACK, 0.35), min(1.0, 0.4 + a))],
-                                    linewidths=0.6, zorder=1.5)
+            line = Line3DCollection(
+                seg, colors=[(*mix(colours[i], BLACK, 0.35), min(1.0, 0.4 + a))], linewidths=0.6, zorder=1.5
+            )
             line.set_gid(f"outline:{i}")
             ax.add_collection3d(line, autolim=False)
     return out
@@ -74,8 +76,17 @@ def draw_boxes(ax, lows, highs, colours, linewidths=1.0, alphas=1.0, gids=None, 
     als = np.broadcast_to(np.asarray(alphas, float), (n,))
     out = []
     for k in range(n):
-        out.append(draw_segments(ax, box_segments(lows[k], highs[k]), colours[k], lws[k], als[k],
-                                 gid=None if gids is None else gids[k], zorder=zorder))
+        out.append(
+            draw_segments(
+                ax,
+                box_segments(lows[k], highs[k]),
+                colours[k],
+                lws[k],
+                als[k],
+                gid=None if gids is None else gids[k],
+                zorder=zorder,
+            )
+        )
     return out
 
 

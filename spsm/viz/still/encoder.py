@@ -10,7 +10,7 @@ from matplotlib.patches import Circle
 from ..palette import mix, part_colour
 from .axes import BLACK
 
-ACTIVE = (0.84, 0.15, 0.16)          # the edges a round passes messages along (Tableau red)
+ACTIVE = (0.84, 0.15, 0.16)  # the edges a round passes messages along (Tableau red)
 
 
 def schematic_layout(graph, root=0):
@@ -27,7 +27,7 @@ def schematic_layout(graph, root=0):
         nbr[a].add(b)
         nbr[b].add(a)
     depth = {}
-    for start in [root] + list(range(n)):                  # BFS, then any part the root cannot reach
+    for start in [root] + list(range(n)):  # BFS, then any part the root cannot reach
         if start in depth:
             continue
         base = max(depth.values(), default=-1) + 1
@@ -77,7 +77,7 @@ def plot_message_rounds(graph, rounds=4, source=None, known=None, ncols=None, si
     ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
     panels = rounds + 1
     lo, hi = centres.min(0) - 1.25 * r, centres.max(0) + np.array([1.25, 1.25]) * r
-    lo[1] -= 0.5 * r                                        # room for the part labels
+    lo[1] -= 0.5 * r  # room for the part labels
     aspect = (hi[1] - lo[1]) / (hi[0] - lo[0])
     ncols = ncols or min(panels, 3 if aspect < 0.6 else 5)
     nrows = -(-panels // ncols)
@@ -99,26 +99,41 @@ def _draw_round(ax, graph, t, layout, pe, ce, source, known, labels):
     """Panel ``t`` of ``plot_message_rounds``: the part circles, round t's edges in red, the slots."""
     pos, centres, r = layout
     for i, c in enumerate(centres):
-        ax.add_patch(Circle(c, r, facecolor=mix(part_colour(i), (1, 1, 1), 0.85), edgecolor=part_colour(i),
-                            lw=1.0, zorder=0))
+        ax.add_patch(
+            Circle(c, r, facecolor=mix(part_colour(i), (1, 1, 1), 0.85), edgecolor=part_colour(i), lw=1.0, zorder=0)
+        )
         if labels:
-            ax.text(c[0], c[1] - 1.08 * r, f"{i} {graph.part_labels[i]}", ha="center", va="top", fontsize=7,
-                    color=mix(part_colour(i), BLACK, 0.4))
+            ax.text(
+                c[0],
+                c[1] - 1.08 * r,
+                f"{i} {graph.part_labels[i]}",
+                ha="center",
+                va="top",
+                fontsize=7,
+                color=mix(part_colour(i), BLACK, 0.4),
+            )
     kind = None if t == 0 else ("part" if t % 2 == 1 else "contact")
     for edges, name, style in ((pe, "part", (0, (3, 2))), (ce, "contact", "solid")):
         if not len(edges):
             continue
         on = kind == name
-        lc = LineCollection(pos[edges], colors=[ACTIVE if on else (0.6, 0.6, 0.6)], linewidths=2.4 if on else 0.8,
-                            linestyles=style, alpha=1.0 if on else 0.5, zorder=2 if on else 1)
+        lc = LineCollection(
+            pos[edges],
+            colors=[ACTIVE if on else (0.6, 0.6, 0.6)],
+            linewidths=2.4 if on else 0.8,
+            linestyles=style,
+            alpha=1.0 if on else 0.5,
+            zorder=2 if on else 1,
+        )
         if on:
             lc.set_gid(f"active:{t}")
         ax.add_collection(lc)
     face = [part_colour(p) for p in graph.slot_part]
     if known is not None:
         face = [part_colour(p) if known[t, s] else (1, 1, 1) for s, p in enumerate(graph.slot_part)]
-    sc = ax.scatter(*pos.T, s=70, c=face, edgecolors=[part_colour(p) for p in graph.slot_part], linewidths=1.6,
-                    zorder=3)
+    sc = ax.scatter(
+        *pos.T, s=70, c=face, edgecolors=[part_colour(p) for p in graph.slot_part], linewidths=1.6, zorder=3
+    )
     sc.set_gid(f"slots:{t}")
     if source is not None:
         ax.scatter(*pos[source], s=220, marker="*", c=[BLACK], zorder=4)

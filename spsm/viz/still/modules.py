@@ -18,13 +18,16 @@ RED = (0.84, 0.15, 0.16)
 def _step_meshes(graph, parts):
     meshes = [graph.part_meshes[int(i)] for i in parts]
     if any(m is None for m in meshes):
-        raise ValueError(f"{graph.name or 'this graph'} has no meshes (a graph from toy_data/graphs?): "
-                         "give it meshes with spsm.nn.inspect.with_meshes(graph, spsm.load_toy(category, split)).")
+        raise ValueError(
+            f"{graph.name or 'this graph'} has no meshes (a graph from toy_data/graphs?): "
+            "give it meshes with spsm.nn.inspect.with_meshes(graph, spsm.load_toy(category, split))."
+        )
     return meshes
 
 
-def plot_step(step, ax=None, show_target=True, colours="paper", title=None, slot_size=30, elev=ELEV, azim=AZIM,
-              figsize=(3.0, 3.0)):
+def plot_step(
+    step, ax=None, show_target=True, colours="paper", title=None, slot_size=30, elev=ELEV, azim=AZIM, figsize=(3.0, 3.0)
+):
     """A teacher-forcing step (Sec. 5) as the paper's Fig. 4 draws its input: the parts of G' (grey),
     the centres of the slots V_target (red) and, with ``show_target``, the target part (green).
 
@@ -72,8 +75,10 @@ def plot_retrieval(rows, size=1.9, path=None, dpi=110, nll=True):
     ncols = 2 + max(len(c) for _, c in rows)
     fig = plt.figure(figsize=(size * ncols, size * len(rows) + 0.35))
     for r, (step, cands) in enumerate(rows):
-        def axis(k):
+
+        def axis(k, r=r):
             return fig.add_subplot(len(rows), ncols, r * ncols + k + 1, projection="3d", computed_zorder=False)
+
         plot_step(step, ax=axis(0), show_target=False, title="Input" if r == 0 else None)
         plot_step(step, ax=axis(1), show_target=True, title="Input + GT" if r == 0 else None)
         for k, cand in enumerate(cands):
@@ -91,7 +96,8 @@ def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viri
     """The where module's autoregression (Sec. 5) on one step, one 3D panel per step of ``rollout``
     (``spsm.nn.inspect.where_rollout``): G' in the part colours, each candidate slot (unattached,
     not yet chosen) a dot coloured by p_next (0 .. the largest p_next of the rollout) with its value,
-    the slots chosen so far red squares, the true V_target ringed in black, p_continue in the title.  Returns ``(figure, axes list)``.
+    the slots chosen so far red squares, the true V_target ringed in black, p_continue in the title.
+    Returns ``(figure, axes list)``.
     """
     g = step.graph
     parts = [int(p) for p in step.partial_parts]
@@ -101,7 +107,7 @@ def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viri
     fig = plt.figure(figsize=(size * len(rollout) + 0.6, size + 0.3))
     axes = []
     top = max([p for st in rollout for p in st.p_next.values()], default=1.0)
-    norm = plt.Normalize(0.0, top)                       # colours span 0 .. the largest p_next shown
+    norm = plt.Normalize(0.0, top)  # colours span 0 .. the largest p_next shown
     colormap = plt.get_cmap(cmap)
     sc = None
     for k, st in enumerate(rollout):
@@ -111,26 +117,48 @@ def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viri
         cand = sorted(st.p_next)
         if cand:
             pts = centres[cand]
-            sc = ax.scatter(*pts.T, s=55, c=[st.p_next[v] for v in cand], cmap=colormap, norm=norm,
-                            depthshade=False, zorder=5, edgecolors=[BLACK if v in truth else (1, 1, 1) for v in cand],
-                            linewidths=[1.8 if v in truth else 0.5 for v in cand])
+            sc = ax.scatter(
+                *pts.T,
+                s=55,
+                c=[st.p_next[v] for v in cand],
+                cmap=colormap,
+                norm=norm,
+                depthshade=False,
+                zorder=5,
+                edgecolors=[BLACK if v in truth else (1, 1, 1) for v in cand],
+                linewidths=[1.8 if v in truth else 0.5 for v in cand],
+            )
             sc.set_gid(f"p-next:{k}")
             for v, q in zip(cand, pts):
                 ax.text(*q, f" {st.p_next[v]:.2f}", fontsize=7, zorder=6)
         if st.chosen:
-            ch = ax.scatter(*centres[st.chosen].T, s=70, marker="s", c=[RED], depthshade=False, zorder=6,
-                            edgecolors=[BLACK if v in truth else (1, 1, 1) for v in st.chosen], linewidths=1.5)
+            ch = ax.scatter(
+                *centres[st.chosen].T,
+                s=70,
+                marker="s",
+                c=[RED],
+                depthshade=False,
+                zorder=6,
+                edgecolors=[BLACK if v in truth else (1, 1, 1) for v in st.chosen],
+                linewidths=1.5,
+            )
             ch.set_gid(f"chosen:{k}")
         what = "stop" if st.pick is None else f"next: slot {st.pick}"
-        finish_axes(ax, exploded_bounds(meshes, np.zeros((len(meshes), 3))), elev, azim,
-                    f"step {k + 1}: |V^i| = {len(st.chosen)}\np_continue = {st.p_continue:.2f} -> {what}")
+        finish_axes(
+            ax,
+            exploded_bounds(meshes, np.zeros((len(meshes), 3))),
+            elev,
+            azim,
+            f"step {k + 1}: |V^i| = {len(st.chosen)}\np_continue = {st.p_continue:.2f} -> {what}",
+        )
     if sc is not None:
         fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=colormap), ax=axes, shrink=0.6, label="p_next")
     return fig, axes
 
 
-def plot_pair_matrix(matrix, row_labels=None, col_labels=None, truth=None, chosen=None, ax=None, title=None,
-                     cmap="Blues", figsize=None):
+def plot_pair_matrix(
+    matrix, row_labels=None, col_labels=None, truth=None, chosen=None, ax=None, title=None, cmap="Blues", figsize=None
+):
     """The how module's pair probabilities (Sec. 5): rows are slots of V_target (and any extra slots
     of G'), columns the slots of the retrieved clique, each cell p(e_ij) with its value.
 
@@ -150,6 +178,7 @@ def plot_pair_matrix(matrix, row_labels=None, col_labels=None, truth=None, chose
     for (i, j), v in np.ndenumerate(m):
         ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=8, color="white" if v > 0.6 else "black")
     from matplotlib.patches import Rectangle
+
     for i, j in truth or []:
         rect = Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor=GREEN, lw=2.5)
         rect.set_gid("truth")
@@ -158,11 +187,17 @@ def plot_pair_matrix(matrix, row_labels=None, col_labels=None, truth=None, chose
         cc = np.asarray(list(chosen), float).reshape(-1, 2)
         dots = ax.scatter(cc[:, 1] + 0.3, cc[:, 0] - 0.3, s=25, c=[RED], zorder=3)
         dots.set_gid("chosen")
-    ax.set_xticks(range(m.shape[1]), col_labels if col_labels is not None else [str(j) for j in range(m.shape[1])],
-                  fontsize=8, rotation=30 if col_labels is not None else 0, ha="right" if col_labels is not None else "center",
-                  rotation_mode="anchor")
-    ax.set_yticks(range(m.shape[0]), row_labels if row_labels is not None else [str(i) for i in range(m.shape[0])],
-                  fontsize=8)
+    ax.set_xticks(
+        range(m.shape[1]),
+        col_labels if col_labels is not None else [str(j) for j in range(m.shape[1])],
+        fontsize=8,
+        rotation=30 if col_labels is not None else 0,
+        ha="right" if col_labels is not None else "center",
+        rotation_mode="anchor",
+    )
+    ax.set_yticks(
+        range(m.shape[0]), row_labels if row_labels is not None else [str(i) for i in range(m.shape[0])], fontsize=8
+    )
     ax.set_xlabel("slot of the retrieved clique C_target")
     ax.set_ylabel("slot of G'")
     if title:
@@ -185,8 +220,9 @@ def plot_attachment(step, pairs, ax=None, explode=0.35, title=None, elev=ELEV, a
     centres_all = np.asarray(g.part_centres, float)
     d = centres_all[step.target_part] - centres_all[step.partial_parts].mean(0)
     norm = np.linalg.norm(d)
-    shift[step.target_part] = explode * (d / norm if norm > 1e-9 else np.array([0.0, 1.0, 0.0])) * \
-        float(np.ptp(centres_all, 0).max() or 1.0)
+    shift[step.target_part] = (
+        explode * (d / norm if norm > 1e-9 else np.array([0.0, 1.0, 0.0])) * float(np.ptp(centres_all, 0).max() or 1.0)
+    )
     fig, ax = new_axes(ax, figsize)
     draw_meshes(ax, meshes, [GREY] * (len(parts) - 1) + [GREEN], alpha=0.3, offsets=shift[parts])
     c = slot_centres(g, shift)
@@ -221,8 +257,15 @@ def plot_embedding(points, labels, ranked=None, target=None, ax=None, title=None
         ring = ax.scatter(pts[best, 0], pts[best, 1], s=60, facecolors="none", edgecolors=[BLACK], linewidths=1.2)
         ring.set_gid("top")
     if target is not None:
-        star = ax.scatter(*pts[int(target)], s=220, marker="*", c=[colour[labels[int(target)]]], edgecolors=[BLACK],
-                          linewidths=1.0, zorder=5)
+        star = ax.scatter(
+            *pts[int(target)],
+            s=220,
+            marker="*",
+            c=[colour[labels[int(target)]]],
+            edgecolors=[BLACK],
+            linewidths=1.0,
+            zorder=5,
+        )
         star.set_gid("target")
     for n in names:
         ax.scatter([], [], s=25, c=[colour[n]], label=n)

@@ -14,12 +14,24 @@ import numpy as np
 
 from ..palette import mix, part_colour
 from ..scene import as_parts, edge_segments, explode_offsets, mesh_centres, slot_boxes_world, slot_centres
-from .axes import (AZIM, BLACK, DIM, ELEV, draw_boxes, draw_meshes, draw_segments, exploded_bounds, finish_axes,
-                   new_axes, save_png)
+from .axes import (
+    AZIM,
+    BLACK,
+    DIM,
+    ELEV,
+    draw_boxes,
+    draw_meshes,
+    draw_segments,
+    exploded_bounds,
+    finish_axes,
+    new_axes,
+    save_png,
+)
 
 
-def plot_shape(shape, ax=None, alpha=0.55, explode=0.0, title=None, elev=ELEV, azim=AZIM, outline=True,
-               figsize=(4.5, 4.5)):
+def plot_shape(
+    shape, ax=None, alpha=0.55, explode=0.0, title=None, elev=ELEV, azim=AZIM, outline=True, figsize=(4.5, 4.5)
+):
     """A Shape (or a SlotGraph's parts, or a list of meshes): parts in palette colours.
 
     Returns ``(figure, axes)``.  ``explode`` > 0 pulls the parts apart (see ``scene.explode_offsets``).
@@ -32,9 +44,20 @@ def plot_shape(shape, ax=None, alpha=0.55, explode=0.0, title=None, elev=ELEV, a
     return fig, ax
 
 
-def plot_slot_graph(graph, ax=None, show_slots=True, show_contacts=True, show_part_edges=False,
-                    highlight_part=None, explode=0.0, alpha=0.3, title=None, elev=ELEV, azim=AZIM,
-                    figsize=(4.5, 4.5)):
+def plot_slot_graph(
+    graph,
+    ax=None,
+    show_slots=True,
+    show_contacts=True,
+    show_part_edges=False,
+    highlight_part=None,
+    explode=0.0,
+    alpha=0.3,
+    title=None,
+    elev=ELEV,
+    azim=AZIM,
+    figsize=(4.5, 4.5),
+):
     """A SlotGraph over its parts (Sec. 4.1): slot boxes, slot centres, contact and part edges.
 
     ``highlight_part=i`` shows part i's clique (Sec. 5): its mesh, its slots (thick, in its colour)
@@ -55,8 +78,10 @@ def plot_slot_graph(graph, ax=None, show_slots=True, show_contacts=True, show_pa
     centres = slot_centres(graph, offsets)
     if show_slots and s:
         lo, hi = slot_boxes_world(graph, offsets)
-        colours = [mix(part_colour(p), BLACK, 0.3) if mine[k] else mix(part_colour(p), (1, 1, 1), DIM)
-                   for k, p in enumerate(graph.slot_part)]
+        colours = [
+            mix(part_colour(p), BLACK, 0.3) if mine[k] else mix(part_colour(p), (1, 1, 1), DIM)
+            for k, p in enumerate(graph.slot_part)
+        ]
         widths = np.where(mine, 1.2 if hp is None else 2.2, 0.6)
         draw_boxes(ax, lo, hi, colours, widths, 1.0, gids=[f"slot:{k}" for k in range(s)])
         dot_colours = [(*part_colour(p), 1.0 if mine[k] else 0.15) for k, p in enumerate(graph.slot_part)]
@@ -71,8 +96,15 @@ def plot_slot_graph(graph, ax=None, show_slots=True, show_contacts=True, show_pa
     pe = np.asarray(graph.part_edges, np.int64).reshape(-1, 2)
     if show_part_edges or hp is not None:
         keep = np.ones(len(pe), bool) if show_part_edges else mine[pe[:, 0]]
-        line = draw_segments(ax, edge_segments(centres, pe[keep]), (0.35, 0.35, 0.35), 0.9,
-                             gid="part-edges", linestyle=(0, (3, 2)), zorder=3)
+        line = draw_segments(
+            ax,
+            edge_segments(centres, pe[keep]),
+            (0.35, 0.35, 0.35),
+            0.9,
+            gid="part-edges",
+            linestyle=(0, (3, 2)),
+            zorder=3,
+        )
         if hp is not None:
             line.set_color([(0.2, 0.2, 0.2, 1.0) if mine[a] else (0.5, 0.5, 0.5, 0.12) for a, _ in pe[keep]])
     name = graph.name if title is None else title

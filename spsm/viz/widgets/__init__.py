@@ -16,11 +16,36 @@ with ``.renderer``, ``.scene``, ``.camera``, ``.objects`` (name -> pythreejs obj
 
 from .assembly import AssemblyView, show_assembly
 from .generation import GenerationView, show_generation
-from .pieces import (View, box_fill, box_wireframe, line_segments, make_renderer, mesh_object, set_segment_colours,
-                     set_segments)
+from .pieces import (
+    View,
+    box_fill,
+    box_wireframe,
+    line_segments,
+    make_renderer,
+    mesh_object,
+    set_segment_colours,
+    set_segments,
+)
 from .retrieval import RetrievalView, show_retrieval
 from .shape import ShapeView, SlotGraphView, show_shape, show_slot_graph
 
-__all__ = ["AssemblyView", "GenerationView", "RetrievalView", "ShapeView", "SlotGraphView", "View", "box_fill",
-           "box_wireframe", "line_segments", "make_renderer", "mesh_object", "set_segment_colours", "set_segments",
-           "show_assembly", "show_generation", "show_retrieval", "show_shape", "show_slot_graph"]
+__all__ = [
+    "AssemblyView",
+    "GenerationView",
+    "RetrievalView",
+    "ShapeView",
+    "SlotGraphView",
+    "View",
+    "box_fill",
+    "box_wireframe",
+    "line_segments",
+    "make_renderer",
+    "mesh_object",
+    "set_segment_colours",
+    "set_segments",
+    "show_assembly",
+    "show_generation",
+    "show_retrieval",
+    "show_shape",
+    "show_slot_graph",
+]

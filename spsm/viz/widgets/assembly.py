@@ -22,6 +22,7 @@ def show_assembly(assembled, width: int = WIDTH, height: int = HEIGHT) -> Assemb
     the parts slide (and stretch) from their start into place.  Each part is one pythreejs mesh in
     its own frame, posed by setting its ``position`` (translation) and ``scale`` (Sec. 6's T_i)."""
     import trimesh
+
     g = assembled.graph
     frames = assembled.trajectory or [(len(assembled.loss_curve), assembled.translations, assembled.scales)]
     parts = []
@@ -30,8 +31,9 @@ def show_assembly(assembled, width: int = WIDTH, height: int = HEIGHT) -> Assemb
         parts.append(mesh_object(local, part_colour(i), PART_OPACITY + 0.3))
     everything = [assembled.pose_mesh(i, t, s) for _, t, s in frames for i in range(g.num_parts)]
     renderer = make_renderer(parts, bounds_of(everything), width, height)
-    slider = ipw.IntSlider(value=len(frames) - 1, min=0, max=len(frames) - 1, description="frame",
-                           continuous_update=True)
+    slider = ipw.IntSlider(
+        value=len(frames) - 1, min=0, max=len(frames) - 1, description="frame", continuous_update=True
+    )
     info = ipw.HTML()
     curve = assembled.loss_curve
 
@@ -46,6 +48,10 @@ def show_assembly(assembled, width: int = WIDTH, height: int = HEIGHT) -> Assemb
     slider.observe(apply, "value")
     apply()
     legend = ipw.HTML(legend_html(g.part_labels))
-    return AssemblyView([ipw.HBox([slider, info]), renderer, legend],
-                        summary=f"{g.name!r}: {g.num_parts} parts, {len(frames)} frames", renderer=renderer,
-                        objects={"parts": parts}, controls={"frame": slider})
+    return AssemblyView(
+        [ipw.HBox([slider, info]), renderer, legend],
+        summary=f"{g.name!r}: {g.num_parts} parts, {len(frames)} frames",
+        renderer=renderer,
+        objects={"parts": parts},
+        controls={"frame": slider},
+    )

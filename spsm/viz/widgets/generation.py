@@ -8,8 +8,20 @@ import pythreejs as p3
 
 from ..palette import part_colour
 from ..scene import bounds_of, edge_segments, slot_boxes_world
-from .pieces import (BLACK, GREEN, GREY, PART_OPACITY, RED, View, hex_colour, line_segments, make_renderer,
-                     mesh_object, set_segments, slot_dots)
+from .pieces import (
+    BLACK,
+    GREEN,
+    GREY,
+    PART_OPACITY,
+    RED,
+    View,
+    hex_colour,
+    line_segments,
+    make_renderer,
+    mesh_object,
+    set_segments,
+    slot_dots,
+)
 
 
 class GenerationView(View):
@@ -57,12 +69,19 @@ def show_generation(frames, candidate_meshes=None, top: int = 3, width: int = 76
 
     slider.observe(apply, "value")
     apply()
-    legend = ipw.HTML('<div style="font-size:12px">red spheres: target slots &nbsp; green: the part attached '
-                      'at this step (and its edges) &nbsp; right: the first candidates tried '
-                      '(green kept, red rejected, grey not tried)</div>')
+    legend = ipw.HTML(
+        '<div style="font-size:12px">red spheres: target slots &nbsp; green: the part attached '
+        "at this step (and its edges) &nbsp; right: the first candidates tried "
+        "(green kept, red rejected, grey not tried)</div>"
+    )
     summary = f"{final.name!r}: {len(steps)} steps, {final.num_parts} parts, {len(cand_groups)} candidate meshes"
-    return GenerationView([ipw.HBox([slider, info]), renderer, legend], summary=summary, renderer=renderer,
-                          objects=objects, controls={"step": slider})
+    return GenerationView(
+        [ipw.HBox([slider, info]), renderer, legend],
+        summary=summary,
+        renderer=renderer,
+        objects=objects,
+        controls={"step": slider},
+    )
 
 
 def _candidate_row(steps, candidate_meshes, top, bounds, diag):
@@ -72,7 +91,7 @@ def _candidate_row(steps, candidate_meshes, top, bounds, diag):
     entries = sorted({int(c.entry) for f in steps for c in f.trace.candidates[:top]}) if candidate_meshes else []
     slots_per_row = max([min(top, len(f.trace.candidates)) for f in steps] or [0])
     column_x = []
-    for j in range(slots_per_row):
+    for _ in range(slots_per_row):
         column_x.append(x)
         x += 0.6 * diag
     for e in entries:
@@ -85,8 +104,11 @@ def _candidate_row(steps, candidate_meshes, top, bounds, diag):
     if column_x:
         half = 0.25 * diag
         mid_y, mid_z = float(bounds.mean(0)[1]), float(bounds.mean(0)[2])
-        everything.append(np.array([[column_x[0] - half, mid_y - half, mid_z - half],
-                                    [column_x[-1] + half, mid_y + half, mid_z + half]]))
+        everything.append(
+            np.array(
+                [[column_x[0] - half, mid_y - half, mid_z - half], [column_x[-1] + half, mid_y + half, mid_z + half]]
+            )
+        )
     allb = np.stack([np.min([b[0] for b in everything], 0), np.max([b[1] for b in everything], 0)])
     return cand_groups, column_x, allb
 
@@ -130,5 +152,7 @@ def _show_step(k, frames, steps, objects, layout, top, info):
     else:
         lines = "<br>".join(candidate_lines(st, top))
         picks = ", ".join(f"{w.slot} (p_next {w.p_next:.2f})" for w in st.where)
-        info.value = (f"<b>{step_title(st)}</b><br>V_target: {picks or 'none'}<br>"
-                      f"<span style='font-family:monospace;font-size:11px'>{lines}</span>")
+        info.value = (
+            f"<b>{step_title(st)}</b><br>V_target: {picks or 'none'}<br>"
+            f"<span style='font-family:monospace;font-size:11px'>{lines}</span>"
+        )

@@ -18,9 +18,9 @@ from ..scene import box_segments
 WIDTH, HEIGHT = 560, 420
 WHITE, BLACK = (1.0, 1.0, 1.0), (0.0, 0.0, 0.0)
 GREY, GREEN, RED = (0.62, 0.62, 0.62), (0.17, 0.63, 0.17), (0.84, 0.15, 0.16)
-PART_OPACITY = 0.55      # parts are translucent so that slot boxes inside them show
-DIM_OPACITY = 0.12       # parts outside the picked clique
-DIM = 0.85               # dimmed line colours move this far towards white
+PART_OPACITY = 0.55  # parts are translucent so that slot boxes inside them show
+DIM_OPACITY = 0.12  # parts outside the picked clique
+DIM = 0.85  # dimmed line colours move this far towards white
 
 
 class View(ipw.VBox):
@@ -53,19 +53,25 @@ def mesh_object(mesh, colour, opacity: float = 1.0, transparent: bool | None = N
     f = np.asarray(mesh.faces, np.int64)
     pos = v[f].reshape(-1, 3)
     nrm = np.repeat(np.asarray(mesh.face_normals, np.float32), 3, axis=0)
-    geom = p3.BufferGeometry(attributes={
-        "position": p3.BufferAttribute(pos, normalized=False),
-        "normal": p3.BufferAttribute(nrm, normalized=False),
-    })
-    material = p3.MeshLambertMaterial(color=hex_colour(colour), opacity=float(opacity), side="DoubleSide",
-                                      transparent=bool(opacity < 1 if transparent is None else transparent),
-                                      depthWrite=bool(opacity >= 1))
+    geom = p3.BufferGeometry(
+        attributes={
+            "position": p3.BufferAttribute(pos, normalized=False),
+            "normal": p3.BufferAttribute(nrm, normalized=False),
+        }
+    )
+    material = p3.MeshLambertMaterial(
+        color=hex_colour(colour),
+        opacity=float(opacity),
+        side="DoubleSide",
+        transparent=bool(opacity < 1 if transparent is None else transparent),
+        depthWrite=bool(opacity >= 1),
+    )
     return p3.Mesh(geom, material, position=tuple(map(float, position)))
 
 
 def _segment_arrays(segments):
     seg = np.asarray(segments, np.float32).reshape(-1, 2, 3)
-    return seg if len(seg) else np.zeros((1, 2, 3), np.float32)   # three.js dislikes empty geometry
+    return seg if len(seg) else np.zeros((1, 2, 3), np.float32)  # three.js dislikes empty geometry
 
 
 def line_segments(segments, colour=BLACK, linewidth: float = 1.5, colours=None):
@@ -109,7 +115,9 @@ def box_fill(lo, hi, colour, opacity: float = 0.35):
     """A translucent solid box [lo, hi] (used to make picked slots stand out)."""
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     size = np.maximum(hi - lo, 1e-4)
-    material = p3.MeshLambertMaterial(color=hex_colour(colour), opacity=float(opacity), transparent=True, depthWrite=False)
+    material = p3.MeshLambertMaterial(
+        color=hex_colour(colour), opacity=float(opacity), transparent=True, depthWrite=False
+    )
     return p3.Mesh(p3.BoxBufferGeometry(*map(float, size)), material, position=tuple(map(float, (lo + hi) / 2)))
 
 
@@ -122,27 +130,35 @@ def make_renderer(objects, bounds, width: int = WIDTH, height: int = HEIGHT, bac
     direction = np.array([-0.75, 0.55, 1.2])
     eye = centre + 2.9 * radius * direction / np.linalg.norm(direction)
     light = p3.DirectionalLight(color="white", intensity=0.55, position=(0.3, 1.0, 0.5))
-    camera = p3.PerspectiveCamera(position=tuple(map(float, eye)), up=(0.0, 1.0, 0.0), fov=40,
-                                  aspect=width / height, near=radius / 50, far=radius * 50, children=[light])
-    scene = p3.Scene(children=[*objects, camera, p3.AmbientLight(color="white", intensity=0.6)],
-                     background=background)
+    camera = p3.PerspectiveCamera(
+        position=tuple(map(float, eye)),
+        up=(0.0, 1.0, 0.0),
+        fov=40,
+        aspect=width / height,
+        near=radius / 50,
+        far=radius * 50,
+        children=[light],
+    )
+    scene = p3.Scene(children=[*objects, camera, p3.AmbientLight(color="white", intensity=0.6)], background=background)
     controls = p3.OrbitControls(controlling=camera, target=tuple(map(float, centre)))
     camera.lookAt(tuple(map(float, centre)))
-    return p3.Renderer(camera=camera, scene=scene, controls=[controls], width=width, height=height,
-                       antialias=True)
+    return p3.Renderer(camera=camera, scene=scene, controls=[controls], width=width, height=height, antialias=True)
 
 
 def explode_slider(description="explode"):
-    return ipw.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.05, description=description,
-                           continuous_update=True, readout_format=".2f")
+    return ipw.FloatSlider(
+        value=0.0, min=0.0, max=1.0, step=0.05, description=description, continuous_update=True, readout_format=".2f"
+    )
 
 
 def legend_html(labels, picked=None) -> str:
     items = []
     for i, label in enumerate(labels):
         weight = "bold" if picked == i else "normal"
-        items.append(f'<span style="white-space:nowrap;font-weight:{weight}">'
-                     f'<span style="color:{part_colour(i, as_hex=True)}">&#9632;</span> {i} {label}</span>')
+        items.append(
+            f'<span style="white-space:nowrap;font-weight:{weight}">'
+            f'<span style="color:{part_colour(i, as_hex=True)}">&#9632;</span> {i} {label}</span>'
+        )
     return '<div style="font-size:12px;line-height:1.6">' + " &nbsp; ".join(items) + "</div>"
 
 
@@ -150,4 +166,6 @@ def slot_dots(points, radius, colour=RED):
     """One small sphere per point, e.g. at slot centres."""
     material = p3.MeshLambertMaterial(color=hex_colour(colour))
     geometry = p3.SphereBufferGeometry(radius=float(radius), widthSegments=10, heightSegments=8)
-    return [p3.Mesh(geometry, material, position=tuple(map(float, q))) for q in np.asarray(points, float).reshape(-1, 3)]
+    return [
+        p3.Mesh(geometry, material, position=tuple(map(float, q))) for q in np.asarray(points, float).reshape(-1, 3)
+    ]

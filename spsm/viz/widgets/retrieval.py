@@ -32,16 +32,25 @@ def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> Ret
     parts = [int(p) for p in step.partial_parts]
     meshes = [g.part_meshes[p] for p in parts] + [g.part_meshes[int(step.target_part)]]
     if any(m is None for m in meshes):
-        raise ValueError(f"{g.name or 'this graph'} has no meshes: give it meshes with "
-                         "spsm.nn.inspect.with_meshes(step, spsm.load_toy(category, split)).")
+        raise ValueError(
+            f"{g.name or 'this graph'} has no meshes: give it meshes with "
+            "spsm.nn.inspect.with_meshes(step, spsm.load_toy(category, split))."
+        )
     diag = float(np.linalg.norm(np.ptp(bounds_of(meshes), 0)))
     radius = 0.012 * diag
-    cols = [("Input + GT", meshes, [GREY] * len(parts) + [GREEN],
-             slot_centres(g)[np.asarray(step.target_slots, np.int64)])]
+    cols = [
+        ("Input + GT", meshes, [GREY] * len(parts) + [GREEN], slot_centres(g)[np.asarray(step.target_slots, np.int64)])
+    ]
     for cand in candidates:
         c = cand.clique
-        cols.append((cand.title, list(c.part_meshes), [GREEN if cand.is_target else part_colour(0)] * c.num_parts,
-                     slot_centres(c)))
+        cols.append(
+            (
+                cand.title,
+                list(c.part_meshes),
+                [GREEN if cand.is_target else part_colour(0)] * c.num_parts,
+                slot_centres(c),
+            )
+        )
     groups, slot_objs, target_obj, x, everything = [], [], None, 0.0, []
     gap = 0.25 * diag
     for k, (_, ms, colours, dots) in enumerate(cols):
@@ -71,9 +80,16 @@ def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> Ret
 
     show_gt.observe(apply, "value")
     apply()
-    caption = ipw.HTML('<div style="font-size:12px">' + " &nbsp;|&nbsp; ".join(
-        ["<b>Input + GT</b>"] + [f"<b>{c.title}</b> l = {c.nll:.1f}" for c in candidates]) + "</div>")
+    caption = ipw.HTML(
+        '<div style="font-size:12px">'
+        + " &nbsp;|&nbsp; ".join(["<b>Input + GT</b>"] + [f"<b>{c.title}</b> l = {c.nll:.1f}" for c in candidates])
+        + "</div>"
+    )
     summary = f"{g.name!r}: {len(step.target_slots)} target slots, {len(candidates)} candidates"
-    return RetrievalView([show_gt, renderer, caption], summary=summary, renderer=renderer,
-                         objects={"columns": groups, "target": target_obj, "slots": slot_objs},
-                         controls={"target": show_gt})
+    return RetrievalView(
+        [show_gt, renderer, caption],
+        summary=summary,
+        renderer=renderer,
+        objects={"columns": groups, "target": target_obj, "slots": slot_objs},
+        controls={"target": show_gt},
+    )

@@ -8,9 +8,26 @@ import pythreejs as p3
 
 from ..palette import mix, part_colour
 from ..scene import as_parts, bounds_of, edge_segments, explode_offsets, mesh_centres, slot_boxes_world
-from .pieces import (BLACK, DIM, DIM_OPACITY, HEIGHT, PART_OPACITY, WHITE, WIDTH, View, box_fill, box_wireframe,
-                     explode_slider, hex_colour, legend_html, line_segments, make_renderer, mesh_object,
-                     set_segment_colours, set_segments)
+from .pieces import (
+    BLACK,
+    DIM,
+    DIM_OPACITY,
+    HEIGHT,
+    PART_OPACITY,
+    WHITE,
+    WIDTH,
+    View,
+    box_fill,
+    box_wireframe,
+    explode_slider,
+    hex_colour,
+    legend_html,
+    line_segments,
+    make_renderer,
+    mesh_object,
+    set_segment_colours,
+    set_segments,
+)
 
 
 class ShapeView(View):
@@ -40,9 +57,13 @@ def show_shape(shape, width: int = WIDTH, height: int = HEIGHT) -> ShapeView:
 
     explode.observe(on_explode, "value")
     legend = ipw.HTML(legend_html(labels))
-    view = ShapeView([ipw.HBox([explode]), renderer, legend],
-                     summary=f"{name!r}: {len(meshes)} parts", renderer=renderer,
-                     objects={"parts": parts}, controls={"explode": explode})
+    view = ShapeView(
+        [ipw.HBox([explode]), renderer, legend],
+        summary=f"{name!r}: {len(meshes)} parts",
+        renderer=renderer,
+        objects={"parts": parts},
+        controls={"explode": explode},
+    )
     return view
 
 
@@ -67,12 +88,18 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
     groups, contact = objects["groups"], objects["contact_edges"]
 
     renderer = make_renderer([*groups, contact], bounds_of(list(graph.part_meshes)), width, height)
-    controls = {"slots": ipw.Checkbox(value=True, description="slot boxes", indent=False),
-                "contacts": ipw.Checkbox(value=True, description="contact edges", indent=False),
-                "part_edges": ipw.Checkbox(value=False, description="part edges", indent=False),
-                "explode": explode_slider(),
-                "part": ipw.Dropdown(options=[("none", -1)] + [(f"{i}: {graph.part_labels[i]}", i) for i in range(n)],
-                                     value=-1, description="clique of", layout=ipw.Layout(width="220px"))}
+    controls = {
+        "slots": ipw.Checkbox(value=True, description="slot boxes", indent=False),
+        "contacts": ipw.Checkbox(value=True, description="contact edges", indent=False),
+        "part_edges": ipw.Checkbox(value=False, description="part edges", indent=False),
+        "explode": explode_slider(),
+        "part": ipw.Dropdown(
+            options=[("none", -1)] + [(f"{i}: {graph.part_labels[i]}", i) for i in range(n)],
+            value=-1,
+            description="clique of",
+            layout=ipw.Layout(width="220px"),
+        ),
+    }
     info = ipw.HTML()
     legend = ipw.HTML(legend_html(graph.part_labels))
 
@@ -91,9 +118,14 @@ def show_slot_graph(graph, width: int = WIDTH, height: int = HEIGHT) -> SlotGrap
     apply()
 
     bar = ipw.HBox([controls["slots"], controls["contacts"], controls["part_edges"], controls["part"]])
-    summary = (f"{graph.name!r}: {n} parts, {s} slots, {len(ce)} contact edges, {len(pe)} part edges")
-    return SlotGraphView([bar, ipw.HBox([controls["explode"], info]), renderer, legend], summary=summary,
-                         renderer=renderer, objects=objects, controls=controls)
+    summary = f"{graph.name!r}: {n} parts, {s} slots, {len(ce)} contact edges, {len(pe)} part edges"
+    return SlotGraphView(
+        [bar, ipw.HBox([controls["explode"], info]), renderer, legend],
+        summary=summary,
+        renderer=renderer,
+        objects=objects,
+        controls=controls,
+    )
 
 
 def _slot_graph_objects(graph, lo, hi) -> tuple[dict, list[int]]:
@@ -104,7 +136,7 @@ def _slot_graph_objects(graph, lo, hi) -> tuple[dict, list[int]]:
     meshes = list(graph.part_meshes)
     centres = np.asarray(graph.part_centres, float)
     slot_part = np.asarray(graph.slot_part, np.int64)
-    local_lo, local_hi = lo - centres[slot_part], hi - centres[slot_part]   # relative to the part centre
+    local_lo, local_hi = lo - centres[slot_part], hi - centres[slot_part]  # relative to the part centre
     slot_mid = 0.5 * (lo + hi)
     pe = np.asarray(graph.part_edges, np.int64).reshape(-1, 2)
     ce = np.asarray(graph.contact_edges, np.int64).reshape(-1, 2)
@@ -120,15 +152,20 @@ def _slot_graph_objects(graph, lo, hi) -> tuple[dict, list[int]]:
             children += [wires[-1][1], fills[-1][1]]
         mine = pe[slot_part[pe[:, 0]] == i]
         edge_count.append(len(mine))
-        part_lines.append(line_segments(edge_segments(slot_mid - centres[i], mine),
-                                        (0.3, 0.3, 0.3), 1.5))
+        part_lines.append(line_segments(edge_segments(slot_mid - centres[i], mine), (0.3, 0.3, 0.3), 1.5))
         children.append(part_lines[-1])
         groups.append(p3.Group(children=children, position=tuple(map(float, centres[i]))))
     wires = [w for _, w in sorted(wires, key=lambda t: t[0])]
     fills = [f for _, f in sorted(fills, key=lambda t: t[0])]
     contact = line_segments(edge_segments(slot_mid, ce), colours=np.zeros((len(ce), 3)), linewidth=2.5)
-    objects = {"groups": groups, "parts": parts, "slot_boxes": wires, "slot_fills": fills,
-               "part_edges": part_lines, "contact_edges": contact}
+    objects = {
+        "groups": groups,
+        "parts": parts,
+        "slot_boxes": wires,
+        "slot_fills": fills,
+        "part_edges": part_lines,
+        "contact_edges": contact,
+    }
     return objects, edge_count
 
 
@@ -163,5 +200,6 @@ def _clique_html(graph, picked) -> str:
     slots = graph.slots_of(picked)
     others = ", ".join(str(int(graph.slot_other[k])) for k in slots) or "none"
     n_pe = int(sum(graph.slot_part[a] == picked for a, _ in np.asarray(graph.part_edges).reshape(-1, 2)))
-    return (f"part {picked} ({graph.part_labels[picked]}): {len(slots)} slots, touching parts {others}; "
-            f"{n_pe} part edges")
+    return (
+        f"part {picked} ({graph.part_labels[picked]}): {len(slots)} slots, touching parts {others}; {n_pe} part edges"
+    )
