@@ -1,4 +1,5 @@
-"""``spsm course DIR``: copy the packaged notebooks (with their outputs) and ``sanitize.cfg`` into DIR.
+"""``spsm course DIR``: copy the packaged notebooks (with their outputs), their
+glossary and ``sanitize.cfg`` into DIR.
 
 A copy a student may have edited is never overwritten without ``force``; a file that is byte for
 byte the packaged one is left as it is.
@@ -22,11 +23,11 @@ class CourseExists(SpsmError):
 
 
 def course_files() -> list[Path]:
-    """The packaged notebooks, in course order, then ``sanitize.cfg``."""
+    """The packaged notebooks, in course order, then the glossary they link to and ``sanitize.cfg``."""
     source = packaged_notebooks()
-    files = sorted(source.glob("*.ipynb")) + [source / "sanitize.cfg"]
+    files = sorted(source.glob("*.ipynb")) + [source / "glossary.md", source / "sanitize.cfg"]
     missing = [f.name for f in files if not f.is_file()]
-    if not files[:-1] or missing:
+    if not any(f.suffix == ".ipynb" for f in files) or missing:
         raise SpsmError(
             f"the packaged notebooks in {source} are incomplete (missing: "
             f"{', '.join(missing) or 'every notebook'}); reinstall spsm."

@@ -151,11 +151,14 @@ class GenerationModel:
         wave: int = WAVE,
         retrieval: str = "what",
         consistent_edges: bool = False,
+        assembly: AssemblyConfig | None = None,
     ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
-        (default: a random part per attempt).  ``wave``: attempts per lockstep batch.
+        (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
+        Sec. 6 optimizer's configuration (default ``ASSEMBLY``, the paper's Adam schedule, one attempt);
+        ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster.
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
@@ -186,7 +189,7 @@ class GenerationModel:
             bar.set_postfix(attempts=done)
         bar.close()
         t1 = time.perf_counter()
-        shapes = self._finish(accepted[:n], seed, assemble)
+        shapes = self._finish(accepted[:n], seed, assemble, ASSEMBLY if assembly is None else assembly)
         return GenerationReport(
             shapes,
             done,
@@ -203,13 +206,13 @@ class GenerationModel:
         """``n`` accepted generated shapes (fewer if ``max_attempts`` ran out); see ``run``."""
         return self.run(n, seed, sample, symmetry, duplicates, **options).shapes
 
-    def _finish(self, results, seed: int, assemble: bool) -> list[GeneratedShape]:
+    def _finish(self, results, seed: int, assemble: bool, assembly: AssemblyConfig) -> list[GeneratedShape]:
         graphs = [self.sources.hydrate(r.graph, r.builder) for r in results]
         assembled = [None] * len(graphs)
         if assemble and graphs:
             from ..assembly import assemble_many
 
-            assembled = assemble_many(graphs, seed=seed, config=ASSEMBLY)
+            assembled = assemble_many(graphs, seed=seed, config=assembly)
         return [
             GeneratedShape(
                 g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank), list(r.builder.slot_local)
