@@ -68,7 +68,7 @@ def plot_message_rounds(graph, rounds=4, source=None, known=None, ncols=None, si
     Panel 0 is the initial embedding h^0; panel t (t = 1 .. ``rounds``) draws the edges round t passes
     messages along in red (part edges in odd rounds, contact edges in even rounds) and the others
     faint.  Slots are dots in their part's colour inside a circle per part (``schematic_layout``).
-    ``source`` and ``known`` ((rounds + 1, S) bool, e.g. ``spsm.nn.inspect.reachable``) mark which
+    ``source`` and ``known`` ((rounds + 1, S) bool, e.g. ``spsm.nn.inspect_encoder.reachable``) mark which
     slots have heard of slot ``source`` after each round: filled dots, the others hollow.
     Artists carry gids ``active:t`` (the round's edges) and ``slots:t``.  Returns ``(figure, axes)``.
     """

@@ -20,7 +20,7 @@ def _step_meshes(graph, parts):
     if any(m is None for m in meshes):
         raise ValueError(
             f"{graph.name or 'this graph'} has no meshes (a graph from toy_data/graphs?): "
-            "give it meshes with spsm.nn.inspect.with_meshes(graph, spsm.load_toy(category, split))."
+            "give it meshes with spsm.nn.inspect_graph.with_meshes(graph, spsm.load_toy(category, split))."
         )
     return meshes
 
@@ -63,7 +63,7 @@ def plot_clique(clique, ax=None, colour=GREEN, title=None, slot_size=22, elev=EL
 
 def plot_retrieval(rows, size=1.9, path=None, dpi=110, nll=True):
     """The paper's Fig. 4: one row per query, ``rows`` = [(step, candidates)] with candidates from
-    ``spsm.nn.inspect.retrieval_row`` (GT first, then ranks 1 / 2 / 5 / 25 / 50 %).
+    ``spsm.nn.inspect_what.retrieval_row`` (GT first, then ranks 1 / 2 / 5 / 25 / 50 %).
 
     Columns: Input (G' grey, V_target red), Input + GT (target part green), then each candidate
     alone with its slots (the ground truth green, the others blue; a candidate that *is* the ground
@@ -94,7 +94,7 @@ def plot_retrieval(rows, size=1.9, path=None, dpi=110, nll=True):
 
 def plot_where_rollout(step, rollout, size=3.0, elev=ELEV, azim=AZIM, cmap="viridis"):
     """The where module's autoregression (Sec. 5) on one step, one 3D panel per step of ``rollout``
-    (``spsm.nn.inspect.where_rollout``): G' in the part colours, each candidate slot (unattached,
+    (``spsm.nn.inspect_where.where_rollout``): G' in the part colours, each candidate slot (unattached,
     not yet chosen) a dot coloured by p_next (0 .. the largest p_next of the rollout) with its value,
     the slots chosen so far red squares, the true V_target ringed in black, p_continue in the title.
     Returns ``(figure, axes list)``.
@@ -240,7 +240,7 @@ def plot_attachment(step, pairs, ax=None, explode=0.35, title=None, elev=ELEV, a
 
 def plot_embedding(points, labels, ranked=None, target=None, ax=None, title=None, figsize=(5.2, 4.2), top=10):
     """Part cliques in the what module's embedding space (Sec. 5: X_C = f_emb(h_C)), flattened to 2D
-    (e.g. ``spsm.nn.inspect.pca_2d``): one dot per clique, coloured by part label (sorted labels in
+    (e.g. ``spsm.nn.inspect_what.pca_2d``): one dot per clique, coloured by part label (sorted labels in
     palette order).  ``ranked`` (bank indices, best first, e.g. ``Ranking.order``) rings the ``top``
     best candidates of one step in black; ``target`` (an index) marks the ground truth with a star.
     Artists: ``cliques``, ``top``, ``target``.  Returns ``(figure, axes)``."""

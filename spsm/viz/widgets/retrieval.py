@@ -19,9 +19,32 @@ class RetrievalView(View):
         self.controls["target"].value = bool(flag)
 
 
+def _columns(step, candidates, meshes) -> list[tuple]:
+    """(title, meshes, colours, slot dots) of the input column, then of each candidate."""
+    g, parts = step.graph, step.partial_parts
+    cols = [
+        ("Input + GT", meshes, [GREY] * len(parts) + [GREEN], slot_centres(g)[np.asarray(step.target_slots, np.int64)])
+    ]
+    for cand in candidates:
+        c = cand.clique
+        colours = [GREEN if cand.is_target else part_colour(0)] * c.num_parts
+        cols.append((cand.title, list(c.part_meshes), colours, slot_centres(c)))
+    return cols
+
+
+def _face_the_row(renderer, allb, width: int, height: int) -> None:
+    """Look at the row from the front, a little above, far enough to see all of it."""
+    centre = allb.mean(0)
+    span = float(allb[1, 0] - allb[0, 0])
+    dist = 0.55 * span / (width / height * np.tan(np.radians(renderer.camera.fov) / 2))
+    renderer.camera.position = tuple(map(float, centre + dist * np.array([0.0, 0.3, 1.0])))
+    renderer.camera.lookAt(tuple(map(float, centre)))
+    renderer.controls[0].target = tuple(map(float, centre))
+
+
 def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> RetrievalView:
     """The paper's Fig. 4 as one 3D scene: the input (G' grey, V_target red, the ground truth part
-    green, toggled by a check box), then each candidate of ``candidates`` (``spsm.nn.inspect.retrieval_row``:
+    green, toggled by a check box), then each candidate of ``candidates`` (``spsm.nn.inspect_what.retrieval_row``:
     the ground truth, then ranks 1 / 2 / 5 / 25 / 50 %) with its slots, side by side in a row, in their
     source pose.  A caption names the columns and their l(X_C).  Drag to orbit, scroll to zoom.
 
@@ -34,23 +57,11 @@ def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> Ret
     if any(m is None for m in meshes):
         raise ValueError(
             f"{g.name or 'this graph'} has no meshes: give it meshes with "
-            "spsm.nn.inspect.with_meshes(step, spsm.load_toy(category, split))."
+            "spsm.nn.inspect_graph.with_meshes(step, spsm.load_toy(category, split))."
         )
     diag = float(np.linalg.norm(np.ptp(bounds_of(meshes), 0)))
     radius = 0.012 * diag
-    cols = [
-        ("Input + GT", meshes, [GREY] * len(parts) + [GREEN], slot_centres(g)[np.asarray(step.target_slots, np.int64)])
-    ]
-    for cand in candidates:
-        c = cand.clique
-        cols.append(
-            (
-                cand.title,
-                list(c.part_meshes),
-                [GREEN if cand.is_target else part_colour(0)] * c.num_parts,
-                slot_centres(c),
-            )
-        )
+    cols = _columns(step, candidates, meshes)
     groups, slot_objs, target_obj, x, everything = [], [], None, 0.0, []
     gap = 0.25 * diag
     for k, (_, ms, colours, dots) in enumerate(cols):
@@ -66,13 +77,7 @@ def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> Ret
         x += float(b[1, 0] - b[0, 0]) + gap
     allb = np.stack([np.min([e[0] for e in everything], 0), np.max([e[1] for e in everything], 0)])
     renderer = make_renderer(groups, allb, width, height)
-    # look at the row from the front, a little above, far enough to see all of it
-    centre = allb.mean(0)
-    span = float(allb[1, 0] - allb[0, 0])
-    dist = 0.55 * span / (width / height * np.tan(np.radians(renderer.camera.fov) / 2))
-    renderer.camera.position = tuple(map(float, centre + dist * np.array([0.0, 0.3, 1.0])))
-    renderer.camera.lookAt(tuple(map(float, centre)))
-    renderer.controls[0].target = tuple(map(float, centre))
+    _face_the_row(renderer, allb, width, height)
     show_gt = ipw.Checkbox(value=True, description="ground truth part in the input", indent=False)
 
     def apply(_=None):
