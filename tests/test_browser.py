@@ -46,7 +46,9 @@ except ImportError:  # the fixture below skips and says why
     PlaywrightTimeout = sync_playwright = None
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOKS = ["01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
+NOTEBOOKS = ["00_tour.ipynb", "01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
+# the tour has no 3D widget: it is opened as the README's course line opens it and must Run All cleanly
+WIDGET_NOTEBOOKS = {"01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"}
 WIDGET_ERRORS = ["Error displaying widget", "Click to show javascript error"]
 CHROMIUM_FLAGS = [
     "--no-sandbox",
@@ -366,11 +368,14 @@ def _distinct_colours(png: bytes) -> tuple[int, float]:
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_runs_in_jupyterlab_and_shows_a_webgl_view(running, lab, name):
+def test_notebook_runs_all_in_jupyterlab_and_shows_its_views(running, lab, name):
     page = running[name]
     prompts = _wait_for_all_cells(page, lab, name)
     code_cells = sum(c.cell_type == "code" for c in nbformat.read(lab["work"] / name, as_version=4).cells)
     assert len(prompts) == code_cells, f"{name}: {len(prompts)} prompts on the page for {code_cells} code cells"
+    if name not in WIDGET_NOTEBOOKS:
+        assert page.locator(".jp-Notebook .jp-OutputArea-output img").count() > 0, f"{name}: no picture on the page"
+        return
 
     try:
         page.wait_for_function(HAS_WEBGL_CANVAS, timeout=VIEW_S * 1000, polling=250)

@@ -29,7 +29,7 @@ def cmd_demo(args) -> dict:
 
 
 def cmd_generate(args) -> dict:
-    """Generate slot graphs (Sec. 5, supp. B), assemble them (Sec. 6), write graphs, meshes, a gallery."""
+    """Generate slot graphs (Sec. 5, supp. C), assemble them (Sec. 6), write graphs, meshes, a gallery."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -98,7 +98,7 @@ def add_demo(sub) -> None:
 
 def add_generate_and_evaluate(sub) -> None:
     sp = sub.add_parser(
-        "generate", help="generate new shapes: where / what / how with supp. B's rejection rules, assembled"
+        "generate", help="generate new shapes: where / what / how with supp. C's rejection rules, assembled"
     )
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
     sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")

@@ -1,7 +1,7 @@
-"""The retrieval bank of test-time generation: part cliques of training shapes with < 20 parts (supp. B).
+"""The retrieval bank of test-time generation: part cliques of training shapes with < 20 parts (supp. C).
 
 "When generating new slot graphs, we only use parts from shapes with less than 20 parts.  We start
-each shape by randomly selecting a part from the candidate parts" (supp. B).  The bank is therefore
+each shape by randomly selecting a part from the candidate parts" (supp. C).  The bank is therefore
 both the pool of start parts and the pool the what module retrieves from.
 
 Besides the cliques, the bank keeps what the symmetry rules need about each entry's source shape
@@ -17,7 +17,7 @@ from ..errors import SpsmError
 from ..slots.graph import SlotGraph
 
 SOURCE_MAX_PARTS = 20
-"""Supp. B: "we only use parts from shapes with less than 20 parts" (start parts and retrieval)."""
+"""Supp. C: "we only use parts from shapes with less than 20 parts" (start parts and retrieval)."""
 
 
 class RetrievalBank:

@@ -10,7 +10,7 @@ alike, and MAP picks a mix that no layout of the parts can satisfy (the assembly
 scales parts, never turns them, so it cannot repair the mix).
 
 With ``GenerationOptions(consistent_edges=True)`` the loop asks, for every multi-slot join: which of
-the one-to-one assignments whose every edge passes rule 2's threshold (supp. B) lays out best?  The
+the one-to-one assignments whose every edge passes rule 2's threshold (supp. C) lays out best?  The
 layout is Sec. 6's slot start (``assembly/starts.py``): translations that, in least squares, make every
 pair of touching slots meet, here with each slot's box centre (its first 6 features) standing in for
 its contact core, as generation graphs carry no slot points.  Its residual measures how far the

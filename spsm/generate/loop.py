@@ -1,4 +1,4 @@
-"""One generation attempt (Sec. 5 "Generating New Slot Graphs at Test Time", supp. B).
+"""One generation attempt (Sec. 5 "Generating New Slot Graphs at Test Time", supp. C).
 
 Start from one part clique of the bank; then, until every slot is attached to exactly one slot of
 another part, ask
@@ -7,7 +7,7 @@ another part, ask
     what   which bank clique C_target to attach                              p(C_target | G', V_target)
     how    which slot of C_target each target slot joins                     p(E_target | G', V_target, C_target)
 
-and apply supplement B's rejection rules (``rules.py``) on the way, the symmetry re-ranking
+and apply supplement C's rejection rules (``rules.py``) on the way, the symmetry re-ranking
 (``symmetry.py``) and, once complete, the OCSVM outlier test (``outliers.py``).
 
 MAP by default.  With ``sample=True`` every module is sampled instead: p_continue as a coin,

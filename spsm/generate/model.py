@@ -4,7 +4,7 @@
     shapes = model.generate(n=8, seed=0)           # accepted shapes: .graph, .assembled, .trace
     report = model.run(n=8, seed=0)                # the same, with attempts and rejections by reason
 
-Loading builds, from the category's training graphs, the retrieval bank (supp. B: parts of shapes
+Loading builds, from the category's training graphs, the retrieval bank (supp. C: parts of shapes
 with < 20 parts), encodes it once (``scoring.py``) and fits the OCSVMs (``outliers.py``).
 """
 

@@ -1,7 +1,7 @@
-"""Structural outliers: one one-class SVM per part count N over 3(N-1) graph statistics (supp. B).
+"""Structural outliers: one one-class SVM per part count N over 3(N-1) graph statistics (supp. C).
 
 "We fit one OCSVM for all graphs in the training set with the same number of parts.  For each OCSVM
-that fits graphs with N nodes, we use a feature size of 3(N-1)" (supp. B), on the part adjacency
+that fits graphs with N nodes, we use a feature size of 3(N-1)" (supp. C), on the part adjacency
 graph (parts joined by contact edges):
 
     f[0:N-1]      number of parts with (adjacency) degree 1 ... N-1
@@ -29,11 +29,11 @@ from sklearn.svm import OneClassSVM
 from ..errors import GraphError
 
 OCSVM_NU = 0.5
-"""Not in the paper: the official code's pyod OCSVM default nu = 0.5 (supp. B names only the OCSVM)."""
+"""Not in the paper: the official code's pyod OCSVM default nu = 0.5 (supp. C names only the OCSVM)."""
 
 OCSVM_CONTAMINATION = 0.01
 """Not in the paper: the official code's pyod ``contamination=0.01``: training graphs below the 1st
-percentile of decision values would be outliers; that percentile is the threshold (supp. B OCSVM)."""
+percentile of decision values would be outliers; that percentile is the threshold (supp. C OCSVM)."""
 
 
 def adjacency(num_parts: int, contacts) -> list[set[int]]:
@@ -61,7 +61,7 @@ def distances_from(nbr: list[set[int]], start: int) -> np.ndarray:
 
 
 def graph_features(num_parts: int, contacts, name: str = "") -> np.ndarray:
-    """The 3(N-1) features of supp. B for a connected graph of ``num_parts`` parts."""
+    """The 3(N-1) features of supp. C for a connected graph of ``num_parts`` parts."""
     n = int(num_parts)
     if n < 2:
         raise GraphError(f"slot graph {name or 'unnamed'!r} has {n} part(s); the outlier features need at least 2.")

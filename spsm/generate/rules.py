@@ -1,4 +1,4 @@
-"""Rejection rules of test-time generation, as written in supplement B.
+"""Rejection rules of test-time generation, as written in supplement C.
 
 Every threshold is a named constant; every rule is a small function of plain numbers, so that a
 test can put a case just above and just below each threshold.  The generation loop (``loop.py``)
@@ -11,7 +11,7 @@ calls them in this order at each step:
    rejected -> the partial graph is rejected;
 4. more than 20 parts -> the graph is rejected (the OCSVM outlier test is in ``outliers.py``).
 
-Supp. B writes "one of the edge predicted by the **Where** module" in rule 2; edges are predicted by
+Supp. C writes "one of the edge predicted by the **Where** module" in rule 2; edges are predicted by
 the how module (Sec. 5), so we read it as the how module's probabilities of the chosen edges.
 """
 
@@ -20,27 +20,27 @@ from __future__ import annotations
 import numpy as np
 
 WHERE_CONTINUE_MIN = 0.5
-"""Supp. B: reject if the where module gives p_continue "of less than 0.5 when there are no slots selected"."""
+"""Supp. C: reject if the where module gives p_continue "of less than 0.5 when there are no slots selected"."""
 
 EDGE_THRESHOLD_OFFSET = 0.5
-"""Supp. B: a predicted edge is too weak below 1 / (max(|V_target| + 1, |C_target|) + 0.5)."""
+"""Supp. C: a predicted edge is too weak below 1 / (max(|V_target| + 1, |C_target|) + 0.5)."""
 
 NLL_MARGIN = 60.0
-"""Supp. B: the partial graph is rejected if "all candidates within a margin of 60 ... from the highest
+"""Supp. C: the partial graph is rejected if "all candidates within a margin of 60 ... from the highest
 scoring candidate are rejected" (a margin in the what module's NLL, supp. B's l(X_C))."""
 
 NLL_MARGIN_SYMMETRY = 100.0
-"""Supp. B: the margin is "100 for parts involved in symmetry"."""
+"""Supp. C: the margin is "100 for parts involved in symmetry"."""
 
 MAX_PARTS = 20
-"""Supp. B: "We also reject the generated slot graph if ... the slot graph contains more than 20 parts"."""
+"""Supp. C: "We also reject the generated slot graph if ... the slot graph contains more than 20 parts"."""
 
 # reasons a whole attempt ends rejected (the keys of ``rejected`` in ``spsm generate --json``)
 WHERE_STOP = "where-stop"  # rule 1
 ALL_CANDIDATES_REJECTED = "all-candidates-rejected"  # rule 3
 NO_CANDIDATES = "no-candidates"  # nothing left to retrieve (--no-duplicate emptied the bank)
 TOO_MANY_PARTS = "too-many-parts"  # rule 4
-OUTLIER = "outlier"  # the OCSVM of its part count flags it (supp. B)
+OUTLIER = "outlier"  # the OCSVM of its part count flags it (supp. C)
 UNSEEN_SIZE = "outlier-unseen-size"  # no training graph has this many parts: no OCSVM to pass
 REASONS = (WHERE_STOP, ALL_CANDIDATES_REJECTED, NO_CANDIDATES, TOO_MANY_PARTS, OUTLIER, UNSEEN_SIZE)
 
@@ -50,22 +50,22 @@ WEAK_EDGE = "weak-edge"  # a chosen edge below the threshold
 
 
 def where_rejects(p_continue: float) -> bool:
-    """Rule 1 (supp. B): with no slot selected yet, p_continue < 0.5 rejects the partial graph."""
+    """Rule 1 (supp. C): with no slot selected yet, p_continue < 0.5 rejects the partial graph."""
     return p_continue < WHERE_CONTINUE_MIN
 
 
 def edge_threshold(num_targets: int, num_clique_slots: int) -> float:
-    """Rule 2 (supp. B): 1 / (max(|V_target| + 1, |C_target|) + 0.5)."""
+    """Rule 2 (supp. C): 1 / (max(|V_target| + 1, |C_target|) + 0.5)."""
     return 1.0 / (max(num_targets + 1, num_clique_slots) + EDGE_THRESHOLD_OFFSET)
 
 
 def too_few_slots(num_targets: int, num_clique_slots: int) -> bool:
-    """Rule 2 (supp. B), first half: a candidate with |V_target| > |C_target| cannot take every target slot."""
+    """Rule 2 (supp. C), first half: a candidate with |V_target| > |C_target| cannot take every target slot."""
     return num_targets > num_clique_slots
 
 
 def candidate_rejection(num_targets: int, num_clique_slots: int, edge_probs) -> str | None:
-    """Rule 2 (supp. B): why a candidate is rejected, or None if it is kept."""
+    """Rule 2 (supp. C): why a candidate is rejected, or None if it is kept."""
     if too_few_slots(num_targets, num_clique_slots):
         return FEWER_SLOTS
     threshold = edge_threshold(num_targets, num_clique_slots)
@@ -75,16 +75,16 @@ def candidate_rejection(num_targets: int, num_clique_slots: int, edge_probs) -> 
 
 
 def nll_margin(symmetric: bool) -> float:
-    """Rule 3 (supp. B): 60, or 100 when the target slots are involved in symmetry."""
+    """Rule 3 (supp. C): 60, or 100 when the target slots are involved in symmetry."""
     return NLL_MARGIN_SYMMETRY if symmetric else NLL_MARGIN
 
 
 def within_margin(nll: np.ndarray, margin: float) -> np.ndarray:
-    """Rule 3 (supp. B): candidates whose NLL is at most ``margin`` above the best (lowest) one."""
+    """Rule 3 (supp. C): candidates whose NLL is at most ``margin`` above the best (lowest) one."""
     nll = np.asarray(nll, float)
     return nll <= nll.min() + margin
 
 
 def too_many_parts(num_parts: int) -> bool:
-    """Rule 4 (supp. B): more than 20 parts rejects the graph."""
+    """Rule 4 (supp. C): more than 20 parts rejects the graph."""
     return num_parts > MAX_PARTS

@@ -1,4 +1,4 @@
-"""Symmetry-aware re-ranking of the what module's candidates (Sec. 5, supp. B).
+"""Symmetry-aware re-ranking of the what module's candidates (Sec. 5).
 
 "When retrieving a part to connect with slots that were part of a symmetry group in their original
 shape, we alter the rank order of parts returned by our "what" module to prioritize (a) parts that

@@ -1,11 +1,11 @@
-"""Matplotlib stills of test-time generation (Sec. 5, supp. B): a trace step by step, outlier features.
+"""Matplotlib stills of test-time generation (Sec. 5, supp. C): a trace step by step, outlier features.
 
 - ``plot_generation_steps(frames)``: one 3D panel per where -> what -> how step of a replayed trace
   (``spsm.generate.replay.replay``): G' in the part colours, the target slots V_target as red dots,
   the attached part in green with the chosen contact edges, and under each panel the best
   candidates the loop looked at with their NLL and, when rejected, the rule that rejected them.
 - ``plot_outlier_features(rows, ...)``: the 3(N-1) OCSVM features of several graphs of one size
-  as a heat map (supp. B).
+  as a heat map (supp. C).
 - ``plot_decisions(accepted, rejected)``: OCSVM decision values (minus the threshold) of accepted
   and rejected graphs, with the cut at 0.
 - ``candidate_lines(step, top)``: the text the step panels print (shared with the widget).
@@ -122,7 +122,7 @@ def plot_generation_steps(frames, ncols: int = 4, top: int = 3, size: float = 2.
 
 
 def plot_outlier_features(rows, labels=None, ax=None, title=None, figsize=(7.0, 3.0)):
-    """The supp. B features (``spsm.generate.outliers.graph_features``) of graphs of one size N as a
+    """The supp. C features (``spsm.generate.outliers.graph_features``) of graphs of one size N as a
     heat map: one row per graph, columns degree 1..N-1 | within distance 2: 1..N-1 | eccentricity 1..N-1.
     Returns ``(figure, axes)``."""
     x = np.asarray(rows, float)

@@ -1,4 +1,4 @@
-"""The widget of a generation trace (Sec. 5, supp. B): a slider over its steps."""
+"""The widget of a generation trace (Sec. 5, supp. C): a slider over its steps."""
 
 from __future__ import annotations
 
