@@ -1,4 +1,4 @@
-"""Bad input, one clear sentence each (issue 7, section 2): the whole list, as one table.
+"""Bad input, one clear sentence each: the whole list, as one table.
 
 Every row makes one kind of bad input and names the error of ours it must raise and words of its
 sentence.  The error must be a ``ValueError`` (an ``SpsmError``), one line, one sentence; the

@@ -1,4 +1,4 @@
-"""PartNet (issue 7, section 1): the loader, supp. A's filters, split lists and the conversion.
+"""PartNet: the loader, supp. A's filters, split lists and the conversion.
 
 Every test reads the small PartNet-layout fixture of ``partnet_fixture`` that it writes itself.
 """

@@ -1,4 +1,4 @@
-"""`spsm train` / `spsm eval-modules` end to end on a tiny run (the accuracy targets are issue 3's)."""
+"""`spsm train` / `spsm eval-modules` end to end on a tiny run."""
 
 import json
 import subprocess
