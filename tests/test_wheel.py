@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOK = "04_what_to_attach.ipynb"  # measured under nbval: 04 82 s, 02 84 s, 05 138 s, 03 286 s (a busy machine)
+NOTEBOOK = "04_what_to_attach.ipynb"  # one short notebook in CI; SPSM_WHEEL_NOTEBOOKS=all runs the whole course
 SOURCES = ("pyproject.toml", "README.md", "spsm", "toy_data", "notebooks", "benchmarks/results")
 
 
@@ -147,5 +147,9 @@ def test_the_course_from_the_wheel_passes_nbval(scratch):
         "--nbval-current-env",
         "--nbval-sanitize-with",
         str(course / "sanitize.cfg"),
-        str(course / NOTEBOOK),
+        *(
+            sorted(str(p) for p in course.glob("*.ipynb"))
+            if os.environ.get("SPSM_WHEEL_NOTEBOOKS") == "all"
+            else [str(course / NOTEBOOK)]
+        ),
     )
