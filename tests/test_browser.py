@@ -371,7 +371,8 @@ def _distinct_colours(png: bytes) -> tuple[int, float]:
 def test_notebook_runs_all_in_jupyterlab_and_shows_its_views(running, lab, name):
     page = running[name]
     prompts = _wait_for_all_cells(page, lab, name)
-    code_cells = sum(c.cell_type == "code" for c in nbformat.read(lab["work"] / name, as_version=4).cells)
+    # counted in the committed notebook: the lab's copy may be mid-autosave (briefly empty) right now
+    code_cells = sum(c.cell_type == "code" for c in nbformat.read(ROOT / "notebooks" / name, as_version=4).cells)
     assert len(prompts) == code_cells, f"{name}: {len(prompts)} prompts on the page for {code_cells} code cells"
     if name not in WIDGET_NOTEBOOKS:
         assert page.locator(".jp-Notebook .jp-OutputArea-output img").count() > 0, f"{name}: no picture on the page"
