@@ -1,8 +1,19 @@
 """The course around the notebooks: ``show_source`` (the package's own lines beside an equation), ``check``
-(build-it-yourself exercises) and ``install_course`` (the notebooks copied out of the installed package)."""
+(build-it-yourself exercises), ``train_live`` (a module trained from scratch in a lesson) and
+``install_course`` (the notebooks copied out of the installed package)."""
 
 from .exercises import EXERCISES, check
 from .install import install_course
+from .live_training import LIVE_STEPS, LiveRun, shipped_curves, train_live
 from .source import show_source
 
-__all__ = ["EXERCISES", "check", "install_course", "show_source"]
+__all__ = [
+    "EXERCISES",
+    "LIVE_STEPS",
+    "LiveRun",
+    "check",
+    "install_course",
+    "shipped_curves",
+    "show_source",
+    "train_live",
+]

@@ -89,10 +89,12 @@ class WhatModule(nn.Module):
         ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
         (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
         step, which a CPU budget of a few hundred steps needs (measured: Avg Rank 81 vs 59 after
-        300 steps on toy chairs).
+        300 steps on toy chairs).  ``use="mean"`` (ours, for scoring, not training) averages over every
+        negative, zero losses included: it keeps falling as the module learns, where the semi-hard
+        average stays near the margin by construction.
         """
-        if use not in ("one", "all"):
-            raise ValueError(f"use must be 'one' or 'all', got {use!r}.")
+        if use not in ("one", "all", "mean"):
+            raise ValueError(f"use must be 'one', 'all' or 'mean', got {use!r}.")
         mix = self.mixture(steps)
         pos = self.embed([s.graph.clique(s.target_part) for s in steps])
         pick = rng.integers(len(bank), size=negatives)
@@ -104,6 +106,8 @@ class WhatModule(nn.Module):
         ).reshape(len(steps), negatives)
         losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
         same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
+        if use == "mean":
+            return losses[~torch.from_numpy(same)].mean()
         usable = (losses.detach() > 0) & ~torch.from_numpy(same)
         if use == "all":
             w = usable.float()

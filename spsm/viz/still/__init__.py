@@ -23,7 +23,7 @@ from .modules import (
     plot_where_rollout,
 )
 from .shape import gallery, plot_shape, plot_slot_graph
-from .training import plot_training_curves
+from .training import plot_live_run, plot_training_curves
 
 __all__ = [
     "ACTIVE",
@@ -45,6 +45,7 @@ __all__ = [
     "plot_clique",
     "plot_contact_objective",
     "plot_embedding",
+    "plot_live_run",
     "plot_loss_curves",
     "plot_message_rounds",
     "plot_pair_matrix",

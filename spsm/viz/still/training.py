@@ -37,3 +37,30 @@ def plot_training_curves(histories: dict, path=None, dpi=100):
     if path is not None:
         save_png(fig, path, dpi=dpi)
     return fig
+
+
+def plot_live_run(run):
+    """A lesson's short run (``spsm.course.train_live``): its loss per step with the validation metric per
+    epoch, and its test metric before training, after, and for the shipped checkpoint."""
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.2), gridspec_kw={"width_ratios": [1.6, 1]})
+    ax = axes[0]
+    losses = np.asarray(run.losses, float)
+    ax.plot(losses, color=part_colour(0), alpha=0.35, linewidth=0.8)
+    k = max(1, len(losses) // 15)
+    smooth = np.convolve(losses, np.ones(k) / k, mode="valid")
+    ax.plot(np.arange(k - 1, len(losses)), smooth, color=part_colour(0), linewidth=1.5)
+    ax.set_xlabel("step")
+    ax.set_ylabel("loss", color=part_colour(0))
+    ax.set_title(f"{run.name}: this run")
+    if run.val:
+        per_epoch = len(losses) / len(run.val)
+        twin = ax.twinx()
+        twin.plot((np.arange(len(run.val)) + 1) * per_epoch, run.val, "o-", color=part_colour(1))
+        twin.set_ylabel("validation " + run.metric, color=part_colour(1))
+    bars = axes[1].bar(
+        ["before", "after", "shipped"], [run.before, run.after, run.shipped], color=[part_colour(i) for i in (7, 0, 2)]
+    )
+    axes[1].bar_label(bars, fmt="%.1f")
+    axes[1].set(ylim=(0, 105), ylabel=run.metric, title="the 200 test steps")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,126 @@
+"""A module trained from scratch inside a lesson: its loss curve and its Sec. 7 metric before, after and shipped.
+
+``train_live("where")`` runs the same training loop as ``spsm train`` (teacher forcing, Adam, batch 32;
+``spsm.train.loop.train_module``) for a few hundred steps instead of 1500, sized so that each module's run
+takes under a minute on 2 CPU cores.  It scores the freshly initialised module (the weights training starts
+from), the trained one and the shipped checkpoint on the same test steps, so a student sees what the steps
+bought and how far the short run is from the full one.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from ..metrics.protocol import test_steps
+from ..nn.build import MODULES, build_module
+from ..nn.checkpoint_path import checkpoint_path
+from ..nn.config import ModelConfig
+from ..nn.modules_io import load_modules
+from ..slots.cache import toy_graphs
+from ..train.config import TrainConfig
+from ..train.loop import METRIC, OBJECTIVES, bank_of, score_module, train_module
+
+LIVE_STEPS = {"where": 120, "what": 210, "how": 300}
+"""Optimisation steps of a lesson's run (not in the paper, which trains to convergence): about 30 s each on
+2 CPU cores; the where step costs the most because its loss scores every prefix of V_target."""
+
+LIVE_EPOCHS = 3  # validation points on the curve; the best of them is kept, as ``spsm train`` does
+LIVE_VAL_STEPS = 30  # validation steps per epoch: few, so scoring costs seconds, not the run
+
+
+@dataclass
+class LiveRun:
+    """One short training run and the metric of three modules on the same test steps."""
+
+    name: str  # "where", "what" or "how"
+    category: str
+    metric: str  # "attach_acc", "avg_rank" or "edge_acc"
+    module: torch.nn.Module = field(repr=False)
+    losses: list  # one per optimisation step
+    val: list  # validation metric after each epoch
+    before: float  # the freshly initialised module, the weights training starts from
+    after: float  # the trained module (its best epoch)
+    shipped: float  # the shipped checkpoint's module
+    test_loss: tuple  # the training loss on the test steps: (before, after, shipped)
+    seconds: float  # training time (scoring not counted)
+
+    def summary(self) -> str:
+        rows = [(self.metric, (self.before, self.after, self.shipped), "6.1f"), ("test loss", self.test_loss, "6.2f")]
+        lines = [f"{self.name} module, {len(self.losses)} steps from scratch", f"{'':12s}before   after  shipped"]
+        lines += [f"{label:12s}" + "  ".join(format(v, fmt) for v in values) for label, values, fmt in rows]
+        return "\n".join(lines)
+
+
+def train_live(
+    name: str,
+    category: str = "chair",
+    steps: int | None = None,
+    lr: float = 1e-3,
+    seed: int = 0,
+    eval_steps=None,
+    shipped: torch.nn.Module | None = None,
+    progress: bool = True,
+) -> LiveRun:
+    """Train module ``name`` of ``category`` from scratch for ``steps`` steps (default ``LIVE_STEPS``).
+
+    ``eval_steps``: the test steps that score the three modules (default: the protocol's 200 test steps,
+    the ones the checkpoint's stored metrics use); ``shipped``: the shipped module if already loaded.
+    """
+    if name not in MODULES:
+        raise ValueError(f"unknown module {name!r}; choose one of {', '.join(MODULES)}.")
+    steps = LIVE_STEPS[name] if steps is None else int(steps)
+    if steps < LIVE_EPOCHS:
+        raise ValueError(f"steps={steps} is too few: a run has {LIVE_EPOCHS} epochs of at least one step.")
+    mc = ModelConfig()
+    train, val, test = (toy_graphs(category, s) for s in ("train", "val", "test"))
+    eval_steps = test_steps(test) if eval_steps is None else eval_steps
+    bank = bank_of(test) if name == "what" else None
+    if shipped is None:
+        shipped = load_modules(checkpoint_path(category))[0][name]
+
+    torch.manual_seed(seed)  # train_module seeds the same way, so this is the module it starts from
+    untrained = build_module(name, mc).eval()
+    tc = TrainConfig(
+        epochs=LIVE_EPOCHS, steps_per_epoch=max(1, steps // LIVE_EPOCHS), val_steps=LIVE_VAL_STEPS, lr=lr, seed=seed
+    )
+    start = time.perf_counter()
+    module, hist = train_module(name, train, val, mc, tc, progress=progress)
+    seconds = time.perf_counter() - start
+    trio = (untrained, module, shipped.eval())
+    with torch.no_grad():
+        before, after, ship = (score_module(name, m, eval_steps, bank) for m in trio)
+        losses = tuple(test_loss(name, m, eval_steps, bank, tc) for m in trio)
+    return LiveRun(name, category, METRIC[name], module, hist.losses, hist.val, before, after, ship, losses, seconds)
+
+
+def test_loss(name: str, module, steps, bank, tc: TrainConfig = TrainConfig(), seed: int = 0) -> float:
+    """The module's training loss on ``steps`` (batches of ``tc.batch_size``, seeded draws), no gradient.
+
+    What training lowers, so it shows learning where the metric cannot yet: an untrained where module
+    already scores the share of steps with one target slot on Attach Acc, by stopping at once.  The what
+    module's triplet loss is averaged over every negative here, not only the semi-hard ones training uses
+    (whose average stays near the margin whatever the module knows).
+    """
+    rng = np.random.default_rng(seed)
+    total = 0.0
+    with torch.no_grad():
+        for i in range(0, len(steps), tc.batch_size):
+            batch = steps[i : i + tc.batch_size]
+            if name == "what":
+                loss = module.loss(batch, bank, rng, tc.negatives, use="mean")
+            else:
+                loss = OBJECTIVES[name].loss(module, batch, bank, rng, tc)
+            total += float(loss) * len(batch)
+    return total / len(steps)
+
+
+def shipped_curves(category: str, name: str) -> Path:
+    """The PNG of the loss curves the shipped ``name`` module of ``category`` was trained with."""
+    folder = checkpoint_path(category).parent
+    own = folder / f"curves_{name}.png"
+    return own if own.exists() else folder / "curves_all_modules_15_epochs.png"
