@@ -8,6 +8,9 @@ from pathlib import Path
 
 import trimesh
 
+from spsm.evaluation.root import is_rooted
+from spsm.evaluation.stability import is_stable
+
 
 def test_demo_generates_assembles_and_writes(tmp_path):
     out = tmp_path / "demo"
@@ -41,6 +44,17 @@ def test_demo_generates_assembles_and_writes(tmp_path):
         ends = Counter(v for edge in graph["contact_edges"] for v in edge)
         assert set(ends) == set(range(len(slot_part))) and set(ends.values()) == {1}
         assert all(slot_part[a] != slot_part[b] for a, b in graph["contact_edges"])
+    # every shape carries Table 1's verdicts, and they are those of the written meshes themselves
+    details = result["shapes_detail"]
+    assert [d["category"] for d in details] == ["lamp", "lamp"]
+    for d, mesh_path in zip(details, result["meshes"]):
+        assert d["name"] == Path(mesh_path).stem
+        meshes = trimesh.load(mesh_path).dump()
+        assert d["rooted"] == is_rooted(meshes)
+        assert d["stable"] == is_stable(meshes)
+        assert (d["verdict"] == "stands") == d["stable"]
+    stand = sum(d["stable"] for d in details)
+    assert f"lamp: {stand} of 2 stand" in run.stdout
 
 
 def test_demo_refuses_a_zero_count():

@@ -17,7 +17,7 @@ def cmd_demo(args) -> dict:
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     check_positive(max_attempts=args.max_attempts)
-    return run_demo(
+    result = run_demo(
         categories(args.category),
         args.per_category,
         args.seed,
@@ -25,7 +25,11 @@ def cmd_demo(args) -> dict:
         gallery,
         max_attempts=args.max_attempts,
         progress=not args.quiet,
+        consistent_edges=args.consistent_edges,
     )
+    for line in result["summary"]:
+        print(line)
+    return result
 
 
 def cmd_generate(args) -> dict:
@@ -92,6 +96,12 @@ def add_demo(sub) -> None:
     )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument(
+        "--consistent-edges",
+        action="store_true",
+        help="not in the paper: a part joining at two or more slots takes the admissible edges that "
+        "lay out best (spsm/generate/consistency.py)",
+    )
     common(sp)
     sp.set_defaults(run=cmd_demo)
 
