@@ -39,8 +39,8 @@ def category_summary(category: str, found: dict, details: list[dict]) -> str:
     others = {v: mine.count(v) for v in VERDICTS.values() if v != "stands" and v in mine}
     rest = "".join(f", {k} {v}" for v, k in others.items())
     return (
-        f"{category}: {mine.count('stands')} of {len(mine)} stand{rest} "
-        f"({found['accepted']} accepted of {found['attempts']} attempts)"
+        f"{category}: {mine.count('stands')} of {len(mine)} stand{rest}; "
+        f"{found['accepted']} of {found['attempts']} attempts accepted"
     )
 
 
