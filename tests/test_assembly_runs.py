@@ -179,6 +179,13 @@ def test_early_stopping_option(graphs):
     assert in_place(a) and np.count_nonzero(~np.isnan(a.loss_curve)) < 1500  # iterations actually run
 
 
+def test_early_stopping_without_turns(graphs):
+    # translation converging early with no alternating iterations left ends the run (it used to step past the curve)
+    config = SHORT.replace(alternating_iterations=0, early_stop_tol=0.5, translation_iterations=100)
+    a = spsm.assemble(graphs["table-1"], config=config)
+    assert np.count_nonzero(~np.isnan(a.loss_curve)) < 100 and np.all(a.scales == 1)
+
+
 @pytest.mark.parametrize("suffix", [".glb", ".obj", ".ply"])
 def test_export_round_trip(graphs, tmp_path, suffix):
     a = spsm.assemble(graphs["lamp-1"], config=SHORT)

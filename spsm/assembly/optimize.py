@@ -193,8 +193,8 @@ def _finished(i, its, curves, config, total) -> bool:
     if old - new >= tol * max(old, 1e-12):
         return False
     if it < config.translation_iterations:
-        its[i] = config.translation_iterations  # translation has converged: go on to the turns
-        return False
+        its[i] = config.translation_iterations  # translation has converged: go on to the turns ...
+        return its[i] >= total  # ... unless there are none (alternating_iterations = 0)
     return True
 
 
