@@ -8,6 +8,15 @@
 - ``show_retrieval(step, candidates)``: the paper's Fig. 4 as one 3D row.
 - ``show_generation(frames)``: a generation trace step by step.
 
+Widgets that recompute (one file each, each with a pure function of what it shows):
+
+- ``explore_theta(shape)``: supp. A's first-pass theta; each value re-extracts the slot graph
+  (``theta_outcome``, ``theta_report``).
+- ``explore_rules(cands)``: supp. C's rule 3 margin and rule 2 threshold over one scored generation
+  step (``spsm.generate.rescore``; ``rules_table``).
+- ``explore_assembly(graph)``: the Sec. 6 optimizer's scale prior weight and learning rate; each
+  value re-runs it (``assembly_outcome``, ``assembly_report``).
+
 Every pythreejs call of the package lives in this package (pythreejs is unmaintained: another back
 end may replace it); ``pieces`` holds the reusable parts.  Display functions return a ``View``
 with ``.renderer``, ``.scene``, ``.camera``, ``.objects`` (name -> pythreejs objects) and
@@ -15,6 +24,9 @@ with ``.renderer``, ``.scene``, ``.camera``, ``.objects`` (name -> pythreejs obj
 """
 
 from .assembly import AssemblyView, show_assembly
+from .explore_assembly import AssemblyExploreView, assembly_outcome, assembly_report, explore_assembly
+from .explore_rules import RulesView, explore_rules, rules_table
+from .explore_theta import ThetaView, explore_theta, theta_outcome, theta_report
 from .generation import GenerationView, show_generation
 from .pieces import (
     View,
@@ -30,16 +42,25 @@ from .retrieval import RetrievalView, show_retrieval
 from .shape import ShapeView, SlotGraphView, show_shape, show_slot_graph
 
 __all__ = [
+    "AssemblyExploreView",
     "AssemblyView",
     "GenerationView",
     "RetrievalView",
+    "RulesView",
     "ShapeView",
     "SlotGraphView",
+    "ThetaView",
     "View",
+    "assembly_outcome",
+    "assembly_report",
     "box_fill",
     "box_wireframe",
+    "explore_assembly",
+    "explore_rules",
+    "explore_theta",
     "line_segments",
     "make_renderer",
+    "rules_table",
     "mesh_object",
     "set_segment_colours",
     "set_segments",
@@ -48,4 +69,6 @@ __all__ = [
     "show_retrieval",
     "show_shape",
     "show_slot_graph",
+    "theta_outcome",
+    "theta_report",
 ]
