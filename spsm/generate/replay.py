@@ -62,6 +62,16 @@ def _builder_steps(trace, bank):
         yield builder, st, new
 
 
+def builder_before(trace, bank, step: int) -> GraphBuilder:
+    """The builder of G' just before step ``step`` of ``trace`` (the state the loop scored at that step)."""
+    if not 0 <= int(step) < len(trace.steps):
+        raise SpsmError(f"the trace has steps 0 to {len(trace.steps) - 1}, not {step}.")
+    for k, (builder, _, _) in enumerate(_builder_steps(trace, bank)):
+        if k == int(step):
+            return builder
+    raise AssertionError("unreachable: _builder_steps yields once per step and once more")
+
+
 def replay_builder(trace, bank) -> tuple:
     """``(graph, builder)`` after the whole trace: what ``SourceStore.hydrate`` takes."""
     builder = None

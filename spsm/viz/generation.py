@@ -9,6 +9,8 @@
 - ``plot_decisions(accepted, rejected)``: OCSVM decision values (minus the threshold) of accepted
   and rejected graphs, with the cut at 0.
 - ``candidate_lines(step, top)``: the text the step panels print (shared with the widget).
+- ``plot_rule_window(cands, outcome)``: one step's candidates against rules 2 and 3
+  (``spsm.generate.rescore``): NLL above the best across, weakest edge over rule 2's threshold up.
 
 Artists carry gids: ``"target-slots"``, ``"new-part"``, ``"chosen-edges"`` (per panel).
 """
@@ -185,3 +187,65 @@ def plot_decisions(groups: dict, ax=None, title=None, figsize=(6.0, 2.8), symlog
         ax.set_title(title, fontsize=9)
     fig.tight_layout()
     return fig, ax
+
+
+def plot_rule_window(cands, outcome, ax=None, title=None, figsize=(6.4, 3.0)):
+    """Rules 2 and 3 (supp. C) on one step's candidates (``spsm.generate.rescore``): each candidate at
+    its NLL above the best (x) and its weakest MAP edge probability over rule 2's threshold (y, log).
+    Rule 3's window is left of the dashed margin; rule 2 keeps a candidate on or above the dotted
+    line (the threshold factor, 1 = the paper's).  Green star: the one attached (the first kept in
+    the loop's order); red: rejected; grey circles: in the window, never tried; pale: outside it;
+    triangles at the bottom: fewer slots than targets.  Returns ``(figure, axes)``."""
+    from ..generate.rescore import KEPT, NOT_TRIED, OUTSIDE
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=figsize)
+    else:
+        fig = ax.figure
+    floor = 1e-3
+    x = np.array([c.nll - cands.best_nll for c in cands.candidates], float)
+    y = np.array(
+        [
+            floor if c.weakest() is None else max(c.weakest() / c.threshold(cands.num_targets), floor)
+            for c in cands.candidates
+        ]
+    )
+    few = np.array([c.weakest() is None for c in cands.candidates], bool)
+    v = np.array(outcome.verdicts, object)
+    pale, grey = (0.82, 0.82, 0.82), (0.5, 0.5, 0.5)
+    for mask, style in [
+        ((v == OUTSIDE) & ~few, dict(s=10, color=pale, marker="o", label="outside the margin")),
+        ((v == NOT_TRIED) & ~few, dict(s=16, facecolors="none", edgecolors=grey, marker="o", label="not tried")),
+        ((v != OUTSIDE) & (v != NOT_TRIED) & (v != KEPT) & ~few, dict(s=18, color=RED, marker="x", label="rejected")),
+        (few, dict(s=18, color=grey, marker="v", label="|V| > |C|")),
+    ]:
+        if mask.any():
+            ax.scatter(x[mask], y[mask], **style)
+    if outcome.kept is not None:
+        k = outcome.kept
+        ax.scatter([x[k]], [y[k]], s=140, color=GREEN, marker="*", zorder=5, label="attached")
+    ax.axvline(outcome.margin, color=BLACK, ls="--", lw=1)
+    if outcome.threshold_factor > 0:
+        ax.axhline(outcome.threshold_factor, color=BLACK, ls=":", lw=1)
+    ax.set_yscale("log")
+    ax.set_ylim(floor / 1.5, max(10.0, float(y.max()) * 1.5 if len(y) else 10.0))
+    ax.set_xlim(-0.02 * cands.reach, cands.reach * 1.02)
+    ax.set_xlabel("l(X_C) − best l  (rule 3: within the margin, dashed)", fontsize=8)
+    ax.set_ylabel("weakest edge p / rule 2 threshold", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.legend(fontsize=7, loc="upper right", framealpha=0.9)
+    ax.set_title(title or rule_title(cands, outcome), fontsize=9)
+    fig.tight_layout()
+    return fig, ax
+
+
+def rule_title(cands, outcome) -> str:
+    """One line: the step, its window at this margin and how rules 2 and 3 end it."""
+    head = (
+        f"step {cands.step}: |V_target| = {cands.num_targets}, margin {outcome.margin:g}, factor "
+        f"{outcome.threshold_factor:g}: window {outcome.window} of {cands.pool}"
+    )
+    if outcome.kept is None:
+        return f"{head}, all rejected: rule 3 rejects G'"
+    c = cands.candidates[outcome.kept]
+    return f"{head}, attaches {c.label} (tried {outcome.tried})"
