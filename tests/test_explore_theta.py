@@ -77,7 +77,8 @@ def test_the_widget_redraws_slots_and_contacts_when_theta_moves():
     assert len(boxes.geometry.colors) == len(boxes.geometry.positions)
     assert "contacts gained (6, 8) back_panel-arm" in view.readout.value
     view.controls["explode"].value = 0.0
-    np.testing.assert_allclose(view.objects["parts"][0].position, np.asarray(_train("chair", 21).parts[0].bounds).mean(0))
+    seat = np.asarray(_train("chair", 21).parts[0].bounds).mean(0)
+    np.testing.assert_allclose(view.objects["parts"][0].position, seat)
 
 
 def test_the_widget_shows_a_rejected_shape_with_nothing_drawn():

@@ -159,6 +159,12 @@ def step_candidates(
     if not np.isfinite(reach) or reach < 0:
         raise ValueError(f"reach must be a number >= 0, got {reach!r}.")
     bank = model.bank
+    entries = [trace.start_entry] + [s.chosen for s in trace.steps[: int(step)] if s.chosen is not None]
+    if any(not 0 <= int(e) < len(bank) for e in entries):
+        raise SpsmError(
+            f"the trace names bank entries up to {max(entries)}, the model's bank has {len(bank)}; "
+            "is this the model the trace came from?"
+        )
     builder = builder_before(trace, bank, int(step))
     graph, v = builder.graph(), np.asarray(st.v_target, np.int64)
     with torch.inference_mode():
