@@ -41,6 +41,7 @@ class AssemblyOutcome:
     rate: float
     config: AssemblyConfig
     init: str
+    seed: int
     assembled: object  # AssembledShape
 
     @property
@@ -95,7 +96,7 @@ def assembly_outcome(
     if rate == 0:
         raise ValueError("the learning rate must be above 0 (at 0 nothing moves).")
     cfg = config.replace(scale_prior_weight=weight, learning_rate=rate)
-    return AssemblyOutcome(weight, rate, cfg, init, assemble(graph, seed=seed, config=cfg, init=init))
+    return AssemblyOutcome(weight, rate, cfg, init, int(seed), assemble(graph, seed=seed, config=cfg, init=init))
 
 
 def assembly_report(outcome: AssemblyOutcome) -> list[str]:
@@ -139,15 +140,15 @@ def explore_assembly(
     config: AssemblyConfig = EXPLORE_SCHEDULE,
     weight: float = 100.0,
     rate: float = 0.005,
-    first: AssemblyOutcome | None = None,
+    known=(),
     width: int = WIDTH,
     height: int = HEIGHT,
 ) -> AssemblyExploreView:
     """``graph`` assembled in 3D with two sliders: the scale prior weight (``WEIGHTS``) and Adam's
     learning rate (``RATES``).  Each move re-runs ``assembly_outcome`` (a few seconds; results are
     kept, so going back is instant), poses the parts, rewrites the readout (``assembly_report``) and
-    redraws the loss curve beside the first run's.  ``first``: an outcome already computed for
-    ``weight`` and ``rate`` (saves the first run).
+    redraws the loss curve beside the first run's.  ``known``: outcomes already computed with the same
+    graph, ``init``, ``seed`` and ``config`` (``assembly_outcome``); they are not run again.
 
     Objects: ``parts`` (one mesh per part, posed by position = t_i and scale = s_i).
     Controls: ``weight``, ``rate``.
@@ -162,8 +163,14 @@ def explore_assembly(
     if weight not in WEIGHTS or rate not in RATES:
         raise ValueError(f"weight must be one of {WEIGHTS} and rate one of {RATES}, got {weight!r} and {rate!r}.")
     cache = {}
-    if first is not None:
-        cache[(first.weight, first.rate)] = first
+    for o in known:
+        same = config.replace(scale_prior_weight=o.weight, learning_rate=o.rate)
+        if o.assembled.graph is not graph or o.init != init or o.config != same or o.seed != seed:
+            raise ValueError(
+                "explore_assembly(known=...): an outcome of another graph, start, seed or schedule; "
+                "pass outcomes of assembly_outcome(graph, ...) with this widget's init, seed and config."
+            )
+        cache[(o.weight, o.rate)] = o
 
     def outcome_at(w, r):
         if (w, r) not in cache:
