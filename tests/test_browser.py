@@ -15,6 +15,11 @@ itself created a WebGL context, that canvas shows a drawn scene (not one flat co
 widget error text is on the page.  Console errors are collected for failure messages only: the
 widget stack logs harmless ones (version notices, a pythreejs "nestedDiff" TypeError).
 
+The widgets that recompute (``EXPLORERS``: theta in 01, the rule constants in 06, the scale prior in 07)
+are then driven as a person drives them: the slider's handle gets a key press (End: its largest value),
+and the test waits for the kernel's answer on the page: the readout under the slider names the new
+value, and the 3D canvas (01, 07) or the figure (06) is no longer what it was.
+
 Needs Debian's ``chromium`` on PATH (``.ci/run`` installs it when missing; ``SPSM_CHROMIUM`` may name
 another binary) and Python ``playwright`` (the test extra), which drives that binary: its own browser
 download is not used.  Without them the tests skip and say why.
@@ -46,9 +51,21 @@ except ImportError:  # the fixture below skips and says why
     PlaywrightTimeout = sync_playwright = None
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOKS = ["00_tour.ipynb", "01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"]
+NOTEBOOKS = [
+    "00_tour.ipynb",
+    "01_toy_data_and_slots.ipynb",
+    "06_generation_and_outliers.ipynb",
+    "07_assembly_optimizer.ipynb",
+]
 # the tour has no 3D widget: it is opened as the README's course line opens it and must Run All cleanly
-WIDGET_NOTEBOOKS = {"01_toy_data_and_slots.ipynb", "07_assembly_optimizer.ipynb"}
+WIDGET_NOTEBOOKS = {"01_toy_data_and_slots.ipynb", "06_generation_and_outliers.ipynb", "07_assembly_optimizer.ipynb"}
+# The widgets that recompute: notebook -> (its slider's description, the key pressed on the handle, what the
+# readout says once the kernel has answered, what else must change: "canvas" (3D) or "figure" (matplotlib))
+EXPLORERS = {
+    "01_toy_data_and_slots.ipynb": ("theta", "End", "theta = 0.300", "canvas"),
+    "06_generation_and_outliers.ipynb": ("NLL margin", "End", "margin 300,", "figure"),
+    "07_assembly_optimizer.ipynb": ("scale prior", "End", "scale prior weight 1000,", "canvas"),
+}
 WIDGET_ERRORS = ["Error displaying widget", "Click to show javascript error"]
 CHROMIUM_FLAGS = [
     "--no-sandbox",
@@ -66,6 +83,7 @@ SERVER_START_S = 120
 PAGE_READY_S = 180
 RUN_S = 900  # one notebook's Run All, counted from the test's start
 VIEW_S = 60  # the widget view drawn, after its cell has finished
+RECOMPUTE_S = 240  # a recomputing widget's answer (07 re-runs the optimizer: seconds alone, minutes beside 3 kernels)
 
 # Remember which kind of context the page itself first created on each canvas, so the check below
 # reads it without creating one (getContext on a bare canvas would make a fresh, empty context).
@@ -409,3 +427,67 @@ def test_notebook_runs_all_in_jupyterlab_and_shows_its_views(running, lab, name)
     for message in WIDGET_ERRORS:
         assert message not in text, f"{name}: {message!r} on the page\nconsole:\n{_console(page)}"
     assert page.locator(".jp-Notebook .jupyter-widgets-error-widget").count() == 0, f"{name}: a widget error view"
+
+
+def _poll(check, limit_s: float, interval_s: float = 0.25):
+    """``check()`` until it returns something truthy or ``limit_s`` has passed; its last value."""
+    deadline = time.monotonic() + limit_s
+    while True:
+        value = check()
+        if value or time.monotonic() > deadline:
+            return value
+        time.sleep(interval_s)
+
+
+def _drawn(canvas) -> bytes | None:
+    """A screenshot of the canvas once it shows a drawn scene, else None."""
+    png = canvas.screenshot()
+    colours, drawn = _distinct_colours(png)
+    return png if colours >= 16 and drawn >= 0.01 else None
+
+
+@pytest.mark.parametrize("name", sorted(EXPLORERS))
+def test_a_recomputing_widget_answers_when_its_slider_moves(running, lab, name):
+    label, key, expected, other = EXPLORERS[name]
+    page = running[name]
+    _wait_for_all_cells(page, lab, name)
+    slider = page.locator(".jp-Notebook .widget-slider").filter(
+        has=page.locator(".widget-label", has_text=re.compile(f"^{re.escape(label)}$"))
+    )
+    assert slider.count() == 1, f"{name}: {slider.count()} sliders labelled {label!r}"
+    output = page.locator(".jp-Notebook .jp-OutputArea-output").filter(has=slider)
+    readout = output.locator(".spsm-readout").first
+    readout.wait_for(state="visible", timeout=VIEW_S * 1000)
+    before = readout.inner_text()
+    assert expected not in before, f"{name}: the readout already says {expected!r}"
+    if other == "canvas":
+        canvas = output.locator(".jupyter-threejs canvas").first
+        canvas.scroll_into_view_if_needed()
+        picture = _poll(lambda: _drawn(canvas), VIEW_S)
+        assert picture, f"{name}: the widget's canvas shows no drawn scene\nconsole:\n{_console(page)}"
+    else:
+        figure = output.locator("img").first
+        figure.wait_for(state="visible", timeout=VIEW_S * 1000)
+        picture = figure.get_attribute("src")
+
+    handle = slider.locator(".noUi-handle").first
+    value = handle.get_attribute("aria-valuenow")
+    handle.scroll_into_view_if_needed()
+    handle.press(key)
+    moved = _poll(lambda: handle.get_attribute("aria-valuenow") != value, VIEW_S)
+    assert moved, f"{name}: the {label!r} slider stayed at {value} after {key}"
+    answered = _poll(lambda: expected in readout.inner_text(), RECOMPUTE_S)
+    assert answered, (
+        f"{name}: after {key} on {label!r} the readout never said {expected!r}; it says {readout.inner_text()!r}\n"
+        f"console:\n{_console(page)}"
+    )
+    assert readout.inner_text() != before
+    if other == "canvas":
+        changed = _poll(lambda: (_drawn(canvas) or picture) != picture, VIEW_S)
+        assert changed, f"{name}: the canvas looks the same after the slider moved"
+    else:
+        changed = _poll(lambda: figure.get_attribute("src") != picture, VIEW_S)
+        assert changed, f"{name}: the figure is the same after the slider moved"
+    text = _output_text(page)
+    for message in WIDGET_ERRORS:
+        assert message not in text, f"{name}: {message!r} on the page\nconsole:\n{_console(page)}"
