@@ -451,11 +451,13 @@ def test_a_recomputing_widget_answers_when_its_slider_moves(running, lab, name):
     label, key, expected, other = EXPLORERS[name]
     page = running[name]
     _wait_for_all_cells(page, lab, name)
-    slider = page.locator(".jp-Notebook .widget-slider").filter(
+    # inner locators of ``has`` are matched inside the outer element: relative selectors only
+    labelled = page.locator(".widget-slider").filter(
         has=page.locator(".widget-label", has_text=re.compile(f"^{re.escape(label)}$"))
     )
-    assert slider.count() == 1, f"{name}: {slider.count()} sliders labelled {label!r}"
-    output = page.locator(".jp-Notebook .jp-OutputArea-output").filter(has=slider)
+    output = page.locator(".jp-Notebook .jp-OutputArea-output").filter(has=labelled)
+    slider = output.locator(labelled)
+    assert output.count() == 1 and slider.count() == 1, f"{name}: {slider.count()} sliders labelled {label!r}"
     readout = output.locator(".spsm-readout").first
     readout.wait_for(state="visible", timeout=VIEW_S * 1000)
     before = readout.inner_text()
