@@ -79,13 +79,15 @@ def test_the_sliders_rerun_the_optimizer_and_pose_the_parts():
     assert repr(view) == "AssemblyExploreView('table-test-0000': 5 parts, random start, weight 100, rate 0.005)"
     parts = view.objects["parts"]
     np.testing.assert_allclose([p.position for p in parts], _outcome(100.0).assembled.translations)
-    before = view.readout.value
+    curve = view.children[2].children[1]  # the loss curve, an Image
+    assert curve.value.startswith(b"\x89PNG")
+    before, picture = view.readout.value, curve.value
     view.set(rate=0.02)  # not known: one run
     o = view.outcome
     assert o.rate == 0.02 and o.weight == 100.0 and view.readout.value != before
     np.testing.assert_allclose([p.position for p in parts], o.assembled.translations)
     np.testing.assert_allclose([p.scale for p in parts], o.assembled.scales)
-    assert "learning rate 0.02" in view.readout.value
+    assert "learning rate 0.02" in view.readout.value and curve.value != picture
     view.set(rate=0.005)
     assert view.outcome is _outcome(100.0)  # seen before: not run again
 

@@ -165,3 +165,8 @@ def test_the_sliders_reapply_the_rules_and_rewrite_the_table():
     assert "kept: attached" in view.readout.value and "attaches apron (tried 41)" in view.readout.value
     view.set_rules(margin=20.0)
     assert view.outcome.rule3 and "window 32 of 2291" in view.readout.value
+    drawn = explore_rules(cands)  # with its figure, an Image redrawn on every move
+    picture = drawn.plot.value
+    assert picture.startswith(b"\x89PNG")
+    drawn.set_rules(margin=300.0)
+    assert drawn.plot.value != picture

@@ -155,9 +155,9 @@ def explore_assembly(
     """
     import matplotlib.pyplot as plt
     import trimesh
-    from IPython.display import display
 
     from ..still import plot_loss_curves
+    from .pieces import figure_png
 
     weight, rate = float(weight), float(rate)
     if weight not in WEIGHTS or rate not in RATES:
@@ -203,7 +203,7 @@ def explore_assembly(
             style=style,
         ),
     }
-    info, curve = ipw.HTML(), ipw.Output()
+    info, curve = ipw.HTML(), ipw.Image(format="png")
     state = {"outcome": start}
 
     def apply(_=None):
@@ -218,18 +218,15 @@ def explore_assembly(
             + "<br>".join(assembly_report(o))
             + "</div>"
         )
-        with curve:
-            curve.clear_output(wait=True)
-            runs = [start] if o is start else [start, o]
-            labels = [f"weight {x.weight:g}, rate {x.rate:g}" for x in runs]
-            fig, ax = plt.subplots(figsize=(4.6, 2.4))
-            plot_loss_curves([x.assembled.loss_curve for x in runs], labels=labels, ax=ax, config=config)
-            ax.tick_params(labelsize=7)
-            ax.xaxis.label.set_fontsize(8)
-            ax.yaxis.label.set_fontsize(7)
-            fig.tight_layout()
-            display(fig)
-            plt.close(fig)
+        runs = [start] if o is start else [start, o]
+        labels = [f"weight {x.weight:g}, rate {x.rate:g}" for x in runs]
+        fig, ax = plt.subplots(figsize=(4.6, 2.4))
+        plot_loss_curves([x.assembled.loss_curve for x in runs], labels=labels, ax=ax, config=config)
+        ax.tick_params(labelsize=7)
+        ax.xaxis.label.set_fontsize(8)
+        ax.yaxis.label.set_fontsize(7)
+        fig.tight_layout()
+        curve.value = figure_png(fig)
 
     for c in controls.values():
         c.observe(apply, "value")

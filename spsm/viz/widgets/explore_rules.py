@@ -82,7 +82,7 @@ def _table_html(summary: str, rows, symmetric: bool) -> str:
 
 class RulesView(ipw.VBox):
     """What ``explore_rules`` returns: ``.controls`` (``margin``, ``factor``), ``.readout`` (the table),
-    ``.plot`` (an Output with the figure), ``.outcome`` (the current ``RuleOutcome``)."""
+    ``.plot`` (an Image of the figure), ``.outcome`` (the current ``RuleOutcome``)."""
 
     def __init__(self, children, summary: str, controls: dict, readout, plot, state: dict, **kwargs):
         super().__init__(children, **kwargs)
@@ -107,10 +107,8 @@ def explore_rules(cands, rows: int = ROWS, plot: bool = True) -> RulesView:
     """Sliders for rule 3's NLL margin (0 .. ``cands.reach``) and a factor on rule 2's edge threshold
     (0 .. 2) over one scored step (``spsm.generate.rescore.step_candidates``); every move re-applies
     rules 2 and 3 and redraws the table (``rules_table``) and, with ``plot``, ``plot_rule_window``."""
-    import matplotlib.pyplot as plt
-    from IPython.display import display
-
     from ..generation import plot_rule_window
+    from .pieces import figure_png
 
     margin = ipw.FloatSlider(
         value=cands.margin,
@@ -132,7 +130,7 @@ def explore_rules(cands, rows: int = ROWS, plot: bool = True) -> RulesView:
         continuous_update=False,
         style={"description_width": "90px"},
     )
-    readout, out = ipw.HTML(), ipw.Output()
+    readout, out = ipw.HTML(), ipw.Image(format="png", layout=ipw.Layout(display="block" if plot else "none"))
     state = {"outcome": None}
 
     def apply(_=None):
@@ -141,11 +139,7 @@ def explore_rules(cands, rows: int = ROWS, plot: bool = True) -> RulesView:
         summary, table = rules_table(cands, outcome, rows)
         readout.value = _table_html(summary, table, cands.symmetric)
         if plot:
-            with out:
-                out.clear_output(wait=True)
-                fig, _ = plot_rule_window(cands, outcome)
-                display(fig)
-                plt.close(fig)
+            out.value = figure_png(plot_rule_window(cands, outcome)[0])
 
     margin.observe(apply, "value")
     factor.observe(apply, "value")

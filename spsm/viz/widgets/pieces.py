@@ -162,6 +162,21 @@ def legend_html(labels, picked=None) -> str:
     return '<div style="font-size:12px;line-height:1.6">' + " &nbsp; ".join(items) + "</div>"
 
 
+def figure_png(fig, dpi: int = 100) -> bytes:
+    """A matplotlib figure as PNG bytes (for an ``ipywidgets.Image``), the figure closed afterwards.
+
+    An Image widget shows a figure that a callback redraws without capturing display output, which
+    only a live frontend does (nbval and other headless kernels would print it into the cell)."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()
+
+
 def slot_dots(points, radius, colour=RED):
     """One small sphere per point, e.g. at slot centres."""
     material = p3.MeshLambertMaterial(color=hex_colour(colour))
