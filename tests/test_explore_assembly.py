@@ -80,14 +80,14 @@ def test_the_sliders_rerun_the_optimizer_and_pose_the_parts():
     parts = view.objects["parts"]
     np.testing.assert_allclose([p.position for p in parts], _outcome(100.0).assembled.translations)
     curve = view.children[2].children[1]  # the loss curve, an Image
-    assert curve.value.startswith(b"\x89PNG")
-    before, picture = view.readout.value, curve.value
+    assert bytes(curve.value).startswith(b"\x89PNG")
+    before, picture = view.readout.value, bytes(curve.value)
     view.set(rate=0.02)  # not known: one run
     o = view.outcome
     assert o.rate == 0.02 and o.weight == 100.0 and view.readout.value != before
     np.testing.assert_allclose([p.position for p in parts], o.assembled.translations)
     np.testing.assert_allclose([p.scale for p in parts], o.assembled.scales)
-    assert "learning rate 0.02" in view.readout.value and curve.value != picture
+    assert "learning rate 0.02" in view.readout.value and bytes(curve.value) != picture
     view.set(rate=0.005)
     assert view.outcome is _outcome(100.0)  # seen before: not run again
 

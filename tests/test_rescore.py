@@ -166,7 +166,7 @@ def test_the_sliders_reapply_the_rules_and_rewrite_the_table():
     view.set_rules(margin=20.0)
     assert view.outcome.rule3 and "window 32 of 2291" in view.readout.value
     drawn = explore_rules(cands)  # with its figure, an Image redrawn on every move
-    picture = drawn.plot.value
+    picture = bytes(drawn.plot.value)
     assert picture.startswith(b"\x89PNG")
     drawn.set_rules(margin=300.0)
-    assert drawn.plot.value != picture
+    assert bytes(drawn.plot.value) != picture
