@@ -45,9 +45,23 @@ class SlotGraphEncoder(nn.Module):
 
     # -- message passing, one round -------------------------------------------------------------
     def message(self, t: int, h: torch.Tensor, h0: torch.Tensor, edges: torch.Tensor) -> torch.Tensor:
-        """f_msg^t on every directed edge (u <- v): one message per edge."""
+        """f_msg^t on every directed edge (u <- v): one message per edge.
+
+        In training, when a batch has more directed edges than nodes, the first layer of f_msg (linear in
+        its input [h_u, h_v, h0_u, h0_v]) is computed once per node, the u half and the v half, and
+        gathered per edge: the same function (equal up to float rounding), fewer multiply-adds.  In eval
+        mode the messages are computed per edge, so inference does not depend on the batch.
+        """
         u, v = edges
-        return self.f_msg[t](torch.cat([h[u], h[v], h0[u], h0[v]], 1))
+        f = self.f_msg[t]
+        if not self.training or u.numel() <= h.shape[0]:
+            return f(torch.cat([h[u], h[v], h0[u], h0[v]], 1))
+        n = h.shape[1]
+        w = f[0].weight  # (hidden, 4n): columns for h_u, h_v, h0_u, h0_v
+        hh = torch.cat([h, h0], 1)
+        side_u = hh @ torch.cat([w[:, :n], w[:, 2 * n : 3 * n]], 1).T + f[0].bias
+        side_v = hh @ torch.cat([w[:, n : 2 * n], w[:, 3 * n :]], 1).T
+        return f[1:](side_u[u] + side_v[v])
 
     @staticmethod
     def aggregate(messages: torch.Tensor, edges: torch.Tensor, num_nodes: int) -> torch.Tensor:

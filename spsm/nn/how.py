@@ -34,24 +34,38 @@ class HowModule(nn.Module):
         self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
         self.f_edge = mlp(2 * node_dim, 1)
 
+    def _flat_logits(self, graphs, partial_slots, v_slots, cliques):
+        """Every (V slot, clique slot) pair of every case in one f_edge pass: (logits, case of each, sizes).
+
+        Pairs are listed case by case, row-major within a case (V slot, then clique slot)."""
+        dev = self.f_edge[0].weight.device
+        hl = [np.isin(p, v).astype(np.float32)[:, None] for p, v in zip(partial_slots, v_slots)]
+        b = batch_graphs(graphs, highlights=hl, nodes=partial_slots).to(dev)
+        h, _, _ = self.encoder(b)
+        bc = batch_graphs(cliques, use_contacts=False).to(dev)
+        hc, _, _ = self.clique_encoder(bc)
+        off, offc = b.offsets().tolist(), bc.offsets().tolist()
+        rows, cols, case, sizes = [], [], [], []
+        for k, (p, v) in enumerate(zip(partial_slots, v_slots)):
+            local = np.searchsorted(p, v) + off[k]
+            q = np.arange(offc[k], offc[k + 1])
+            rows.append(np.repeat(local, len(q)))
+            cols.append(np.tile(q, len(local)))
+            case.append(np.full(len(local) * len(q), k))
+            sizes.append((len(local), len(q)))
+        rows, cols = (torch.from_numpy(np.concatenate(a).astype(np.int64)).to(dev) for a in (rows, cols))
+        logits = self.f_edge(torch.cat([h[rows], hc[cols]], 1)).squeeze(1)
+        return logits, torch.from_numpy(np.concatenate(case).astype(np.int64)).to(dev), sizes
+
     def pair_logits(self, graphs, partial_slots, v_slots, cliques):
         """Per case, a (|V|, |C|) logit matrix for the slots ``v_slots`` of G' and the clique's slots."""
-        hl = [np.isin(p, v).astype(np.float32)[:, None] for p, v in zip(partial_slots, v_slots)]
-        b = batch_graphs(graphs, highlights=hl, nodes=partial_slots)
-        h, _, _ = self.encoder(b)
-        bc = batch_graphs(cliques, use_contacts=False)
-        hc, _, _ = self.clique_encoder(bc)
-        off, offc = b.offsets(), bc.offsets()
-        out = []
-        for k, (p, v) in enumerate(zip(partial_slots, v_slots)):
-            local = torch.from_numpy(np.searchsorted(p, v)) + off[k]
-            hv = h[local]
-            hq = hc[offc[k] : offc[k + 1]]
-            pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
-            out.append(self.f_edge(pairs).squeeze(2))
-        return out
+        logits, _, sizes = self._flat_logits(graphs, partial_slots, v_slots, cliques)
+        return [m.reshape(r, c) for m, (r, c) in zip(logits.split([r * c for r, c in sizes]), sizes)]
 
     def loss(self, steps, rng: np.random.Generator, extra: int = 2) -> torch.Tensor:
+        """Binary cross-entropy of every (V slot, clique slot) pair, mean per case, then mean over cases.
+
+        One batch, no padding: all pairs of all cases go through f_edge together (``_flat_logits``)."""
         graphs, partial, vs, cliques, labels = [], [], [], [], []
         for s in steps:
             free = np.setdiff1d(s.unattached(), s.target_slots)
@@ -65,9 +79,13 @@ class HowModule(nn.Module):
             partial.append(s.partial_slots)
             vs.append(v)
             cliques.append(s.graph.clique(s.target_part))
-            labels.append(torch.from_numpy(y))
-        logits = self.pair_logits(graphs, partial, vs, cliques)
-        return torch.stack([F.binary_cross_entropy_with_logits(l, y) for l, y in zip(logits, labels)]).mean()
+            labels.append(y.ravel())
+        logits, case, sizes = self._flat_logits(graphs, partial, vs, cliques)
+        y = torch.from_numpy(np.concatenate(labels)).to(logits.device)
+        per_pair = F.binary_cross_entropy_with_logits(logits, y, reduction="none")
+        count = torch.tensor([r * c for r, c in sizes], dtype=logits.dtype, device=logits.device)
+        per_case = logits.new_zeros(len(steps)).index_add(0, case, per_pair) / count
+        return per_case.mean()
 
     @torch.no_grad()
     def attach(self, graph, partial_slots, v_target, clique):

@@ -27,9 +27,9 @@ from .mlp import mlp
 
 def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, num_segments: int) -> torch.Tensor:
     """log sum exp of ``values`` within each segment (the softmax denominator of p_next)."""
-    top = torch.full((num_segments,), -torch.inf).scatter_reduce(0, segment, values.detach(), "amax")
+    top = values.new_full((num_segments,), -torch.inf).scatter_reduce(0, segment, values.detach(), "amax")
     top = torch.where(torch.isfinite(top), top, torch.zeros_like(top))
-    total = torch.zeros(num_segments).index_add(0, segment, torch.exp(values - top[segment]))
+    total = values.new_zeros(num_segments).index_add(0, segment, torch.exp(values - top[segment]))
     return torch.log(total.clamp_min(1e-30)) + top
 
 
@@ -64,7 +64,7 @@ class WhereModule(nn.Module):
             h = np.zeros((len(keep), 1), np.float32)
             h[list(ch), 0] = 1
             highlights.append(h)
-        b = batch_graphs(graphs, highlights=highlights, nodes=nodes)
+        b = batch_graphs(graphs, highlights=highlights, nodes=nodes).to(self.f_next[0].weight.device)
         chosen_mask = b.x[:, -1] > 0
         node_feat, graph_feat, chosen_feat = self.encoder(b, subset=chosen_mask)
         empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
@@ -73,38 +73,49 @@ class WhereModule(nn.Module):
         nxt = self.f_next(torch.cat([node_feat, chosen_feat[b.graph]], 1)).squeeze(1)
         return cont, nxt, b.offsets()
 
-    def loss(self, steps, rng: np.random.Generator) -> torch.Tensor:
-        """Negative log of the factorised likelihood, V_target in a random order, mean over steps."""
+    def loss(self, steps, rng: np.random.Generator, prefixes: str = "all") -> torch.Tensor:
+        """Negative log of the factorised likelihood, V_target in a random order, mean over steps.
+
+        The likelihood has one factor per prefix V^0, ..., V^|V_target| of the order, and each prefix is
+        its own encoder pass (its chosen slots are highlighted).  ``prefixes="all"`` scores every prefix
+        (the full negative log likelihood).  ``prefixes="one"`` (not in the paper) scores one prefix per
+        step, drawn uniformly, times |V_target| + 1: an unbiased estimate of the same sum with one encoder
+        pass per step instead of |V_target| + 1, so a step costs less (fewer FLOPs per step, the where
+        step is compute-bound) at the price of a noisier gradient.
+        """
+        if prefixes not in ("all", "one"):
+            raise ValueError(f"prefixes must be 'all' or 'one', got {prefixes!r}.")
         graphs, nodes, chosen, cands, nexts = [], [], [], [], []
-        owner = []
+        owner, weight = [], []
         for k, s in enumerate(steps):
             local = {int(v): i for i, v in enumerate(s.partial_slots)}
             order = [local[int(v)] for v in rng.permutation(s.target_slots)]
             free = [local[int(v)] for v in s.unattached()]
-            for i in range(len(order) + 1):
+            picks = range(len(order) + 1) if prefixes == "all" else [int(rng.integers(len(order) + 1))]
+            for i in picks:
                 graphs.append(s.graph)
                 nodes.append(s.partial_slots)
                 chosen.append(order[:i])
                 cands.append([f for f in free if f not in order[:i]])
                 nexts.append(order[i] if i < len(order) else -1)
                 owner.append(k)
+                weight.append(1.0 if prefixes == "all" else float(len(order) + 1))
         cont, nxt, off = self.score(graphs, nodes, chosen)
-        is_last = torch.tensor([n < 0 for n in nexts])
+        dev, off = cont.device, off.tolist()
+        is_last = torch.tensor([n < 0 for n in nexts], device=dev)
         # -log(1 - p_continue) for the last factor, -log p_continue - log p_next otherwise
         terms = torch.where(is_last, F.softplus(cont), F.softplus(-cont))
-        q_of = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0 for _ in cands[q]], dtype=torch.long)
-        node_of = torch.tensor(
-            [int(off[q]) + c for q in range(len(graphs)) if nexts[q] >= 0 for c in cands[q]], dtype=torch.long
-        )
-        target_node = torch.tensor(
-            [int(off[q]) + nexts[q] for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long
-        )
-        picked = torch.tensor([q for q in range(len(graphs)) if nexts[q] >= 0], dtype=torch.long)
+        rows = [q for q in range(len(graphs)) if nexts[q] >= 0]
+        q_of = torch.tensor([q for q in rows for _ in cands[q]], dtype=torch.long, device=dev)
+        node_of = torch.tensor([off[q] + c for q in rows for c in cands[q]], dtype=torch.long, device=dev)
+        target_node = torch.tensor([off[q] + nexts[q] for q in rows], dtype=torch.long, device=dev)
+        picked = torch.tensor(rows, dtype=torch.long, device=dev)
         if len(picked):
             terms = terms.index_add(
                 0, picked, segment_logsumexp(nxt[node_of], q_of, len(graphs))[picked] - nxt[target_node]
             )
-        per_step = torch.zeros(len(steps)).index_add_(0, torch.tensor(owner), terms)
+        terms = terms * torch.tensor(weight, device=dev)
+        per_step = torch.zeros(len(steps), device=dev).index_add_(0, torch.tensor(owner, device=dev), terms)
         return per_step.mean()
 
     @torch.no_grad()
@@ -125,7 +136,7 @@ class WhereModule(nn.Module):
             cand = [f for f in free if f not in chosen]
             if p_cont < 0.5 or not cand or len(chosen) >= limit:
                 break
-            probs = torch.softmax(nxt[torch.tensor(cand)], 0)
+            probs = torch.softmax(nxt[torch.tensor(cand, device=nxt.device)], 0)
             k = int(probs.argmax())
             chosen.append(cand[k])
             p_nexts.append(float(probs[k]))
