@@ -32,6 +32,14 @@ def common(sp) -> None:
     sp.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
+def add_device(sp) -> None:
+    sp.add_argument(
+        "--device",
+        default="auto",
+        help="cpu, cuda (or cuda:N) or auto (default: a GPU when torch sees one, else the CPU)",
+    )
+
+
 def print_table(result: dict) -> None:
     """Human-readable output: one line per category when the result maps categories to objects."""
     if result and all(isinstance(v, dict) for v in result.values()):

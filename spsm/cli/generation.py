@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import SpsmError
-from .common import categories, check_positive, common, per_category
+from .common import add_device, categories, check_positive, common, per_category
 
 
 def cmd_demo(args) -> dict:
@@ -25,6 +25,7 @@ def cmd_demo(args) -> dict:
         gallery,
         max_attempts=args.max_attempts,
         progress=not args.quiet,
+        device=args.device,
     )
 
 
@@ -56,6 +57,7 @@ def cmd_generate(args) -> dict:
             assemble=not args.no_assemble,
             consistent_edges=args.consistent_edges,
             max_attempts=args.max_attempts,
+            device=args.device,
         ),
     )
 
@@ -71,7 +73,7 @@ def cmd_evaluate(args) -> dict:
     method_options(args.method)  # an unknown method fails before anything loads
 
     def run(category):
-        model = load_pretrained(category, data=args.data)
+        model = load_pretrained(category, data=args.data, device=args.device)
         row = evaluate_method(
             category, args.method, args.n, args.seed, model=model, fool=not args.no_fool, progress=not args.quiet
         )
@@ -92,6 +94,7 @@ def add_demo(sub) -> None:
     )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     sp.add_argument("--seed", type=int, default=0)
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_demo)
 
@@ -123,6 +126,7 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
     )
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_generate)
 
@@ -139,5 +143,6 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
     )
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_evaluate)

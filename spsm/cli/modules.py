@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from ..errors import SpsmError
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS
-from .common import check_positive, common, per_category
+from .common import add_device, check_positive, common, per_category
 
 
 def cmd_train(args) -> dict:
@@ -11,19 +12,36 @@ def cmd_train(args) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..train.config import TrainConfig
+    from ..device import resolve_device
+    from ..train.config import SCHEDULES, TrainConfig
     from ..train.workflow import module_names, train_category
     from ..viz.still import plot_training_curves
 
-    check_positive(epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps)
-    module_names(args.module)  # an unknown module fails before anything loads
-    tc = TrainConfig(
-        epochs=args.epochs,
-        steps_per_epoch=args.steps,
-        val_steps=args.val_steps,
-        seed=args.seed,
-        **({"lr": args.lr} if args.lr is not None else {}),
+    check_positive(
+        epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
+    module_names(args.module)  # an unknown module fails before anything loads
+    resolve_device(args.device)  # so does a missing GPU
+    if args.schedule not in SCHEDULES:
+        raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
+    overrides = {
+        k: v
+        for k, v in (
+            ("epochs", args.epochs),
+            ("steps_per_epoch", args.steps),
+            ("val_steps", args.val_steps),
+            ("lr", args.lr),
+        )
+        if v is not None
+    }
+    if args.schedule == "class" and overrides:
+        raise SpsmError(
+            "--schedule class sets epochs, steps, validation and rates per module; drop "
+            + ", ".join("--" + k.replace("steps_per_epoch", "steps").replace("_", "-") for k in overrides)
+            + "."
+        )
+    tc = None if args.schedule == "class" else TrainConfig(seed=args.seed, **overrides)
+    workers = args.workers if args.workers is not None else (2 if args.schedule == "class" else 1)
     return per_category(
         args.category,
         lambda category: train_category(
@@ -37,6 +55,10 @@ def cmd_train(args) -> dict:
             data=args.data,
             progress=not args.quiet,
             plot_curves=plot_training_curves,
+            schedule=args.schedule,
+            device=args.device,
+            workers=workers,
+            seed=args.seed,
         ),
     )
 
@@ -48,7 +70,9 @@ def cmd_eval_modules(args) -> dict:
     check_positive(eval_steps=args.eval_steps)
     return per_category(
         args.category,
-        lambda category: evaluate_checkpoint(category, args.checkpoints, args.eval_steps, args.seed, data=args.data),
+        lambda category: evaluate_checkpoint(
+            category, args.checkpoints, args.eval_steps, args.seed, data=args.data, device=args.device
+        ),
     )
 
 
@@ -59,9 +83,26 @@ def add_modules(sub) -> None:
     sp = sub.add_parser("train", help="train the where / what / how modules (teacher forcing) and write a checkpoint")
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
     sp.add_argument("--module", default="all", help="where, what, how or all (default)")
-    sp.add_argument("--epochs", type=int, default=defaults.epochs)
-    sp.add_argument("--steps", type=int, default=defaults.steps_per_epoch, help="optimisation steps per epoch")
-    sp.add_argument("--val-steps", type=int, default=defaults.val_steps, help="validation steps after each epoch")
+    sp.add_argument(
+        "--schedule",
+        default="default",
+        help="default: every module with the flags below; class (not in the paper): each module's own steps "
+        "and rate, all three in about five minutes on two cores (spsm.train.config.class_schedule)",
+    )
+    sp.add_argument("--epochs", type=int, default=None, help=f"default {defaults.epochs}")
+    sp.add_argument(
+        "--steps", type=int, default=None, help=f"optimisation steps per epoch (default {defaults.steps_per_epoch})"
+    )
+    sp.add_argument(
+        "--val-steps", type=int, default=None, help=f"validation steps after each epoch (default {defaults.val_steps})"
+    )
+    sp.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="train the modules in this many processes of one thread each (default: 2 for --schedule class, "
+        "else 1; not in the paper)",
+    )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
@@ -78,6 +119,7 @@ def add_modules(sub) -> None:
     )
     sp.add_argument("--lr", type=float, default=None, help=f"Adam's rate (default {defaults.lr})")
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_train)
 
@@ -93,5 +135,6 @@ def add_modules(sub) -> None:
         "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
     )
     sp.add_argument("--data", default=None)
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_eval_modules)

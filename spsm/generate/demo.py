@@ -15,7 +15,14 @@ from .output import write_generated
 
 
 def run_demo(
-    categories, per_category: int, seed: int, out, gallery, max_attempts: int | None = None, progress: bool = True
+    categories,
+    per_category: int,
+    seed: int,
+    out,
+    gallery,
+    max_attempts: int | None = None,
+    progress: bool = True,
+    device="auto",
 ) -> dict:
     """Generate, assemble, write and draw; returns the counts and the files.
 
@@ -29,7 +36,7 @@ def run_demo(
     out = Path(out)
     shapes, meshes, found = [], [], {}
     for category in categories:
-        model = load_pretrained(category)
+        model = load_pretrained(category, device=device)
         report = model.run(per_category, seed, progress=progress, max_attempts=max_attempts)
         files = write_generated(report.shapes, out / category, category)
         shapes += [(category, s) for s in report.shapes]

@@ -23,6 +23,7 @@ from ..assembly.optimize import one_thread  # module queries are small tensors: 
 from ..config import AssemblyConfig
 from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category
+from ..device import resolve_device
 from ..errors import SpsmError
 from ..nn.checkpoint import CheckpointError, PretrainedMissing
 from ..nn.checkpoint_path import checkpoint_path
@@ -97,9 +98,12 @@ class GenerationReport:
 class GenerationModel:
     """The trained modules of one category with the bank, its encodings and the OCSVMs."""
 
-    def __init__(self, modules: dict, category: str, train_graphs=None, data=None, checkpoint=None, metrics=None):
+    def __init__(
+        self, modules: dict, category: str, train_graphs=None, data=None, checkpoint=None, metrics=None, device="cpu"
+    ):
         self.category = check_category(category)
-        self.modules = {k: m.eval() for k, m in modules.items()}
+        self.device = resolve_device(device)  # the modules, the bank's encodings and the assembly run here
+        self.modules = {k: m.to(self.device).eval() for k, m in modules.items()}
         missing = {"where", "what", "how"} - set(self.modules)
         if missing:
             raise CheckpointError(f"checkpoint {checkpoint or ''} lacks the {', '.join(sorted(missing))} module(s).")
@@ -212,7 +216,7 @@ class GenerationModel:
         if assemble and graphs:
             from ..assembly import assemble_many
 
-            assembled = assemble_many(graphs, seed=seed, config=assembly)
+            assembled = assemble_many(graphs, seed=seed, config=assembly, device=self.device)
         return [
             GeneratedShape(
                 g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank), list(r.builder.slot_local)
@@ -234,9 +238,11 @@ def _category_of(path: Path, category: str | None) -> str:
     )
 
 
-def load_pretrained(category_or_path, category: str | None = None, data=None) -> GenerationModel:
+def load_pretrained(category_or_path, category: str | None = None, data=None, device="auto") -> GenerationModel:
     """A ``GenerationModel`` from a shipped category checkpoint ("chair") or a checkpoint file.
 
+    ``device``: "auto" (a GPU when torch sees one, else the CPU), "cpu", "cuda" or a ``torch.device``;
+    the checkpoint loads onto it whatever device wrote it (``spsm.device``).
     ``data``: a folder in the toy_data format whose ``graphs/<category>.npz`` train split is the
     bank (default: the shipped toy data).  A category's checkpoint is found by
     ``spsm.nn.checkpoint_path.checkpoint_path``; a missing checkpoint raises ``PretrainedMissing``.
@@ -250,5 +256,5 @@ def load_pretrained(category_or_path, category: str | None = None, data=None) ->
             hint = f" (categories: {', '.join(CATEGORIES)})" if path.suffix == "" else ""
             raise PretrainedMissing(f"checkpoint {path} does not exist{hint}.")
         category = _category_of(path, category)
-    modules, _, metrics = load_modules(path)
-    return GenerationModel(modules, category, data=data, checkpoint=path, metrics=metrics)
+    modules, _, metrics = load_modules(path, device=device)
+    return GenerationModel(modules, category, data=data, checkpoint=path, metrics=metrics, device=device)

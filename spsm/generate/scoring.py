@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
+from ..device import module_device
 from ..nn.batch import batch_graphs
 from .bank import RetrievalBank
 
@@ -62,12 +63,13 @@ class BankScorer:
     def __init__(self, modules: dict, bank: RetrievalBank):
         self.where, self.what, self.how = modules["where"], modules["what"], modules["how"]
         self.bank = bank
+        self.device = module_device(self.how)  # every module's inputs go where its weights are
         emb, hq = [], []
         with torch.inference_mode():
             for k in range(0, len(bank), BANK_CHUNK):
                 chunk = bank.cliques[k : k + BANK_CHUNK]
                 emb.append(self.what.embed(chunk))
-                hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False))[0])
+                hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False).to(self.device))[0])
         self.embeddings = torch.cat(emb).double()  # (M, D): X_C of every bank entry
         self.clique_slots = torch.cat(hq)  # (sum of slots, node_dim): h' of every bank slot
         self._targets: dict = {}  # (G', V_target) -> h of the target slots (how encoder)
@@ -89,8 +91,8 @@ class BankScorer:
         graphs = [g for g, _ in queries]
         nodes = [np.arange(g.num_slots) for g in graphs]
         cont, nxt, off = self.where.score(graphs, nodes, [list(c) for _, c in queries])
-        p = torch.sigmoid(cont).double().numpy()
-        nxt = nxt.double().numpy()
+        p = torch.sigmoid(cont).double().cpu().numpy()
+        nxt = nxt.double().cpu().numpy()
         return [(float(p[k]), nxt[int(off[k]) : int(off[k + 1])]) for k in range(len(queries))]
 
     # -- what: NLL of every bank clique ----------------------------------------------------------
@@ -99,7 +101,7 @@ class BankScorer:
         """``queries``: (graph, V_target).  Returns the (M,) NLL l(X_C) of every bank entry, each."""
         views = [View(g, np.arange(g.num_slots), np.asarray(v, np.int64)) for g, v in queries]
         log_pi, mu, log_sigma = self.what.mixture(views)
-        return [bank_nll(self.embeddings, log_pi[k], mu[k], log_sigma[k]).numpy() for k in range(len(queries))]
+        return [bank_nll(self.embeddings, log_pi[k], mu[k], log_sigma[k]).cpu().numpy() for k in range(len(queries))]
 
     # -- how: edge probabilities for candidate cliques -------------------------------------------
     @torch.inference_mode()
@@ -116,12 +118,12 @@ class BankScorer:
             hl = [
                 np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)
             ]
-            b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs])
+            b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs]).to(self.device)
             h, _, _ = self.how.encoder(b)
-            off = b.offsets()
+            off = b.offsets().tolist()
             for j, k in enumerate(todo):
                 held[keys[k]] = self._targets[keys[k]] = h[
-                    torch.from_numpy(np.asarray(queries[k][1], np.int64)) + off[j]
+                    torch.from_numpy(np.asarray(queries[k][1], np.int64) + off[j]).to(self.device)
                 ]
             while len(self._targets) > TARGET_CACHE:
                 self._targets.pop(next(iter(self._targets)))
@@ -130,9 +132,9 @@ class BankScorer:
             hv = held[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])
-            hq = self.clique_slots[torch.from_numpy(rows)]
+            hq = self.clique_slots[torch.from_numpy(rows).to(self.device)]
             pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
-            p = torch.sigmoid(self.how.f_edge(pairs).squeeze(2)).double().numpy()
+            p = torch.sigmoid(self.how.f_edge(pairs).squeeze(2)).double().cpu().numpy()
             out.append(np.split(p, np.cumsum(counts)[:-1], axis=1))
         return out
 

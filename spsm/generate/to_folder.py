@@ -10,7 +10,16 @@ from .output import write_generated
 
 
 def generate_to_folder(
-    category: str, n: int, seed: int, out, checkpoints=None, data=None, gallery=None, progress: bool = True, **options
+    category: str,
+    n: int,
+    seed: int,
+    out,
+    checkpoints=None,
+    data=None,
+    gallery=None,
+    progress: bool = True,
+    device="auto",
+    **options,
 ) -> dict:
     """Generate ``n`` accepted shapes (``GenerationModel.run`` options), write them to ``<out>/<category>/``.
 
@@ -19,7 +28,7 @@ def generate_to_folder(
     Returns the run's summary with the folder, the gallery and the number of shapes.
     """
     source = category if checkpoints is None else checkpoint_path(category, checkpoints)
-    model = load_pretrained(source, category=category, data=data)
+    model = load_pretrained(source, category=category, data=data, device=device)
     report = model.run(n, seed, progress=progress, **options)
     folder = Path(out) / category
     files = write_generated(report.shapes, folder, category, gallery=gallery)

@@ -43,12 +43,19 @@ def average_rank(what, steps, bank, chunk: int = 64) -> float:
 
 
 @torch.no_grad()
-def edge_accuracy(how, steps) -> float:
+def predicted_edges(how, steps) -> list[set]:
+    """The how module's edge set for each step: {(V_target slot, clique slot)}, graph slot indices."""
     how.eval()
-    hits = 0
+    out = []
     for s in steps:
         clique = s.graph.clique(s.target_part)
         pairs, _, _ = how.attach(s.graph, s.partial_slots, s.target_slots, clique)
-        got = {(v, int(s.clique_slots[c])) for v, c in pairs}
-        hits += got == {(int(a), int(b)) for a, b in s.target_edges}
+        out.append({(v, int(s.clique_slots[c])) for v, c in pairs})
+    return out
+
+
+def edge_accuracy(how, steps) -> float:
+    hits = sum(
+        got == {(int(a), int(b)) for a, b in s.target_edges} for s, got in zip(steps, predicted_edges(how, steps))
+    )
     return 100.0 * hits / max(len(steps), 1)

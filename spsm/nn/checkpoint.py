@@ -47,13 +47,16 @@ def round_to_stored(module: torch.nn.Module, half: bool = True) -> torch.nn.Modu
     return module
 
 
-def load_checkpoint(path) -> dict:
-    """The checkpoint's payload, with one clear sentence for every way it can be unusable."""
+def load_checkpoint(path, map_location="cpu") -> dict:
+    """The checkpoint's payload, with one clear sentence for every way it can be unusable.
+
+    ``map_location``: where its tensors go (``torch.load``'s; the CPU by default), so a file written on
+    a GPU loads on a machine without one."""
     path = Path(path)
     if not path.exists():
         raise CheckpointError(f"checkpoint {path} does not exist.")
     try:
-        payload = torch.load(path, map_location="cpu", weights_only=True)
+        payload = torch.load(path, map_location=map_location, weights_only=True)
     except Exception as exc:  # unpickling errors, truncated zips, unsafe globals
         kind = (
             "holds code or objects that are not plain tensors"

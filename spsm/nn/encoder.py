@@ -81,7 +81,14 @@ class SlotGraphEncoder(nn.Module):
         return z.new_zeros(num_graphs, z.shape[1]).index_add_(0, graph, z)
 
     def forward(self, batch: GraphBatch, subset: torch.Tensor | None = None):
-        """(node features (S, 64), graph features (B, 128), subset graph features or None)."""
+        """(node features (S, 64), graph features (B, 128), subset graph features or None).
+
+        The batch (and ``subset``) are moved to the device of the encoder's weights when they lie elsewhere."""
+        device = self.f_init[0].weight.device
+        if batch.x.device != device:
+            batch = batch.to(device)
+        if subset is not None:
+            subset = subset.to(device)
         h0 = self.f_init(batch.x)
         h, kept = h0, [h0]
         for t in range(self.rounds):

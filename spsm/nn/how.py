@@ -96,6 +96,6 @@ class HowModule(nn.Module):
         v_target = np.sort(np.asarray(v_target, np.int64))
         if len(v_target) == 1 and clique.num_slots == 1:
             return [(int(v_target[0]), 0)], [1.0], np.ones((1, 1))
-        p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique])[0]).numpy()
+        p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique])[0]).cpu().numpy()
         pairs = one_to_one(p)
         return [(int(v_target[r]), c) for r, c in pairs], [float(p[r, c]) for r, c in pairs], p

@@ -4,24 +4,36 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import torch
+
+from ..device import resolve_device
 from .build import MODULES, build_module
 from .checkpoint import CheckpointError, load_checkpoint, restore, save_checkpoint
 from .config import ModelConfig
 
 
-def save_modules(path, modules: dict, model_config: ModelConfig, metrics: dict | None = None) -> Path:
-    """Write {name: module} with the model config (fp16 weights, ``torch.load(weights_only=True)``)."""
+def save_modules(
+    path, modules: dict, model_config: ModelConfig, metrics: dict | None = None, recipe: dict | None = None
+) -> Path:
+    """Write {name: module} with the model config (fp16 weights, ``torch.load(weights_only=True)``);
+    ``recipe``: per module, how it was trained (``spsm.train.workflow.recipe_of``), stored beside the metrics."""
+    extra = {"metrics": metrics or {}}
+    if recipe:
+        extra["recipe"] = recipe
     return save_checkpoint(
         path,
-        {n: m.state_dict() for n, m in modules.items()},
+        {n: {k: v.cpu() for k, v in m.state_dict().items()} for n, m in modules.items()},
         {"model": model_config.to_dict()},
-        extra={"metrics": metrics or {}},
+        extra=extra,
     )
 
 
-def load_modules(path) -> tuple[dict, ModelConfig, dict]:
-    """({name: module in eval mode}, model config, stored metrics) from a checkpoint."""
-    payload = load_checkpoint(path)
+def load_modules(path, device=None) -> tuple[dict, ModelConfig, dict]:
+    """({name: module in eval mode}, model config, stored metrics) from a checkpoint.
+
+    ``device``: where the modules go (``spsm.device.resolve_device``; None = the CPU)."""
+    dev = torch.device("cpu") if device is None else resolve_device(device)
+    payload = load_checkpoint(path, map_location=dev)
     try:
         mc = ModelConfig.from_dict(payload["config"]["model"])
     except (KeyError, TypeError):
@@ -32,5 +44,5 @@ def load_modules(path) -> tuple[dict, ModelConfig, dict]:
             raise CheckpointError(f"checkpoint {path} holds an unknown module {name!r}.")
         module = build_module(name, mc)
         restore(module, state, path, name)
-        modules[name] = module.eval()
+        modules[name] = module.to(dev).eval()
     return modules, mc, payload.get("extra", {}).get("metrics", {})

@@ -60,9 +60,14 @@ class WhatModule(nn.Module):
         nn.init.zeros_(self.mdn[-1].weight)
         nn.init.zeros_(self.mdn[-1].bias)
 
+    @property
+    def device(self) -> torch.device:
+        """The device of the module's weights; every input tensor is moved there."""
+        return self.f_emb[0].weight.device
+
     def embed(self, cliques) -> torch.Tensor:
         """X_C for a list of part cliques (one-part slot graphs)."""
-        _, g, _ = self.clique_encoder(batch_graphs(cliques, use_contacts=False))
+        _, g, _ = self.clique_encoder(batch_graphs(cliques, use_contacts=False).to(self.device))
         return self.f_emb(g)
 
     def mixture(self, steps):
@@ -72,8 +77,8 @@ class WhatModule(nn.Module):
             graphs.append(s.graph)
             nodes.append(s.partial_slots)
             hl.append(np.isin(s.partial_slots, s.target_slots).astype(np.float32)[:, None])
-        b = batch_graphs(graphs, highlights=hl, nodes=nodes)
-        _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0))
+        b = batch_graphs(graphs, highlights=hl, nodes=nodes).to(self.device)
+        _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0).to(self.device))
         out = self.mdn(torch.cat([g, g_target], 1))
         log_pi = torch.log_softmax(out[:, : self.k], 1)
         mu = out[:, self.k : self.k * (1 + self.d)].reshape(-1, self.k, self.d)
@@ -104,11 +109,11 @@ class WhatModule(nn.Module):
         ).reshape(len(steps), negatives)
         losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
         same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
-        usable = (losses.detach() > 0) & ~torch.from_numpy(same)
+        usable = (losses.detach() > 0) & ~torch.from_numpy(same).to(losses.device)
         if use == "all":
             w = usable.float()
             return (losses * w).sum() / w.sum().clamp_min(1.0)
         # semi-hard: a random negative with non-zero loss when there is one (supp. B)
-        noise = torch.from_numpy(rng.random(losses.shape)).float()
+        noise = torch.from_numpy(rng.random(losses.shape)).float().to(losses.device)
         choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)
         return losses.gather(1, choice[:, None]).mean()

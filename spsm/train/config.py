@@ -20,7 +20,33 @@ class TrainConfig:
     semi_hard: str = "all"  # ours: average over every semi-hard negative; supp. B takes "one" per step
     grad_clip: float = 5.0  # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
     how_extra_slots: int = 2  # Sec. 5 augments V_target with random unattached slots: how many is ours
+    # not in the paper: "one" scores one random prefix of V_target's order per where step, weighted by
+    # |V_target| + 1 (an unbiased estimate of the full loss at one encoder pass per step, WhereModule.loss)
+    where_prefixes: str = "all"
+    # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
+    val_from: int = 0
     seed: int = 0
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+SCHEDULES = ("default", "class")
+"""``default``: every module with ``TrainConfig()``.  ``class``: ``class_schedule``."""
+
+
+def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
+    """Per module, the settings of ``spsm train --schedule class``: all three modules of a category in
+    about five minutes on two CPU cores (the three run in two processes of one thread each).
+
+    Not in the paper (it gives no schedule): step counts, rates and the where module's one-prefix loss
+    were chosen by a time-to-accuracy sweep on toy chairs (``benchmarks/train.py --curve``).  The paper's
+    numbers stay: Adam, batch 32, 32 negatives.  Validation runs only on the last epochs (``val_from``)
+    so that it costs little of the budget; with the cosine decay the best epoch is nearly always one of them.
+    """
+    base = dict(seed=seed, lr=3e-4, lr_floor=0.05, val_steps=100)
+    return {
+        "where": TrainConfig(**base, epochs=10, steps_per_epoch=120, where_prefixes="one"),
+        "what": TrainConfig(**base, epochs=10, steps_per_epoch=200),
+        "how": TrainConfig(**base, epochs=10, steps_per_epoch=120),
+    }

@@ -36,7 +36,7 @@ OBJECTIVES = {
     "where": Objective(
         "attach_acc",
         lambda m, steps, bank: attach_accuracy(m, steps),
-        lambda m, steps, bank, rng, tc: m.loss(steps, rng),
+        lambda m, steps, bank, rng, tc: m.loss(steps, rng, tc.where_prefixes),
     ),
     "what": Objective(
         "avg_rank",
@@ -75,9 +75,14 @@ def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConf
 @dataclass
 class History:
     losses: list = field(default_factory=list)  # one per optimisation step
-    val: list = field(default_factory=list)  # one per epoch
+    val: list = field(default_factory=list)  # one per validated epoch (every epoch from TrainConfig.val_from)
+    val_epochs: list = field(default_factory=list)
     best_epoch: int = -1
     seconds: float = 0.0
+    # per epoch, at its validation: wall and process CPU seconds since the start, training only
+    # (validation excluded), for time-to-accuracy curves
+    val_seconds: list = field(default_factory=list)
+    val_cpu_seconds: list = field(default_factory=list)
 
 
 def train_module(
@@ -114,7 +119,7 @@ def train_module(
     if start_from is not None:
         module.eval()
         best, best_state = score_module(name, module, val_steps, val_bank), copy.deepcopy(module.state_dict())
-    start = time.perf_counter()
+    start, cpu_start, paused, cpu_paused = time.perf_counter(), time.process_time(), 0.0, 0.0
     bar = tqdm(total=total, desc=f"train {name}", disable=not progress)
     k = 0
     for epoch in range(tc.epochs):
@@ -125,8 +130,15 @@ def train_module(
             schedule.step()
             bar.update(1)
             bar.set_postfix(loss=f"{hist.losses[-1]:.3f}")
+        if epoch < min(tc.val_from, tc.epochs - 1):
+            continue
+        hist.val_seconds.append(time.perf_counter() - start - paused)
+        hist.val_cpu_seconds.append(time.process_time() - cpu_start - cpu_paused)
+        t0, c0 = time.perf_counter(), time.process_time()
         score = score_module(name, module, val_steps, val_bank)
+        paused, cpu_paused = paused + time.perf_counter() - t0, cpu_paused + time.process_time() - c0
         hist.val.append(score)
+        hist.val_epochs.append(epoch)
         if score > best:
             best, best_state, hist.best_epoch = score, copy.deepcopy(module.state_dict()), epoch
     bar.close()

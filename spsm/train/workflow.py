@@ -8,17 +8,25 @@ and the loss curves.  ``evaluate_checkpoint`` scores a checkpoint on the same st
 
 from __future__ import annotations
 
+import multiprocessing
+import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import torch
+
+from ..device import resolve_device
 from ..errors import SpsmError, UnknownNameError
+from ..metrics.edge_symmetry import symmetric_edge_scores
+from ..metrics.modules import predicted_edges
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS, test_steps
-from ..nn.build import MODULES
-from ..nn.checkpoint import CheckpointError, round_to_stored
+from ..nn.build import MODULES, build_module
+from ..nn.checkpoint import CheckpointError, load_checkpoint, round_to_stored
 from ..nn.checkpoint_path import checkpoint_path
 from ..nn.config import ModelConfig
 from ..nn.modules_io import load_modules, save_modules
 from ..slots.cache import toy_graphs
-from .config import TrainConfig
+from .config import SCHEDULES, TrainConfig, class_schedule
 from .loop import METRIC, bank_of, score_module, train_module
 
 
@@ -45,11 +53,72 @@ def curves_name(names: list[str], merged: bool, resume: bool) -> str:
     return "curves_" + "_".join(names) + ("_resumed" if resume else "") + ".png"
 
 
+def module_configs(names: list[str], tc: TrainConfig | None, schedule: str | None, seed: int = 0) -> dict:
+    """{module: TrainConfig} of a run: ``tc`` for every module, or the named schedule's per-module settings."""
+    if schedule in (None, "default"):
+        return {n: tc or TrainConfig(seed=seed) for n in names}
+    if schedule == "class":
+        table = class_schedule(seed)
+        return {n: table[n] for n in names}
+    raise UnknownNameError(f"unknown schedule {schedule!r}; choose one of {', '.join(SCHEDULES)}.")
+
+
+def _train_in_worker(name, category, data, mc_dict, tc_dict, device, threads):
+    """One module trained in a worker process (``workers > 1``): its state dict and History."""
+    torch.set_num_threads(threads)
+    train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
+    module, hist = train_module(
+        name, train, val, ModelConfig.from_dict(mc_dict), TrainConfig(**tc_dict), progress=False, device=device
+    )
+    return {k: v.cpu() for k, v in module.state_dict().items()}, hist
+
+
+def _train_parallel(names, configs, category, data, mc, device, workers, threads):
+    """Train ``names`` in ``workers`` processes, the longest run first (each worker takes the next when free)."""
+    ctx = multiprocessing.get_context("spawn")
+    order = sorted(names, key=lambda n: -configs[n].epochs * configs[n].steps_per_epoch * COST[n])
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = {
+            n: pool.submit(_train_in_worker, n, category, data, mc.to_dict(), configs[n].to_dict(), device, threads)
+            for n in order
+        }
+        results = {n: f.result() for n, f in futures.items()}
+    modules, histories = {}, {}
+    for n in names:
+        state, histories[n] = results[n]
+        modules[n] = build_module(n, mc).to(device)
+        modules[n].load_state_dict(state)
+        modules[n].eval()
+    return modules, histories
+
+
+COST = {"where": 1.0, "what": 1.3, "how": 0.8}
+"""Relative seconds per step of the modules at batch 32 (toy chairs, one thread): the parallel run starts the
+longest module first."""
+
+
+def recipe_of(schedule, configs: dict, histories: dict, resume: bool, workers: int, threads: int) -> dict:
+    """What made each trained module: schedule, its TrainConfig (seed, rate, steps), best epoch, seconds."""
+    return {
+        n: {
+            "schedule": schedule or "default",
+            "resumed": resume,
+            "steps": configs[n].epochs * configs[n].steps_per_epoch,
+            "best_epoch": histories[n].best_epoch,
+            "seconds": round(histories[n].seconds, 1),
+            "workers": workers,
+            "threads": threads,
+            "config": configs[n].to_dict(),
+        }
+        for n in configs
+    }
+
+
 def train_category(
     category: str,
     out,
     module: str = "all",
-    tc: TrainConfig = TrainConfig(),
+    tc: TrainConfig | None = None,
     mc: ModelConfig = ModelConfig(),
     update: bool = False,
     resume: bool = False,
@@ -57,38 +126,70 @@ def train_category(
     data=None,
     progress: bool = True,
     plot_curves=None,
+    schedule: str | None = None,
+    device="cpu",
+    workers: int = 1,
+    threads: int | None = None,
+    seed: int = 0,
 ) -> dict:
     """Train ``module`` ("where", "what", "how" or "all") of ``category``; write ``<out>/<category>/modules.pt``.
 
     ``update`` replaces only the trained module(s) of the existing checkpoint; ``resume`` does the same
-    but continues from their stored weights.  ``plot_curves``: a drawing function with
-    ``spsm.viz.still.plot_training_curves``'s signature; when given, the loss curves are drawn beside
-    the checkpoint (passed in, so that training never imports the picture layer).  Returns the metrics,
-    timings and the files written.
+    but continues from their stored weights.  ``tc`` trains every module alike; ``schedule="class"``
+    takes each module's settings from ``class_schedule`` instead (``tc`` must then be None).
+    ``workers`` > 1 trains the modules in that many processes of ``threads`` torch threads each
+    (not in the paper: both cores of a small machine); ``device`` is where the modules train.
+    ``plot_curves``: a drawing function with ``spsm.viz.still.plot_training_curves``'s signature; when
+    given, the loss curves are drawn beside the checkpoint (passed in, so that training never imports the
+    picture layer).  The checkpoint stores each module's recipe (schedule, settings, steps, best epoch).
+    Returns the metrics, timings and the files written.
     """
     names = module_names(module)
     if resume and module == "all":
         raise SpsmError("--resume continues one module of an existing checkpoint; name it with --module.")
+    if tc is not None and schedule not in (None, "default"):
+        raise SpsmError(f"schedule {schedule!r} sets every module's training; do not pass a TrainConfig too.")
+    configs = module_configs(names, tc, schedule, seed)
+    device = str(resolve_device(device))
     folder = Path(out) / category
-    kept = {}
+    kept, kept_recipe = {}, {}
     if update or resume:
         # read the checkpoint before any training: a run that cannot merge fails at once
-        kept, old_mc, _ = load_modules(folder / "modules.pt")
+        kept, old_mc, _ = load_modules(folder / "modules.pt", device=device)
+        kept_recipe = load_checkpoint(folder / "modules.pt").get("extra", {}).get("recipe", {})
         if old_mc != mc:
             raise CheckpointError(
                 f"checkpoint {folder / 'modules.pt'} has another model configuration; "
                 f"train every module instead of --update."
             )
-    train, val, test = (toy_graphs(category, s, root=data) for s in ("train", "val", "test"))
+    workers = max(1, min(workers, len(names))) if not (resume or device.startswith("cuda")) else 1
+    threads = threads or (1 if workers > 1 else torch.get_num_threads())
+    start_wall = time.perf_counter()
     modules, histories = dict(kept), {}
+    if workers > 1:
+        trained, histories = _train_parallel(names, configs, category, data, mc, device, workers, threads)
+        modules.update(trained)
+    else:
+        previous = torch.get_num_threads()
+        torch.set_num_threads(threads)
+        try:
+            train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
+            for name in names:
+                start = kept[name] if resume else None
+                modules[name], histories[name] = train_module(
+                    name, train, val, mc, configs[name], progress=progress, device=device, start_from=start
+                )
+        finally:
+            torch.set_num_threads(previous)
+    train_wall = time.perf_counter() - start_wall
     for name in names:
-        start = kept[name] if resume else None
-        modules[name], histories[name] = train_module(name, train, val, mc, tc, progress=progress, start_from=start)
         round_to_stored(modules[name])  # the metrics below then describe the fp16 file
+    test = toy_graphs(category, "test", root=data)
     # the protocol's test steps whatever seed trained: the stored metrics are comparable across checkpoints,
     # also for one continued with --resume --seed 1
     metrics = module_metrics(modules, test, eval_steps)
-    path = save_modules(folder / "modules.pt", modules, mc, metrics)
+    recipe = {**kept_recipe, **recipe_of(schedule, configs, histories, resume, workers, threads)}
+    path = save_modules(folder / "modules.pt", modules, mc, metrics, recipe=recipe)
     curves = folder / curves_name(names, update or resume, resume) if plot_curves is not None else None
     if curves is not None:
         plot_curves(histories, path=curves)
@@ -96,6 +197,11 @@ def train_category(
         **metrics,
         "seconds": round(sum(h.seconds for h in histories.values()), 1),
         "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
+        "wall_seconds": round(time.perf_counter() - start_wall, 1),
+        "train_wall_seconds": round(train_wall, 1),
+        "schedule": schedule or "default",
+        "device": device,
+        "workers": workers,
         "checkpoint": str(path),
         "curves": None if curves is None else str(curves),
     }
@@ -106,16 +212,31 @@ TRAINED = Path("out/checkpoints")
 
 
 def evaluate_checkpoint(
-    category: str, checkpoints=None, eval_steps: int = EVAL_STEPS, seed: int = EVAL_SEED, data=None
+    category: str, checkpoints=None, eval_steps: int = EVAL_STEPS, seed: int = EVAL_SEED, data=None, device="cpu"
 ) -> dict:
     """Module metrics of a category's checkpoint on the protocol's test steps, and which checkpoint it was.
 
     ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule); by default ``out/checkpoints`` if it
-    exists (what ``spsm train`` wrote), else the shipped checkpoints.
+    holds this category (what ``spsm train`` wrote), else the shipped checkpoints.  Beside ``edge_acc``:
+    ``edge_acc_lookalike`` (a look-alike step's answer counted as right) and ``edge_ceiling`` (no model's
+    exact Edge Acc averages above it), both not in the paper (``spsm.metrics.edge_symmetry``); and the
+    checkpoint's ``recipe`` (how each module was trained, when the file records it).
     """
-    if checkpoints is None and TRAINED.is_dir():
+    if checkpoints is None and (TRAINED / category / "modules.pt").exists():
         checkpoints = TRAINED
     path = checkpoint_path(category, checkpoints)
-    modules, _, _ = load_modules(path)
-    metrics = module_metrics(modules, toy_graphs(category, "test", root=data), eval_steps, seed)
-    return {**metrics, "checkpoint": str(path), "checkpoints": "shipped" if checkpoints is None else str(checkpoints)}
+    modules, _, _ = load_modules(path, device=device)
+    test = toy_graphs(category, "test", root=data)
+    metrics = module_metrics(modules, test, eval_steps, seed)
+    if "how" in modules:
+        steps = test_steps(test, eval_steps, seed)
+        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps))
+        metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
+        metrics["edge_ceiling"] = scores["exact_ceiling"]
+    recipe = load_checkpoint(path).get("extra", {}).get("recipe") or "not recorded in this checkpoint"
+    return {
+        **metrics,
+        "checkpoint": str(path),
+        "checkpoints": "shipped" if checkpoints is None else str(checkpoints),
+        "recipe": recipe,
+    }

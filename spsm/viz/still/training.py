@@ -29,9 +29,10 @@ def plot_training_curves(histories: dict, path=None, dpi=100):
         ax.set_ylabel("loss", color=part_colour(0))
         ax.set_title(name)
         if h.val:
-            per_epoch = len(losses) / len(h.val)
+            epochs = list(getattr(h, "val_epochs", None) or range(len(h.val)))  # the validated epochs
+            per_epoch = len(losses) / (epochs[-1] + 1)
             twin = ax.twinx()
-            twin.plot((np.arange(len(h.val)) + 1) * per_epoch, h.val, "o-", color=part_colour(1))
+            twin.plot((np.asarray(epochs) + 1) * per_epoch, h.val, "o-", color=part_colour(1))
             twin.set_ylabel("validation metric (0-100)", color=part_colour(1))
     fig.tight_layout()
     if path is not None:
