@@ -104,8 +104,6 @@ def test_class_schedule_keeps_the_paper_numbers_and_labels_the_rest():
     assert table["where"].where_prefixes == "one"
     assert TrainConfig().where_prefixes == "all"  # the default stays the full likelihood
     assert "not in the paper" in (class_schedule.__doc__ or "").lower()
-    assert module_configs(["how"], None, "class")["how"] == table["how"].__class__(
-        **{**table["how"].to_dict(), "seed": 0}
-    )
+    assert module_configs(["how"], None, "class")["how"] == class_schedule(seed=0)["how"]
     default = module_configs(["where", "how"], None, None, seed=2)
     assert default["where"] == TrainConfig(seed=2)
