@@ -36,11 +36,19 @@ def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
     payload = torch.load(trained["checkpoint"], weights_only=True)  # data, not code
     assert set(payload["states"]) == {"where", "what", "how"} and payload["config"]["model"]["rounds"] == 10
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
+    recipe = evaluated.pop("recipe")
+    lookalike, ceiling = evaluated.pop("edge_acc_lookalike"), evaluated.pop("edge_ceiling")
     assert evaluated == {
         **{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
         "checkpoint": trained["checkpoint"],
         "checkpoints": str(tmp_path),
     }
+    # a look-alike answer counts as right, so that figure is never below the exact one
+    assert 0 <= trained["edge_acc"] <= lookalike <= 100 and 0 < ceiling <= 100
+    # the recipe of every module is stored and printed: schedule, seed, rate, steps
+    assert set(recipe) == {"where", "what", "how"}
+    assert recipe["how"]["schedule"] == "default" and recipe["how"]["steps"] == 2
+    assert recipe["where"]["config"]["seed"] == 0 and recipe["what"]["config"]["lr"] == 1e-3
     modules, config, metrics = load_modules(trained["checkpoint"])
     assert metrics["edge_acc"] == trained["edge_acc"] and not any(m.training for m in modules.values())
 
