@@ -88,27 +88,43 @@ class WhatModule(nn.Module):
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
         return mixture_nll(x, *mixture)
 
-    def loss(self, steps, bank, rng: np.random.Generator, negatives: int = 32, use: str = "one") -> torch.Tensor:
+    def loss(
+        self,
+        steps,
+        bank,
+        rng: np.random.Generator,
+        negatives: int = 32,
+        use: str = "one",
+        in_batch: bool = False,
+    ) -> torch.Tensor:
         """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
 
         ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
         (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
         step, which a CPU budget of a few hundred steps needs (measured: Avg Rank 81 vs 59 after
-        300 steps on toy chairs).
+        300 steps on toy chairs).  ``in_batch=True`` (not in the paper) also counts the other steps'
+        target cliques as negatives: they are encoded anyway, so a step gets about twice the
+        negatives for no extra encoder pass.  A negative that is the step's own target clique never counts.
         """
         if use not in ("one", "all"):
             raise ValueError(f"use must be 'one' or 'all', got {use!r}.")
         mix = self.mixture(steps)
-        pos = self.embed([s.graph.clique(s.target_part) for s in steps])
+        targets = [s.graph.clique(s.target_part) for s in steps]
         pick = rng.integers(len(bank), size=negatives)
-        neg = self.embed([bank[int(i)] for i in pick])
+        drawn = [bank[int(i)] for i in pick]
+        x = self.embed(targets + drawn)  # one clique-encoder pass for positives and negatives
+        pos, neg = x[: len(steps)], x[len(steps) :]
+        names = [c.name for c in drawn]
+        if in_batch:
+            neg, names = x, [c.name for c in targets] + names
+        n = len(names)
         nll_pos = self.nll(mix, pos)  # (B,)
         nll_neg = mixture_nll(
             neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
-            *(t.repeat_interleave(negatives, 0) for t in mix),
-        ).reshape(len(steps), negatives)
+            *(t.repeat_interleave(n, 0) for t in mix),
+        ).reshape(len(steps), n)
         losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
-        same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
+        same = np.array([[name == t.name for name in names] for t in targets])
         usable = (losses.detach() > 0) & ~torch.from_numpy(same).to(losses.device)
         if use == "all":
             w = usable.float()

@@ -23,6 +23,8 @@ class TrainConfig:
     # not in the paper: "one" scores one random prefix of V_target's order per where step, weighted by
     # |V_target| + 1 (an unbiased estimate of the full loss at one encoder pass per step, WhereModule.loss)
     where_prefixes: str = "all"
+    # not in the paper: the what loss also counts the other steps' target cliques as negatives (WhatModule.loss)
+    what_in_batch: bool = False
     # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
     val_from: int = 0
     seed: int = 0

@@ -41,7 +41,7 @@ OBJECTIVES = {
     "what": Objective(
         "avg_rank",
         lambda m, steps, bank: average_rank(m, steps, bank),
-        lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard),
+        lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard, tc.what_in_batch),
     ),
     "how": Objective(
         "edge_acc",
