@@ -3,6 +3,7 @@
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py                  # every category, 40 steps per module
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py --category chair --steps 100 --threads 2
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/train.py --curve --category chair --schedule class
+    .venv/bin/python benchmarks/train.py --curve --category chair --schedule class --device cuda   # a GPU row
 
 Without ``--curve``: each module runs ``--steps`` training steps of batch 32 the way ``spsm train`` does
 (sample, loss, backward, clipping, Adam); the first 5 are warm-up and not timed.  The JSON gives seconds
@@ -28,6 +29,7 @@ import torch
 from _common import finish, parser
 
 from spsm.data.toy import CATEGORIES
+from spsm.device import module_device, resolve_device
 from spsm.nn.build import MODULES, build_module
 from spsm.nn.config import ModelConfig
 from spsm.slots.cache import toy_graphs
@@ -39,11 +41,11 @@ from spsm.train.workflow import module_metrics
 WARMUP = 5
 
 
-def seconds_per_step(name: str, train, steps: int, tc: TrainConfig) -> float:
+def seconds_per_step(name: str, train, steps: int, tc: TrainConfig, device="cpu") -> float:
     """Wall seconds of one ``train_step`` (sample a batch, loss, backward, clip, Adam), as ``train_module`` runs it."""
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    module = build_module(name, ModelConfig())
+    module = build_module(name, ModelConfig()).to(device)
     opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
     samples = TeacherForcingSamples(train, seed=0, length=10**9)
     bank = bank_of(train) if name == "what" else None
@@ -52,6 +54,8 @@ def seconds_per_step(name: str, train, steps: int, tc: TrainConfig) -> float:
         if k == WARMUP:
             t0 = time.perf_counter()
         train_step(name, module, opt, samples, k, bank, rng, tc)
+    if module_device(module).type == "cuda":
+        torch.cuda.synchronize()
     return (time.perf_counter() - t0) / steps
 
 
@@ -69,7 +73,7 @@ def curve(name: str, category: str, args) -> dict:
     train, val, test = (toy_graphs(category, s) for s in ("train", "val", "test"))
     tc = schedule_of(name, args)
     load = os.getloadavg()[0]
-    module, hist = train_module(name, train, val, tc=tc, progress=False)
+    module, hist = train_module(name, train, val, tc=tc, progress=False, device=args.device)
     return {
         "config": {k: v for k, v in tc.to_dict().items() if k in ("lr", "epochs", "steps_per_epoch", "where_prefixes")},
         "step": [(e + 1) * tc.steps_per_epoch for e in hist.val_epochs],
@@ -94,17 +98,19 @@ def main() -> None:
     p.add_argument("--steps-per-epoch", type=int, default=None)
     p.add_argument("--lr", type=float, default=None)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--device", default="cpu", help="cpu (default), cuda or auto: a GPU row when there is one")
     args = p.parse_args()
+    args.device = str(resolve_device(args.device))
     torch.set_num_threads(args.threads)
     names = list(MODULES) if args.module == "all" else [args.module]
     cats = CATEGORIES if args.category == "all" else [args.category]
-    out = {"threads": args.threads, "schedule": args.schedule, "curve": args.curve}
+    out = {"threads": args.threads, "device": args.device, "schedule": args.schedule, "curve": args.curve}
     for category in cats:
         if args.curve:
             out[category] = {name: curve(name, category, args) for name in names}
             continue
         train = toy_graphs(category, "train")
-        per = {name: seconds_per_step(name, train, args.steps, schedule_of(name, args)) for name in names}
+        per = {name: seconds_per_step(name, train, args.steps, schedule_of(name, args), args.device) for name in names}
         total = {name: schedule_of(name, args).epochs * schedule_of(name, args).steps_per_epoch for name in names}
         out[category] = {
             "s_per_step": {k: round(v, 4) for k, v in per.items()},
