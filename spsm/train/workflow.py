@@ -197,6 +197,14 @@ def train_category(
         **metrics,
         "seconds": round(sum(h.seconds for h in histories.values()), 1),
         "seconds_per_module": {n: round(h.seconds, 1) for n, h in histories.items()},
+        "validation": {
+            n: {
+                "epochs": h.val_epochs,
+                "val": [round(v, 2) for v in h.val],
+                "train_cpu_s": [round(t, 1) for t in h.val_cpu_seconds],
+            }
+            for n, h in histories.items()
+        },
         "wall_seconds": round(time.perf_counter() - start_wall, 1),
         "train_wall_seconds": round(train_wall, 1),
         "schedule": schedule or "default",
