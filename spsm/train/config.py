@@ -39,16 +39,18 @@ SCHEDULES = ("default", "class")
 
 def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
     """Per module, the settings of ``spsm train --schedule class``: all three modules of a category in
-    about five minutes on two CPU cores (the three run in two processes of one thread each).
+    about five minutes on two CPU cores (``spsm train`` runs them in two processes of one thread each,
+    the what module in one, where then how in the other).
 
-    Not in the paper (it gives no schedule): step counts, rates and the where module's one-prefix loss
-    were chosen by a time-to-accuracy sweep on toy chairs (``benchmarks/train.py --curve``).  The paper's
-    numbers stay: Adam, batch 32, 32 negatives.  Validation runs only on the last epochs (``val_from``)
-    so that it costs little of the budget; with the cosine decay the best epoch is nearly always one of them.
+    Not in the paper (it gives no schedule): the step counts, the rates, the where module's one-prefix
+    loss and the what module's in-batch negatives, chosen by time-to-accuracy runs on toy chairs
+    (``benchmarks/train.py --curve``; one thread, validation metric against CPU seconds).  The paper's
+    numbers stay: Adam, batch 32, 32 random negatives per step.  Validation runs on the last three
+    epochs only (``val_from``), so that it costs little of the budget; the best of them is kept.
     """
-    base = dict(seed=seed, lr=3e-4, lr_floor=0.05, val_steps=100)
+    base = dict(seed=seed, lr_floor=0.05, val_steps=100, epochs=10, val_from=7)
     return {
-        "where": TrainConfig(**base, epochs=10, steps_per_epoch=120, where_prefixes="one"),
-        "what": TrainConfig(**base, epochs=10, steps_per_epoch=200),
-        "how": TrainConfig(**base, epochs=10, steps_per_epoch=120),
+        "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=140, where_prefixes="one"),
+        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=200, what_in_batch=True),
+        "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=120),
     }
