@@ -88,6 +88,23 @@ class WhatModule(nn.Module):
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
         return mixture_nll(x, *mixture)
 
+    def _same_label_negatives(self, targets, bank, rng, k: int):
+        """``k`` random bank cliques per target with its part label (any clique when none share it)."""
+        key = (id(bank), len(bank))
+        if getattr(self, "_label_index", (None,))[0] != key:  # the bank's cliques by label, built once
+            by = {}
+            for i, c in enumerate(bank):
+                by.setdefault(c.part_labels[0], []).append(i)
+            self._label_index = (key, {lab: np.asarray(v) for lab, v in by.items()})
+        index = self._label_index[1]
+        out, names = [], []
+        for t in targets:
+            pool = index.get(t.part_labels[0], np.arange(len(bank)))
+            row = [bank[int(i)] for i in pool[rng.integers(len(pool), size=k)]]
+            out += row
+            names.append([c.name for c in row])
+        return out, names
+
     def loss(
         self,
         steps,
@@ -96,6 +113,7 @@ class WhatModule(nn.Module):
         negatives: int = 32,
         use: str = "one",
         in_batch: bool = False,
+        same_label: int = 0,
     ) -> torch.Tensor:
         """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
 
@@ -104,7 +122,10 @@ class WhatModule(nn.Module):
         step, which a CPU budget of a few hundred steps needs (measured: Avg Rank 81 vs 59 after
         300 steps on toy chairs).  ``in_batch=True`` (not in the paper) also counts the other steps'
         target cliques as negatives: they are encoded anyway, so a step gets about twice the
-        negatives for no extra encoder pass.  A negative that is the step's own target clique never counts.
+        negatives for no extra encoder pass.  ``same_label`` > 0 (not in the paper) adds, per step, that
+        many negatives drawn among the bank cliques with the target's part label: most cliques that a
+        trained module ranks above the true one share its label, and random draws hold few of them.
+        A negative that is the step's own target clique never counts.
         """
         if use not in ("one", "all"):
             raise ValueError(f"use must be 'one' or 'all', got {use!r}.")
@@ -123,8 +144,18 @@ class WhatModule(nn.Module):
             neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
             *(t.repeat_interleave(n, 0) for t in mix),
         ).reshape(len(steps), n)
-        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
         same = np.array([[name == t.name for name in names] for t in targets])
+        if same_label > 0:
+            own, own_names = self._same_label_negatives(targets, bank, rng, same_label)
+            own_x = self.embed(own)
+            nll_own = mixture_nll(own_x, *(t.repeat_interleave(same_label, 0) for t in mix)).reshape(
+                len(steps), same_label
+            )
+            nll_neg = torch.cat([nll_neg, nll_own], 1)
+            same = np.concatenate(
+                [same, np.array([[o == t.name for o in row] for t, row in zip(targets, own_names)])], 1
+            )
+        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
         usable = (losses.detach() > 0) & ~torch.from_numpy(same).to(losses.device)
         if use == "all":
             w = usable.float()

@@ -25,6 +25,8 @@ class TrainConfig:
     where_prefixes: str = "all"
     # not in the paper: the what loss also counts the other steps' target cliques as negatives (WhatModule.loss)
     what_in_batch: bool = False
+    # not in the paper: per what step, this many extra negatives with the target's part label (WhatModule.loss)
+    what_same_label: int = 0
     # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
     val_from: int = 0
     seed: int = 0

@@ -41,7 +41,9 @@ OBJECTIVES = {
     "what": Objective(
         "avg_rank",
         lambda m, steps, bank: average_rank(m, steps, bank),
-        lambda m, steps, bank, rng, tc: m.loss(steps, bank, rng, tc.negatives, tc.semi_hard, tc.what_in_batch),
+        lambda m, steps, bank, rng, tc: m.loss(
+            steps, bank, rng, tc.negatives, tc.semi_hard, tc.what_in_batch, tc.what_same_label
+        ),
     ),
     "how": Objective(
         "edge_acc",
