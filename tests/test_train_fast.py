@@ -78,7 +78,7 @@ def test_batched_how_loss_equals_the_per_case_loop(toy_graphs):
     steps = steps_of(toy_graphs, "table")
     batched = how.loss(steps, np.random.default_rng(3))
     looped = looped_how_loss(how, steps, np.random.default_rng(3))
-    assert float(batched) == pytest.approx(float(looped), rel=1e-4)
+    assert float(batched.detach()) == pytest.approx(float(looped.detach()), rel=1e-4)
 
 
 def test_per_node_messages_in_training_equal_per_edge_messages(toy_graphs):
