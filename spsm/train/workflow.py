@@ -238,7 +238,7 @@ def evaluate_checkpoint(
     metrics = module_metrics(modules, test, eval_steps, seed)
     if "how" in modules:
         steps = test_steps(test, eval_steps, seed)
-        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps))
+        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps), digits=2)
         metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
         metrics["edge_ceiling"] = scores["exact_ceiling"]
     recipe = load_checkpoint(path).get("extra", {}).get("recipe") or "not recorded in this checkpoint"
