@@ -107,3 +107,20 @@ def test_class_schedule_keeps_the_paper_numbers_and_labels_the_rest():
     assert module_configs(["how"], None, "class")["how"] == class_schedule(seed=0)["how"]
     default = module_configs(["where", "how"], None, None, seed=2)
     assert default["where"] == TrainConfig(seed=2)
+
+
+def test_same_label_negatives_share_the_target_label_and_add_to_the_loss(toy_graphs):
+    from spsm.nn.what import WhatModule
+
+    torch.manual_seed(0)
+    steps = steps_of(toy_graphs, "chair", 8)
+    bank = [g.clique(i) for g in toy_graphs("chair", 8)[1] for i in range(g.num_parts)]
+    what = WhatModule(rounds=4)
+    targets = [s.graph.clique(s.target_part) for s in steps]
+    drawn, names = what._same_label_negatives(targets, bank, np.random.default_rng(0), 5)
+    assert len(drawn) == 5 * len(targets) and all(len(row) == 5 for row in names)
+    for k, t in enumerate(targets):
+        assert all(c.part_labels[0] == t.part_labels[0] for c in drawn[5 * k : 5 * k + 5])
+    loss = what.loss(steps, bank, np.random.default_rng(0), 8, "all", True, 5)
+    loss.backward()
+    assert torch.isfinite(loss)
