@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import SpsmError
-from .common import categories, check_positive, common, per_category
+from .common import add_device, categories, check_positive, common, per_category
 
 
 def cmd_demo(args) -> dict:
@@ -26,6 +26,7 @@ def cmd_demo(args) -> dict:
         max_attempts=args.max_attempts,
         progress=not args.quiet,
         consistent_edges=args.consistent_edges,
+        device=args.device,
     )
     for line in result["summary"]:
         print(line)
@@ -60,6 +61,7 @@ def cmd_generate(args) -> dict:
             assemble=not args.no_assemble,
             consistent_edges=args.consistent_edges,
             max_attempts=args.max_attempts,
+            device=args.device,
         ),
     )
 
@@ -75,7 +77,7 @@ def cmd_evaluate(args) -> dict:
     method_options(args.method)  # an unknown method fails before anything loads
 
     def run(category):
-        model = load_pretrained(category, data=args.data)
+        model = load_pretrained(category, data=args.data, device=args.device)
         row = evaluate_method(
             category, args.method, args.n, args.seed, model=model, fool=not args.no_fool, progress=not args.quiet
         )
@@ -102,6 +104,7 @@ def add_demo(sub) -> None:
         help="not in the paper: a part joining at two or more slots takes the admissible edges that "
         "lay out best (spsm/generate/consistency.py)",
     )
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_demo)
 
@@ -133,6 +136,7 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
     )
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_generate)
 
@@ -149,5 +153,6 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
     )
+    add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_evaluate)

@@ -53,6 +53,7 @@ def run_demo(
     max_attempts: int | None = None,
     progress: bool = True,
     consistent_edges: bool = False,
+    device="auto",
 ) -> dict:
     """Generate, assemble, test, write and draw; returns the counts, the verdicts and the files.
 
@@ -68,7 +69,7 @@ def run_demo(
     out = Path(out)
     shapes, meshes, found = [], [], {}
     for category in categories:
-        model = load_pretrained(category)
+        model = load_pretrained(category, device=device)
         report = model.run(
             per_category, seed, progress=progress, max_attempts=max_attempts, consistent_edges=consistent_edges
         )

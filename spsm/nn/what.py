@@ -60,9 +60,14 @@ class WhatModule(nn.Module):
         nn.init.zeros_(self.mdn[-1].weight)
         nn.init.zeros_(self.mdn[-1].bias)
 
+    @property
+    def device(self) -> torch.device:
+        """The device of the module's weights; every input tensor is moved there."""
+        return self.f_emb[0].weight.device
+
     def embed(self, cliques) -> torch.Tensor:
         """X_C for a list of part cliques (one-part slot graphs)."""
-        _, g, _ = self.clique_encoder(batch_graphs(cliques, use_contacts=False))
+        _, g, _ = self.clique_encoder(batch_graphs(cliques, use_contacts=False).to(self.device))
         return self.f_emb(g)
 
     def mixture(self, steps):
@@ -72,8 +77,8 @@ class WhatModule(nn.Module):
             graphs.append(s.graph)
             nodes.append(s.partial_slots)
             hl.append(np.isin(s.partial_slots, s.target_slots).astype(np.float32)[:, None])
-        b = batch_graphs(graphs, highlights=hl, nodes=nodes)
-        _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0))
+        b = batch_graphs(graphs, highlights=hl, nodes=nodes).to(self.device)
+        _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0).to(self.device))
         out = self.mdn(torch.cat([g, g_target], 1))
         log_pi = torch.log_softmax(out[:, : self.k], 1)
         mu = out[:, self.k : self.k * (1 + self.d)].reshape(-1, self.k, self.d)
@@ -83,36 +88,83 @@ class WhatModule(nn.Module):
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
         return mixture_nll(x, *mixture)
 
-    def loss(self, steps, bank, rng: np.random.Generator, negatives: int = 32, use: str = "one") -> torch.Tensor:
+    def _same_label_negatives(self, targets, bank, rng, k: int):
+        """``k`` random bank cliques per target with its part label (any clique when none share it)."""
+        key = (id(bank), len(bank))
+        if getattr(self, "_label_index", (None,))[0] != key:  # the bank's cliques by label, built once
+            by = {}
+            for i, c in enumerate(bank):
+                by.setdefault(c.part_labels[0], []).append(i)
+            self._label_index = (key, {lab: np.asarray(v) for lab, v in by.items()})
+        index = self._label_index[1]
+        out, names = [], []
+        for t in targets:
+            pool = index.get(t.part_labels[0], np.arange(len(bank)))
+            row = [bank[int(i)] for i in pool[rng.integers(len(pool), size=k)]]
+            out += row
+            names.append([c.name for c in row])
+        return out, names
+
+    def loss(
+        self,
+        steps,
+        bank,
+        rng: np.random.Generator,
+        negatives: int = 32,
+        use: str = "one",
+        in_batch: bool = False,
+        same_label: int = 0,
+    ) -> torch.Tensor:
         """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
 
         ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
         (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
         step, which a CPU budget of a few hundred steps needs (measured: Avg Rank 81 vs 59 after
-        300 steps on toy chairs).  ``use="mean"`` (ours, for scoring, not training) averages over every
-        negative, zero losses included: it keeps falling as the module learns, where the semi-hard
-        average stays near the margin by construction.
+        300 steps on toy chairs).  ``in_batch=True`` (not in the paper) also counts the other steps'
+        target cliques as negatives: they are encoded anyway, so a step gets about twice the
+        negatives for no extra encoder pass.  ``same_label`` > 0 (not in the paper) adds, per step, that
+        many negatives drawn among the bank cliques with the target's part label: most cliques that a
+        trained module ranks above the true one share its label, and random draws hold few of them.
+        A negative that is the step's own target clique never counts.  ``use="mean"`` (ours, for scoring,
+        not training) averages over every negative, zero losses included: it keeps falling as the module
+        learns, where the semi-hard average stays near the margin by construction.
         """
         if use not in ("one", "all", "mean"):
             raise ValueError(f"use must be 'one', 'all' or 'mean', got {use!r}.")
         mix = self.mixture(steps)
-        pos = self.embed([s.graph.clique(s.target_part) for s in steps])
+        targets = [s.graph.clique(s.target_part) for s in steps]
         pick = rng.integers(len(bank), size=negatives)
-        neg = self.embed([bank[int(i)] for i in pick])
+        drawn = [bank[int(i)] for i in pick]
+        x = self.embed(targets + drawn)  # one clique-encoder pass for positives and negatives
+        pos, neg = x[: len(steps)], x[len(steps) :]
+        names = [c.name for c in drawn]
+        if in_batch:
+            neg, names = x, [c.name for c in targets] + names
+        n = len(names)
         nll_pos = self.nll(mix, pos)  # (B,)
         nll_neg = mixture_nll(
             neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
-            *(t.repeat_interleave(negatives, 0) for t in mix),
-        ).reshape(len(steps), negatives)
+            *(t.repeat_interleave(n, 0) for t in mix),
+        ).reshape(len(steps), n)
+        same = np.array([[name == t.name for name in names] for t in targets])
+        if same_label > 0:
+            own, own_names = self._same_label_negatives(targets, bank, rng, same_label)
+            own_x = self.embed(own)
+            nll_own = mixture_nll(own_x, *(t.repeat_interleave(same_label, 0) for t in mix)).reshape(
+                len(steps), same_label
+            )
+            nll_neg = torch.cat([nll_neg, nll_own], 1)
+            same = np.concatenate(
+                [same, np.array([[o == t.name for o in row] for t, row in zip(targets, own_names)])], 1
+            )
         losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
-        same = np.array([[bank[int(i)].name == f"{s.graph.name}[{s.target_part}]" for i in pick] for s in steps])
         if use == "mean":
-            return losses[~torch.from_numpy(same)].mean()
-        usable = (losses.detach() > 0) & ~torch.from_numpy(same)
+            return losses[~torch.from_numpy(same).to(losses.device)].mean()
+        usable = (losses.detach() > 0) & ~torch.from_numpy(same).to(losses.device)
         if use == "all":
             w = usable.float()
             return (losses * w).sum() / w.sum().clamp_min(1.0)
         # semi-hard: a random negative with non-zero loss when there is one (supp. B)
-        noise = torch.from_numpy(rng.random(losses.shape)).float()
+        noise = torch.from_numpy(rng.random(losses.shape)).float().to(losses.device)
         choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)
         return losses.gather(1, choice[:, None]).mean()

@@ -20,7 +20,39 @@ class TrainConfig:
     semi_hard: str = "all"  # ours: average over every semi-hard negative; supp. B takes "one" per step
     grad_clip: float = 5.0  # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
     how_extra_slots: int = 2  # Sec. 5 augments V_target with random unattached slots: how many is ours
+    # not in the paper: "one" scores one random prefix of V_target's order per where step, weighted by
+    # |V_target| + 1 (an unbiased estimate of the full loss at one encoder pass per step, WhereModule.loss)
+    where_prefixes: str = "all"
+    # not in the paper: the what loss also counts the other steps' target cliques as negatives (WhatModule.loss)
+    what_in_batch: bool = False
+    # not in the paper: per what step, this many extra negatives with the target's part label (WhatModule.loss)
+    what_same_label: int = 0
+    # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
+    val_from: int = 0
     seed: int = 0
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+SCHEDULES = ("default", "class")
+"""``default``: every module with ``TrainConfig()``.  ``class``: ``class_schedule``."""
+
+
+def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
+    """Per module, the settings of ``spsm train --schedule class``: all three modules of a category in
+    about five minutes on two CPU cores (``spsm train`` runs them in two processes of one thread each,
+    the what module in one, where then how in the other).
+
+    Not in the paper (it gives no schedule): the step counts, the rates, the where module's one-prefix
+    loss and the what module's in-batch negatives, chosen by time-to-accuracy runs on toy chairs
+    (``benchmarks/train.py --curve``; one thread, validation metric against CPU seconds).  The paper's
+    numbers stay: Adam, batch 32, 32 random negatives per step.  Validation runs on the last three
+    epochs only (``val_from``), so that it costs little of the budget; the best of them is kept.
+    """
+    base = dict(seed=seed, lr_floor=0.05, val_steps=100, epochs=10, val_from=7)
+    return {
+        "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=140, where_prefixes="one"),
+        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=200, what_in_batch=True),
+        "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=120),
+    }
