@@ -15,11 +15,15 @@ from spsm.train.loop import score_module
 
 @pytest.fixture(scope="module")
 def run():
-    return train_live("how", "chair", steps=12, seed=3, progress=False)
+    threads = torch.get_num_threads()
+    result = train_live("how", "chair", steps=12, seed=3, progress=False)
+    assert torch.get_num_threads() == threads  # the lesson's run gives the kernel its thread count back
+    return result
 
 
 def test_the_run_takes_the_steps_asked_for(run):
     assert len(run.losses) == 12
+    assert 0 < run.seconds < run.total_seconds
     assert len(run.val) == 3 and all(0 <= v <= 100 for v in run.val)
 
 

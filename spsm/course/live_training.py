@@ -10,7 +10,7 @@ bought and how far the short run is from the full one.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +25,15 @@ from ..slots.cache import toy_graphs
 from ..train.config import TrainConfig
 from ..train.loop import METRIC, OBJECTIVES, bank_of, score_module, train_module
 
-LIVE_STEPS = {"where": 120, "what": 210, "how": 300}
-"""Optimisation steps of a lesson's run (not in the paper, which trains to convergence): about 30 s each on
-2 CPU cores; the where step costs the most because its loss scores every prefix of V_target."""
+LIVE_STEPS = {"where": 75, "what": 90, "how": 120}
+"""Optimisation steps of a lesson's run (not in the paper, which trains to convergence): each run, scoring
+included, takes under 45 s on 2 CPU cores."""
+
+LIVE_THREADS = 2  # a lesson's run uses both cores of a 2-core laptop; the notebooks' other cells use one
+
+LIVE_WHERE_PREFIXES = "one"
+"""Not in the paper: the lesson's where run scores one random prefix of V_target per step, weighted by
+|V_target| + 1 (an unbiased estimate of the factorised loss at a third of the cost; ``WhereModule.loss``)."""
 
 LIVE_EPOCHS = 3  # validation points on the curve; the best of them is kept, as ``spsm train`` does
 LIVE_VAL_STEPS = 30  # validation steps per epoch: few, so scoring costs seconds, not the run
@@ -48,6 +54,7 @@ class LiveRun:
     shipped: float  # the shipped checkpoint's module
     test_loss: tuple  # the training loss on the test steps: (before, after, shipped)
     seconds: float  # training time (scoring not counted)
+    total_seconds: float = 0.0  # training and scoring, what the lesson's cell waits for
 
     def summary(self) -> str:
         rows = [(self.metric, (self.before, self.after, self.shipped), "6.1f"), ("test loss", self.test_loss, "6.2f")]
@@ -76,6 +83,7 @@ def train_live(
     steps = LIVE_STEPS[name] if steps is None else int(steps)
     if steps < LIVE_EPOCHS:
         raise ValueError(f"steps={steps} is too few: a run has {LIVE_EPOCHS} epochs of at least one step.")
+    begin = time.perf_counter()
     mc = ModelConfig()
     train, val, test = (toy_graphs(category, s) for s in ("train", "val", "test"))
     eval_steps = test_steps(test) if eval_steps is None else eval_steps
@@ -86,16 +94,29 @@ def train_live(
     torch.manual_seed(seed)  # train_module seeds the same way, so this is the module it starts from
     untrained = build_module(name, mc).eval()
     tc = TrainConfig(
-        epochs=LIVE_EPOCHS, steps_per_epoch=max(1, steps // LIVE_EPOCHS), val_steps=LIVE_VAL_STEPS, lr=lr, seed=seed
+        epochs=LIVE_EPOCHS,
+        steps_per_epoch=max(1, steps // LIVE_EPOCHS),
+        val_steps=LIVE_VAL_STEPS,
+        lr=lr,
+        seed=seed,
+        where_prefixes=LIVE_WHERE_PREFIXES,
     )
-    start = time.perf_counter()
-    module, hist = train_module(name, train, val, mc, tc, progress=progress)
-    seconds = time.perf_counter() - start
-    trio = (untrained, module, shipped.eval())
-    with torch.no_grad():
-        before, after, ship = (score_module(name, m, eval_steps, bank) for m in trio)
-        losses = tuple(test_loss(name, m, eval_steps, bank, tc) for m in trio)
-    return LiveRun(name, category, METRIC[name], module, hist.losses, hist.val, before, after, ship, losses, seconds)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(LIVE_THREADS)
+    try:
+        start = time.perf_counter()
+        module, hist = train_module(name, train, val, mc, tc, progress=progress)
+        seconds = time.perf_counter() - start
+        trio = (untrained, module, shipped.eval())
+        with torch.no_grad():
+            before, after, ship = (score_module(name, m, eval_steps, bank) for m in trio)
+            losses = tuple(test_loss(name, m, eval_steps, bank, replace(tc, where_prefixes="all")) for m in trio)
+    finally:
+        torch.set_num_threads(threads)
+    total = time.perf_counter() - begin
+    return LiveRun(
+        name, category, METRIC[name], module, hist.losses, hist.val, before, after, ship, losses, seconds, total
+    )
 
 
 def test_loss(name: str, module, steps, bank, tc: TrainConfig = TrainConfig(), seed: int = 0) -> float:
