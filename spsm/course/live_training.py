@@ -25,7 +25,7 @@ from ..slots.cache import toy_graphs
 from ..train.config import TrainConfig
 from ..train.loop import METRIC, OBJECTIVES, bank_of, score_module, train_module
 
-LIVE_STEPS = {"where": 75, "what": 90, "how": 120}
+LIVE_STEPS = {"where": 75, "what": 81, "how": 120}
 """Optimisation steps of a lesson's run (not in the paper, which trains to convergence): each run, scoring
 included, takes under 45 s on 2 CPU cores."""
 
