@@ -67,6 +67,7 @@ def test_pyproject_lists_every_code_package_and_maps_the_data_into_the_package()
                 "graphs/chair.npz",
                 "checkpoints/pointnet-category.pt",
                 "checkpoints/chair/modules.pt",
+                "checkpoints/chair/curves_where.png",  # spsm.course.shipped_curves, notebooks 03-05
             ],
             "spsm.notebooks": ["00_tour.ipynb", "sanitize.cfg"],
             "spsm.results": ["table.json"],
