@@ -87,7 +87,7 @@ def add_modules(sub) -> None:
         "--schedule",
         default="default",
         help="default: every module with the flags below; class (not in the paper): each module's own steps "
-        "and rate, all three in about five minutes on two cores (spsm.train.config.class_schedule)",
+        "and rate, a shorter schedule in two processes (spsm.train.config.class_schedule; timed in docs/results.md)",
     )
     sp.add_argument("--epochs", type=int, default=None, help=f"default {defaults.epochs}")
     sp.add_argument(
