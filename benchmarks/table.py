@@ -5,9 +5,11 @@
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/table.py --category lamp --method random   # one row again
     .venv/bin/python benchmarks/table.py --markdown                  # rewrite table.md from table.json
 
-Rows per category: ours, no-symmetry, no-duplicate, random (``spsm.evaluation.rows.evaluate_method``:
-generate ``-n`` shapes with the shipped checkpoint, assemble, score Root, Stab, Fool, FD, Parts, Novel)
-and ground-truth (``ground_truth_row``: the toy test split).  A method the generator does not support
+Rows per category: ours, no-symmetry, no-duplicate, random, consistent-edges
+(``spsm.evaluation.rows.evaluate_method``: generate ``-n`` shapes with the shipped checkpoint, assemble,
+score Root, Stab, Fool, FD, Parts, Novel), held-out-real (``held_out_real_row``: ``-n`` train-split shapes
+scored as if generated, Fool's sanity check) and ground-truth (``ground_truth_row``: the toy test split).
+Every share carries its 95 % Wilson interval.  A method the generator does not support
 yet (``retrieval="random"`` before it lands) is reported as ``{"missing": reason}``, not skipped silently.
 
 Prints one JSON object (category -> method -> row) and merges it into ``benchmarks/results/table.json``
@@ -33,7 +35,7 @@ from spsm.data.atomic import atomic_path
 from spsm.data.toy import CATEGORIES
 from spsm.errors import SpsmError
 from spsm.evaluation.paper import paper_markdown, side_by_side_markdown
-from spsm.evaluation.rows import METHODS, evaluate_method
+from spsm.evaluation.rows import METHODS, evaluate_method, held_out_real_row
 from spsm.evaluation.table import KEYS, ground_truth_row, markdown_table, rounded
 from spsm.generate.model import PretrainedMissing, load_pretrained
 
@@ -56,7 +58,7 @@ def _commit() -> str:
 
 
 COMMIT = _commit()
-ROWS = METHODS + ("ground-truth",)
+ROWS = METHODS + ("held-out-real", "ground-truth")
 
 
 def method_row(category: str, method: str, n: int, seed: int, model, fool: bool) -> dict:
@@ -66,6 +68,9 @@ def method_row(category: str, method: str, n: int, seed: int, model, fool: bool)
         row = ground_truth_row(category, seed=seed)
         return {**rounded(row, 2), "method": method, "seconds": round(time.perf_counter() - t0, 1)}
     t0 = time.perf_counter()
+    if method == "held-out-real":
+        row = held_out_real_row(category, n, seed) if fool else {"method": method, "missing": "run without --no-fool"}
+        return {**rounded(row, 2), "seconds_total": round(time.perf_counter() - t0, 1)}
     try:
         row = evaluate_method(category, method, n, seed, model=model, fool=fool)
     except TypeError as exc:  # GenerationModel.run(..., retrieval="random") not supported yet
@@ -196,7 +201,7 @@ def main(argv=None) -> None:
     for category in categories:
         t0 = time.perf_counter()
         try:
-            model = load_pretrained(category) if set(methods) - {"ground-truth"} else None
+            model = load_pretrained(category) if set(methods) - {"ground-truth", "held-out-real"} else None
         except PretrainedMissing as exc:
             results[category] = {m: {"method": m, "missing": str(exc)} for m in methods if m != "ground-truth"}
             model = None

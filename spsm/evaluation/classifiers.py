@@ -254,6 +254,9 @@ def load_category_classifier(path=None) -> Classifier:
     return Classifier.load(path, "pointnet-category")
 
 
+BALANCES = ("counts", "weights")
+
+
 def train_realism_classifier(
     real_shapes,
     generated_shapes,
@@ -261,13 +264,26 @@ def train_realism_classifier(
     val_real=None,
     val_generated=None,
     progress: bool = True,
+    balance: str = "counts",
 ) -> Classifier:
     """A real-vs-generated PointNet for one category (class 0 "real", 1 "generated").
 
     ``real_shapes``: dataset shapes (normally the category's train split); ``generated_shapes``:
-    generator output not used for evaluation.  Optional validation lists pick the best epoch.
+    generator output.  Optional validation lists pick the best epoch.
+
+    ``balance`` (not in the paper, which does not say how many shapes of each class the PointNet sees):
+    ``"counts"`` draws as many real shapes (seeded by ``config.seed``) as there are generated ones;
+    ``"weights"`` keeps every real shape and balances the classes by loss weights only.  With 32
+    generated shapes against 400 real ones the weighted classifier learns the 32 by heart and calls every
+    unseen shape real, so Fool is 0 whatever the generator, and also when the "generated" shapes are
+    held-out dataset shapes; with equal counts that sanity check scores near 50.
     """
+    if balance not in BALANCES:
+        raise SpsmError(f"balance must be one of {', '.join(BALANCES)}; got {balance!r}.")
     real, fake = as_eval_shapes(real_shapes), as_eval_shapes(generated_shapes)
+    if balance == "counts" and len(real) > len(fake):
+        keep = np.sort(np.random.default_rng(config.seed).choice(len(real), len(fake), replace=False))
+        real = [real[k] for k in keep]
     n = config.points * 2
     x = np.concatenate([point_clouds(real, n, config.seed), point_clouds(fake, n, config.seed + 500_000)])
     y = np.array([REAL] * len(real) + [GENERATED] * len(fake))
@@ -278,4 +294,6 @@ def train_realism_classifier(
             [point_clouds(vr, config.points, config.seed + 1), point_clouds(vg, config.points, config.seed + 500_001)]
         )
         yv = np.array([REAL] * len(vr) + [GENERATED] * len(vg))
-    return fit_pointnet(x, y, ["real", "generated"], config, xv, yv, "pointnet-realism", progress, "realism PointNet")
+    model = fit_pointnet(x, y, ["real", "generated"], config, xv, yv, "pointnet-realism", progress, "realism PointNet")
+    model.info.update(balance=balance, trained_on={"real": len(real), "generated": len(fake)})
+    return model

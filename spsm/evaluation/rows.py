@@ -10,13 +10,18 @@ Methods:
                    admissible edges that lay out best (``spsm/generate/consistency.py``)
 
 Fool (Sec. 7) needs a real-vs-generated classifier per category.  Ours is trained here, on the
-category's train split (real) against the generated shapes being scored; Fool is then the share of
-the held-out *test* split it labels "generated", so no shape it is scored on was seen in training.
+generated shapes being scored against as many shapes drawn from the category's train split (real);
+Fool is then the share of the held-out *test* split it labels "generated", so no shape it is scored on
+was seen in training.  ``held_out_real_row`` is the protocol's sanity check (not in the paper): the
+"generated" shapes are train-split shapes the classifier is not shown as real, which no classifier can
+tell from real ones, so its Fool is about 50.
 """
 
 from __future__ import annotations
 
 import time
+
+import numpy as np
 
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
@@ -27,6 +32,11 @@ METHODS = ("ours", "no-symmetry", "no-duplicate", "random", "consistent-edges")
 
 REALISM = PointNetConfig(epochs=10)
 """Not in the paper: the real-vs-generated PointNet trains for 10 epochs (about 30 s on a toy category)."""
+
+REALISM_BALANCE = "counts"
+"""Not in the paper: the real-vs-generated PointNet sees as many real shapes as generated ones
+(``train_realism_classifier``'s ``balance``); with every real shape and loss weights, Fool is 0 for every
+row, the held-out real shapes of ``held_out_real_row`` included."""
 
 
 def method_options(method: str) -> dict:
@@ -50,6 +60,7 @@ def evaluate_method(
     model=None,
     fool: bool = True,
     progress: bool = False,
+    balance: str = REALISM_BALANCE,
 ) -> dict:
     """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
 
@@ -68,7 +79,9 @@ def evaluate_method(
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
     realism = None
     if fool and len(report.shapes) > 1:
-        realism = train_realism_classifier(load_toy(category, "train"), report.shapes, REALISM, progress=progress)
+        realism = train_realism_classifier(
+            load_toy(category, "train"), report.shapes, REALISM, progress=progress, balance=balance
+        )
     row = evaluate_shapes(category, report.shapes, realism=realism, seed=seed, progress=progress)
     return {
         **row,
@@ -78,3 +91,25 @@ def evaluate_method(
         "rejected": report.rejected,
         "generate_s": round(generate_s, 1),
     }
+
+
+def held_out_real_row(category: str, n: int = 50, seed: int = 0, balance: str = REALISM_BALANCE, progress=False):
+    """The Table 1 row of ``n`` dataset shapes scored as if generated: Fool's sanity check.
+
+    ``2n`` distinct train-split shapes are drawn: the first ``n`` play the generated shapes, the realism
+    PointNet is trained on them against the other ``n`` (and, with ``balance="weights"``, every other
+    train shape) exactly as for a method's row, and Fool is read on the test split.  No classifier can tell
+    the two halves apart, so a protocol that can tell generators apart gives this row about 50.
+    """
+    check_category(category)
+    train = load_toy(category, "train")
+    if not 2 <= n <= len(train) // 2:
+        raise SpsmError(
+            f"held-out real row: n must lie in [2, {len(train) // 2}] (half the {category} train split); got {n}."
+        )
+    order = np.random.default_rng(seed).permutation(len(train))
+    picked = [train[k] for k in np.sort(order[:n])]
+    others = [train[k] for k in np.sort(order[n:] if balance == "weights" else order[n : 2 * n])]
+    realism = train_realism_classifier(others, picked, REALISM, progress=progress, balance=balance)
+    row = evaluate_shapes(category, picked, realism=realism, seed=seed, progress=progress)
+    return {**row, "method": "held-out-real"}

@@ -14,12 +14,14 @@ import numpy as np
 from ..data.toy_io import check_category, load_toy
 from .classifiers import Classifier, load_category_classifier
 from .frechet import frechet_distance
+from .intervals import share_interval
 from .novelty import multi_source, novelty
 from .root import RootConfig, root_check
 from .shapes import as_eval_shapes
 from .stability import StabilityConfig, stability_checks
 
 KEYS = ("root", "stab", "fool", "fd", "parts", "novel")
+SHARES = ("root", "stab", "fool", "novel")  # the columns that are shares of shapes, with a 95 % interval
 
 
 def _training_graphs(category: str):
@@ -61,7 +63,8 @@ def evaluate_shapes(
     - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``).
 
     Returns ``root, stab, fool, fd, parts, novel`` plus ``multi_source`` (% using parts of two or more
-    source shapes), ``shapes``, ``stab_failures`` (reason -> count) and ``seconds``.
+    source shapes), ``shapes``, ``stab_failures`` (reason -> count), ``seconds`` and ``intervals``: the
+    95 % Wilson interval ``[low, high]`` of each share (Fool's over the shapes it classifies).
     """
     check_category(category)
     start = time.perf_counter()
@@ -71,11 +74,11 @@ def evaluate_shapes(
     stabs = stability_checks(items, stability, root, rooted=[r.rooted for r in roots], progress=progress)
     classifier = load_category_classifier() if classifier is None else classifier
     fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed)) if len(items) > 1 else None
-    fool = None
+    fool, fooled = None, ref if fool_shapes is None else as_eval_shapes(fool_shapes)
     if realism is not None:
-        fool = realism.fool(ref if fool_shapes is None else fool_shapes, seed)
+        fool = realism.fool(fooled, seed)
     failures = Counter(s.reason for s in stabs if not s.stable)
-    return {
+    row = {
         "root": 100.0 * float(np.mean([r.rooted for r in roots])),
         "stab": 100.0 * float(np.mean([s.stable for s in stabs])),
         "fool": fool,
@@ -87,6 +90,9 @@ def evaluate_shapes(
         "stab_failures": dict(sorted(failures.items())),
         "seconds": round(time.perf_counter() - start, 1),
     }
+    counts = {"root": len(items), "stab": len(items), "fool": len(fooled), "novel": len(items)}
+    row["intervals"] = {k: list(share_interval(row[k], counts[k])) for k in SHARES if row[k] is not None}
+    return row
 
 
 def ground_truth_row(
@@ -110,17 +116,35 @@ def ground_truth_row(
 
 
 def rounded(row: dict, digits: int = 1) -> dict:
-    """The row with its floats rounded, for printing and JSON."""
-    return {k: (round(v, digits) if isinstance(v, float) else v) for k, v in row.items()}
+    """The row with its floats rounded (its intervals' bounds too), for printing and JSON."""
+
+    def r(v):
+        if isinstance(v, float):
+            return round(v, digits)
+        return (
+            {k: r(x) for k, x in v.items()} if isinstance(v, dict) else [r(x) for x in v] if isinstance(v, list) else v
+        )
+
+    return {k: r(v) for k, v in row.items()}
+
+
+def cell(row: dict, key: str) -> str:
+    """One Table 1 cell: the value, and for a share its 95 % interval when the row has one."""
+    value = row.get(key)
+    if value is None:
+        return "-"
+    bounds = row.get("intervals", {}).get(key)
+    return f"{value:.1f}" if bounds is None else f"{value:.1f} ({bounds[0]:.0f}–{bounds[1]:.0f})"
 
 
 def markdown_table(rows: dict) -> str:
-    """{(category, method): row} as a Markdown table in the paper's column order."""
+    """{(category, method): row} as a Markdown table in the paper's column order; a share's cell holds its
+    95 % interval in parentheses when the row has one."""
     lines = [
         "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel |",
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for (category, method), row in rows.items():
-        cells = ["-" if row.get(k) is None else f"{row[k]:.1f}" for k in KEYS]
+        cells = [cell(row, k) for k in KEYS]
         lines.append(f"| {category} | {method} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
