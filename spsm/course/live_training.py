@@ -1,8 +1,8 @@
 """A module trained from scratch inside a lesson: its loss curve and its Sec. 7 metric before, after and shipped.
 
 ``train_live("where")`` runs the same training loop as ``spsm train`` (teacher forcing, Adam, batch 32;
-``spsm.train.loop.train_module``) for a few hundred steps instead of 1500, sized so that each module's run
-takes under a minute on 2 CPU cores.  It scores the freshly initialised module (the weights training starts
+``spsm.train.loop.train_module``) for 75 to 120 steps instead of thousands, sized so that each module's run
+takes under a minute on one CPU core.  It scores the freshly initialised module (the weights training starts
 from), the trained one and the shipped checkpoint on the same test steps, so a student sees what the steps
 bought and how far the short run is from the full one.
 """
@@ -27,9 +27,12 @@ from ..train.loop import METRIC, OBJECTIVES, bank_of, score_module, train_module
 
 LIVE_STEPS = {"where": 75, "what": 81, "how": 120}
 """Optimisation steps of a lesson's run (not in the paper, which trains to convergence): each run, scoring
-included, takes under 45 s on 2 CPU cores."""
+included, takes about 25 s on one CPU core."""
 
-LIVE_THREADS = 2  # a lesson's run uses both cores of a 2-core laptop; the notebooks' other cells use one
+LIVE_THREADS = 1
+"""One thread, as the notebooks' other cells: the same floating-point order wherever the lesson runs, and no
+slowdown beside another job (two OpenMP threads on a busy 2-core machine wait on each other at every
+parallel region: a 40 s run took 300 s)."""
 
 LIVE_WHERE_PREFIXES = "one"
 """Not in the paper: the lesson's where run scores one random prefix of V_target per step, weighted by
