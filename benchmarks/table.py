@@ -59,6 +59,7 @@ def _commit() -> str:
 
 COMMIT = _commit()
 ROWS = METHODS + ("held-out-real", "ground-truth")
+NOT_IN_PAPER = ("random", "consistent-edges", "held-out-real")  # rows of ours: a baseline, an option, a sanity check
 
 
 def method_row(category: str, method: str, n: int, seed: int, model, fool: bool) -> dict:
@@ -120,7 +121,8 @@ def write_markdown(merged: dict, path: Path) -> None:
             if "missing" in row:
                 missing.append(f"- {category} / {method}: not computed ({row['missing']}).")
             else:  # shapes scored: chair and storage may have fewer (slow generation)
-                rows[(category, f"{method} (n={row.get('shapes')})")] = row
+                label = f"{method} (n={row.get('shapes')}" + (", not in the paper)" if method in NOT_IN_PAPER else ")")
+                rows[(category, label)] = row
     for category, methods in table.items():
         missing += [
             f"- {category} / {m}: not run yet (run it with `--category {category} --method {m}`)."

@@ -141,7 +141,7 @@ def markdown_table(rows: dict) -> str:
     """{(category, method): row} as a Markdown table in the paper's column order; a share's cell holds its
     95 % interval in parentheses when the row has one."""
     lines = [
-        "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel |",
+        "| Category | Method | Root ↑ | Stab ↑ | Fool ↑ | FD ↓ | Parts | Novel (not in the paper) |",
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for (category, method), row in rows.items():
