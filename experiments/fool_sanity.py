@@ -32,9 +32,9 @@ def main(argv=None) -> dict:
     for n, seed in ((32, 0), (64, 1)):
         per_epoch = -(-2 * n // default.batch)  # batches of 2n clouds
         for epochs in (default.epochs, max(1, round(args.steps / per_epoch))):
-            rows.REALISM = PointNetConfig(epochs=epochs)
+            config = PointNetConfig(epochs=epochs)
             for category in ("chair", "table", "lamp"):
-                r = rows.held_out_real_row(category, n, seed)
+                r = rows.held_out_real_row(category, n, seed, config=config)
                 out["rows"].append(
                     {
                         "category": category,
@@ -46,7 +46,6 @@ def main(argv=None) -> dict:
                         "interval": [round(v, 1) for v in r["intervals"]["fool"]],
                     }
                 )
-    rows.REALISM = default
     return finish(out, args.out)
 
 

@@ -273,10 +273,10 @@ def train_realism_classifier(
 
     ``balance`` (not in the paper, which does not say how many shapes of each class the PointNet sees):
     ``"counts"`` draws as many real shapes (seeded by ``config.seed``) as there are generated ones;
-    ``"weights"`` keeps every real shape and balances the classes by loss weights only.  With 32
-    generated shapes against 400 real ones the weighted classifier learns the 32 by heart and calls every
-    unseen shape real, so Fool is 0 whatever the generator, and also when the "generated" shapes are
-    held-out dataset shapes; with equal counts that sanity check scores near 50.
+    ``"weights"`` keeps every real shape and balances the classes by loss weights only.  With 64
+    "generated" shapes that are in fact dataset shapes, against the other 336 real ones, the weighted
+    classifier calls 0-29 % of the test shapes generated (chair, table; two seeds), with equal counts 47-74 %
+    (``rows.held_out_real_row``; ``docs/results.md``).
     """
     if balance not in BALANCES:
         raise SpsmError(f"balance must be one of {', '.join(BALANCES)}; got {balance!r}.")

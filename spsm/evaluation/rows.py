@@ -14,7 +14,7 @@ generated shapes being scored against as many shapes drawn from the category's t
 Fool is then the share of the held-out *test* split it labels "generated", so no shape it is scored on
 was seen in training.  ``held_out_real_row`` is the protocol's sanity check (not in the paper): the
 "generated" shapes are train-split shapes the classifier is not shown as real, which no classifier can
-tell from real ones, so its Fool is about 50.
+tell from real ones, so a sound protocol gives it a Fool near 50.
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ REALISM = PointNetConfig(epochs=10)
 
 REALISM_BALANCE = "counts"
 """Not in the paper: the real-vs-generated PointNet sees as many real shapes as generated ones
-(``train_realism_classifier``'s ``balance``); with every real shape and loss weights, Fool is 0 for every
-row, the held-out real shapes of ``held_out_real_row`` included."""
+(``train_realism_classifier``'s ``balance``); with every real shape and loss weights it calls even the
+dataset shapes of ``held_out_real_row`` real (Fool 0-29 on 64 shapes, against 47-74 with equal counts)."""
 
 
 def method_options(method: str) -> dict:
@@ -93,13 +93,21 @@ def evaluate_method(
     }
 
 
-def held_out_real_row(category: str, n: int = 50, seed: int = 0, balance: str = REALISM_BALANCE, progress=False):
+def held_out_real_row(
+    category: str,
+    n: int = 50,
+    seed: int = 0,
+    balance: str = REALISM_BALANCE,
+    progress: bool = False,
+    config: PointNetConfig = REALISM,
+):
     """The Table 1 row of ``n`` dataset shapes scored as if generated: Fool's sanity check.
 
     ``2n`` distinct train-split shapes are drawn: the first ``n`` play the generated shapes, the realism
     PointNet is trained on them against the other ``n`` (and, with ``balance="weights"``, every other
     train shape) exactly as for a method's row, and Fool is read on the test split.  No classifier can tell
-    the two halves apart, so a protocol that can tell generators apart gives this row about 50.
+    the two halves apart, so a sound protocol gives this row about 50.  ``config``: the realism PointNet's
+    (default ``REALISM``, as every method's row).
     """
     check_category(category)
     train = load_toy(category, "train")
@@ -110,6 +118,6 @@ def held_out_real_row(category: str, n: int = 50, seed: int = 0, balance: str = 
     order = np.random.default_rng(seed).permutation(len(train))
     picked = [train[k] for k in np.sort(order[:n])]
     others = [train[k] for k in np.sort(order[n:] if balance == "weights" else order[n : 2 * n])]
-    realism = train_realism_classifier(others, picked, REALISM, progress=progress, balance=balance)
+    realism = train_realism_classifier(others, picked, config, progress=progress, balance=balance)
     row = evaluate_shapes(category, picked, realism=realism, seed=seed, progress=progress)
     return {**row, "method": "held-out-real"}

@@ -90,8 +90,10 @@ def evaluate_shapes(
         "stab_failures": dict(sorted(failures.items())),
         "seconds": round(time.perf_counter() - start, 1),
     }
-    counts = {"root": len(items), "stab": len(items), "fool": len(fooled), "novel": len(items)}
-    row["intervals"] = {k: list(share_interval(row[k], counts[k])) for k in SHARES if row[k] is not None}
+    trials = {"fool": len(fooled)}  # every other share is over the scored shapes
+    row["intervals"] = {
+        k: list(share_interval(row[k], trials.get(k, len(items)))) for k in SHARES if row[k] is not None
+    }
     return row
 
 
@@ -121,9 +123,11 @@ def rounded(row: dict, digits: int = 1) -> dict:
     def r(v):
         if isinstance(v, float):
             return round(v, digits)
-        return (
-            {k: r(x) for k, x in v.items()} if isinstance(v, dict) else [r(x) for x in v] if isinstance(v, list) else v
-        )
+        if isinstance(v, dict):
+            return {k: r(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [r(x) for x in v]
+        return v
 
     return {k: r(v) for k, v in row.items()}
 

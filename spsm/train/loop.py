@@ -102,7 +102,7 @@ def train_module(
 
     ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
     its own validation score is the one to beat, so a resumed module never comes back worse on validation.
-    The run is reproducible bit for bit with any number of threads (``deterministic_algorithms``).
+    At a given number of threads the run is reproducible bit for bit (``deterministic_algorithms``).
     """
     with deterministic_algorithms():
         return _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from)
