@@ -1,13 +1,21 @@
 """95 % Wilson intervals of Table 1's shares, and the balanced real-vs-generated protocol behind Fool."""
 
 import math
+from dataclasses import replace
 
 import pytest
 import torch
 
 import spsm
 from spsm.errors import SpsmError
-from spsm.evaluation import PointNetConfig, markdown_table, rounded, train_realism_classifier
+from spsm.evaluation import (
+    PointNetConfig,
+    evaluate_shapes,
+    markdown_table,
+    rounded,
+    train_realism_classifier,
+    train_realism_classifiers,
+)
 from spsm.evaluation.intervals import share_interval, wilson
 
 
@@ -69,10 +77,39 @@ def test_the_held_out_real_row_scores_dataset_shapes_as_if_generated():
     from spsm.evaluation.rows import held_out_real_row
 
     torch.set_num_threads(1)
-    row = held_out_real_row("table", n=6, seed=1)
+    row = held_out_real_row("table", n=6, seed=1, config=SMALL, classifiers=2)
     assert row["method"] == "held-out-real" and row["shapes"] == 6
     assert row["root"] == 100.0 and row["novel"] == 0.0  # dataset shapes: rooted, structures all seen in training
     low, high = row["intervals"]["fool"]
     assert low <= row["fool"] <= high and high - low < 25  # Fool is read on the 100 test shapes, not on the 6
+    assert row["fool"] == pytest.approx(sum(row["fool_by_classifier"]) / 2, abs=0.01)
     with pytest.raises(SpsmError, match=r"n must lie in \[2, 200\]"):
         held_out_real_row("table", n=1000)
+
+
+def test_a_step_budget_trains_that_many_steps_whatever_the_number_of_clouds():
+    torch.set_num_threads(1)
+    real, fake = spsm.load_toy("chair", "val"), spsm.load_toy("table", "val")
+    budget = replace(SMALL, steps=5)  # batches of 8 clouds
+    for n in (6, 12):  # 12 and 24 clouds: 2 and 3 batches per pass
+        c = train_realism_classifier(real[:n], fake[:n], budget, progress=False)
+        assert c.info["steps"] == 5 and len(c.info["history"]) == -(-5 // -(-2 * n // 8))
+    assert (
+        train_realism_classifier(real[:6], fake[:6], SMALL, progress=False).info["steps"] == 3 * 2
+    )  # epochs x batches
+
+
+def test_fool_averages_several_classifiers_of_successive_seeds():
+    torch.set_num_threads(1)
+    real, fake = spsm.load_toy("chair", "val")[:24], spsm.load_toy("table", "val")[:6]
+    judges = train_realism_classifiers(real, fake, SMALL, 3)
+    assert [j.config.seed for j in judges] == [0, 1, 2]
+    test = spsm.load_toy("chair", "test")[:10] + spsm.load_toy("table", "test")[:10]
+    each = [j.fool(test) for j in judges]
+    row = evaluate_shapes("chair", spsm.load_toy("chair", "test")[:3], reference=test, realism=judges)
+    assert row["fool"] == pytest.approx(sum(each) / 3) and row["fool_by_classifier"] == [round(f, 2) for f in each]
+    assert row["intervals"]["fool"] == pytest.approx(list(share_interval(row["fool"], 3 * len(test))))
+    single = evaluate_shapes("chair", spsm.load_toy("chair", "test")[:3], reference=test, realism=judges[0])
+    assert single["fool"] == each[0] and "fool_by_classifier" not in single
+    with pytest.raises(SpsmError, match="at least one realism classifier"):
+        train_realism_classifiers(real, fake, SMALL, 0)

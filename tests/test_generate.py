@@ -152,9 +152,21 @@ def test_sampling_with_different_seeds_gives_different_graphs(trained):
     assert len(maps) == 1
 
 
-def test_no_duplicate_option(trained):
-    model, _ = trained
-    for r in attempts_of(model, 8, seed=2, duplicates=False):
+def test_no_duplicate_options():
+    """On the shipped storage checkpoint, whose MAP shapes join parts of one source now and then."""
+    torch.set_num_threads(1)
+    model = load_pretrained("storage")
+    attached_same_source = 0
+    for r in attempts_of(model, 8, seed=2):  # duplicates allowed: the check below can see them
+        names = [model.bank.source_name(e) for e in r.builder.part_bank]
+        part = r.builder._slot_part
+        attached_same_source += sum(names[part[a]] == names[part[b]] for a, b in r.builder.contact_edges)
+    assert attached_same_source > 0
+    for r in attempts_of(model, 8, seed=2, duplicates=False):  # Fig. 8d: none attached to each other
+        names = [model.bank.source_name(e) for e in r.builder.part_bank]
+        part = r.builder._slot_part
+        assert all(names[part[a]] != names[part[b]] for a, b in r.builder.contact_edges)
+    for r in attempts_of(model, 8, seed=2, duplicates=False, duplicate_scope="anywhere"):
         names = [model.bank.source_name(e) for e in r.builder.part_bank]
         assert len(set(names)) == len(names)
 

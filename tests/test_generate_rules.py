@@ -131,8 +131,9 @@ def nll_table(values, default=1000.0):
     return lambda graph, v: out.copy()
 
 
-def attempt(scorer, start, symmetry=True, duplicates=True, outliers=None, points_of=None):
-    a = Attempt(BANK, outliers or AcceptAll(), points_of, GenerationOptions(symmetry=symmetry, duplicates=duplicates))
+def attempt(scorer, start, symmetry=True, duplicates=True, outliers=None, points_of=None, **options):
+    opts = GenerationOptions(symmetry=symmetry, duplicates=duplicates, **options)
+    a = Attempt(BANK, outliers or AcceptAll(), points_of, opts)
     return run_attempt(scorer, a, np.random.default_rng(0), start)
 
 
@@ -248,12 +249,45 @@ def test_how_module_skipped_when_both_sides_have_one_slot():
     assert all(p == 1.0 for s in res.trace.steps for _, _, p in s.edges)
 
 
-def test_no_duplicate_excludes_the_source_shapes_already_used():
+def test_no_duplicate_anywhere_excludes_the_source_shapes_already_used():
     table = nll_table({1: 0.0, 2: 0.0, 3: 5.0})
-    res = attempt(Scripted(first_free_where(), table), start=0, duplicates=False)
+    res = attempt(Scripted(first_free_where(), table), start=0, duplicates=False, duplicate_scope="anywhere")
     sources = [BANK.source_name(e) for e in res.builder.part_bank]
     assert len(set(sources)) == len(sources)
     assert res.trace.steps[0].pool == len(BANK) - 3  # the star's three parts are out
+
+
+def test_no_duplicate_bans_only_parts_of_one_source_attached_to_each_other():
+    # hub (entry 5) has two free slots; its own parts (6, 7) score well but are banned at both of them;
+    # the rod's ends (3, 4) score best.  Fig. 8d's rule lets the second rod end join the hub too (it
+    # touches the hub, not the first rod end); the stricter "anywhere" reading bans the rod there.
+    table = nll_table({3: 0.0, 4: 0.0, 6: 1.0, 7: 1.0, 11: 2.0})
+    paper = attempt(Scripted(first_free_where(), table), start=5, duplicates=False)
+    strict = attempt(Scripted(first_free_where(), table), start=5, duplicates=False, duplicate_scope="anywhere")
+    assert [BANK.source_name(e) for e in paper.builder.part_bank] == ["hub", "rod", "rod"]
+    assert [BANK.source_name(e) for e in strict.builder.part_bank] == ["hub", "rod", "link"]
+    assert paper.trace.steps[0].pool == strict.trace.steps[0].pool == len(BANK) - 3  # the hub's three parts
+    assert paper.trace.steps[1].pool == len(BANK) - 3 and strict.trace.steps[1].pool == len(BANK) - 5
+    with pytest.raises(ValueError, match="duplicate_scope"):
+        GenerationOptions(duplicate_scope="nowhere")
+
+
+def test_rule_3_wide_window_for_every_candidate_or_symmetric_ones_only():
+    # the seat's first slot held a leg of a symmetry group, so rule 3's margin is 100.  The hub (entry 5,
+    # NLL 0) fails rule 2; the hub's part a (entry 6, NLL 70, in no symmetry group) lies beyond 60:
+    # "all" tries it, "symmetric" (the official code's reading) keeps only symmetric candidates there.
+    def how(graph, v, cands):
+        return [np.full((len(v), BANK.num_slots[c]), 0.01 if c == 5 else 1.0) for c in cands]
+
+    table = nll_table({5: 0.0, 6: 70.0})
+    wide = attempt(Scripted(first_free_where(), table, how), start=0)
+    narrow = attempt(Scripted(first_free_where(), table, how), start=0, wide_window="symmetric")
+    assert wide.trace.steps[0].symmetric and wide.trace.steps[0].margin == 100
+    assert wide.trace.steps[0].chosen == 6
+    assert narrow.trace.steps[0].chosen is None and narrow.trace.end == rules.ALL_CANDIDATES_REJECTED
+    assert [c.entry for c in narrow.trace.steps[0].candidates if c.evaluated] == [5]
+    with pytest.raises(ValueError, match="wide_window"):
+        GenerationOptions(wide_window="some")
 
 
 def test_symmetric_siblings_come_first():

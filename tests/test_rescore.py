@@ -11,6 +11,7 @@ import pytest
 import spsm
 from spsm.errors import SpsmError
 from spsm.generate import rules
+from spsm.generate.loop import GenerationOptions
 from spsm.generate.rescore import (
     KEPT,
     NOT_TRIED,
@@ -24,9 +25,9 @@ from spsm.generate.rescore import (
 
 
 @functools.cache
-def _run():
+def _run(**options):
     model = spsm.load_pretrained("table")
-    return model, model.run(n=4, seed=0, assemble=False)
+    return model, model.run(n=4, seed=0, assemble=False, **options)
 
 
 @functools.cache
@@ -42,15 +43,16 @@ def _toy(nlls, slots, probs, num_targets=2, margin=60.0) -> StepCandidates:
     return StepCandidates(0, num_targets, False, margin, float(min(nlls)), len(cands), 300.0, cands)
 
 
-def test_at_the_steps_own_constants_every_step_of_a_run_comes_out_as_the_trace_says():
-    model, report = _run()
+@pytest.mark.parametrize("options", [{}, {"wide_window": "symmetric", "how_decoys": 1}])
+def test_at_the_steps_own_constants_every_step_of_a_run_comes_out_as_the_trace_says(options):
+    model, report = _run(**options)
     traces = [s.trace for s in report.shapes] + report.rejected_traces
     checked = 0
     for trace in traces:
         for k, st in enumerate(trace.steps):
             if not st.v_target:
                 continue
-            cands = step_candidates(model, trace, k)
+            cands = step_candidates(model, trace, k, options=GenerationOptions(**options))
             o = reapply_rules(cands)
             kept = None if o.kept is None else cands.candidates[o.kept].entry
             assert (kept, o.tried, o.rejected, o.window) == (st.chosen, st.tried, st.rejected, st.window), (trace, k)

@@ -57,7 +57,10 @@ def cmd_generate(args) -> dict:
             progress=not args.quiet,
             sample=args.sample,
             symmetry=not args.no_symmetry,
-            duplicates=not args.no_duplicate,
+            duplicates=not (args.no_duplicate or args.no_duplicate_anywhere),
+            duplicate_scope="anywhere" if args.no_duplicate_anywhere else "attached",
+            wide_window=args.wide_window,
+            how_decoys=args.how_decoys,
             assemble=not args.no_assemble,
             consistent_edges=args.consistent_edges,
             max_attempts=args.max_attempts,
@@ -119,7 +122,28 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument("--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png")
     sp.add_argument("--sample", action="store_true", help="sample the modules instead of MAP inference")
     sp.add_argument("--no-symmetry", action="store_true", help="no symmetry-aware re-ranking (Sec. 5)")
-    sp.add_argument("--no-duplicate", action="store_true", help="never two parts from one source shape")
+    sp.add_argument(
+        "--no-duplicate", action="store_true", help="no two parts of one source shape attached to each other (Fig. 8d)"
+    )
+    sp.add_argument(
+        "--no-duplicate-anywhere",
+        action="store_true",
+        help="not in the paper: no two parts of one source shape anywhere in the shape",
+    )
+    sp.add_argument(
+        "--wide-window",
+        choices=("all", "symmetric"),
+        default="all",
+        help="rule 3's margin of 100 with symmetry (supp. C) applies to every candidate (all, default) or to "
+        "symmetric candidates only (symmetric, the official code's reading)",
+    )
+    sp.add_argument(
+        "--how-decoys",
+        type=int,
+        default=0,
+        help="not in the paper: the how module sees this many random unattached slots highlighted beside "
+        "V_target, as in its training (default 0)",
+    )
     sp.add_argument(
         "--consistent-edges",
         action="store_true",
@@ -147,7 +171,8 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--method",
         default="ours",
-        help="ours (default), no-symmetry, no-duplicate, random or consistent-edges (not in the paper)",
+        help="ours (default), no-symmetry, no-duplicate, random, or, not in the paper, no-duplicate-anywhere "
+        "and consistent-edges",
     )
     sp.add_argument("--no-fool", action="store_true", help="skip training the real-vs-generated PointNet (fool = null)")
     sp.add_argument(

@@ -68,10 +68,18 @@ def cmd_eval_modules(args) -> dict:
     from ..train.workflow import evaluate_checkpoint
 
     check_positive(eval_steps=args.eval_steps)
+    if args.how_decoys < 0:
+        raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
     return per_category(
         args.category,
         lambda category: evaluate_checkpoint(
-            category, args.checkpoints, args.eval_steps, args.seed, data=args.data, device=args.device
+            category,
+            args.checkpoints,
+            args.eval_steps,
+            args.seed,
+            data=args.data,
+            device=args.device,
+            how_decoys=args.how_decoys,
         ),
     )
 
@@ -133,6 +141,13 @@ def add_modules(sub) -> None:
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS)
     sp.add_argument(
         "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
+    )
+    sp.add_argument(
+        "--how-decoys",
+        type=int,
+        default=0,
+        help="not in the paper: the how module sees this many random unattached slots highlighted beside "
+        "V_target, as in its training (default 0, the paper's test input)",
     )
     sp.add_argument("--data", default=None)
     add_device(sp)

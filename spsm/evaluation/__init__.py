@@ -15,6 +15,7 @@ from .classifiers import (
     load_category_classifier,
     train_category_classifier,
     train_realism_classifier,
+    train_realism_classifiers,
     write_category_classifier,
 )
 from .frechet import frechet_distance
@@ -58,5 +59,6 @@ __all__ = [
     "structure_key",
     "train_category_classifier",
     "train_realism_classifier",
+    "train_realism_classifiers",
     "write_category_classifier",
 ]

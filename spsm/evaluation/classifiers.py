@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import copy
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +44,7 @@ class PointNetConfig:
     widths: tuple = (32, 64, 128)
     feature: int = 64  # width of the penultimate layer (FD's features)
     epochs: int = 20
+    steps: int | None = None  # when set: this many optimisation steps instead of ``epochs`` passes
     batch: int = 32
     lr: float = 1e-3
     scale_jitter: float = 0.1  # training augmentation: per-axis scale in [1 - s, 1 + s]
@@ -152,7 +153,9 @@ def fit_pointnet(
     """Train a PointNet on (M, P, 3) clouds, P >= ``config.points``; keep the best validation epoch
     (highest accuracy, then lowest loss).
 
-    Classes are balanced by loss weights.  Without validation clouds the last epoch is kept.
+    Classes are balanced by loss weights.  Without validation clouds the last epoch is kept.  With
+    ``config.steps`` set, training stops after that many optimisation steps (a pass may end early), so
+    the training a classifier gets does not depend on how many clouds it has.
     Deterministic for a given ``config.seed`` (call ``torch.set_num_threads(1)`` for bit-identical runs).
     """
     torch.manual_seed(config.seed)
@@ -168,10 +171,14 @@ def fit_pointnet(
         yv = torch.from_numpy(np.asarray(val_labels, np.int64))
     best, best_score, best_acc, best_epoch, history = None, None, float("nan"), 0, []
     start = time.perf_counter()
-    bar = tqdm(range(config.epochs), desc=desc, disable=not progress)
+    per_epoch = -(-len(x_all) // config.batch)
+    epochs = config.epochs if config.steps is None else -(-config.steps // per_epoch)
+    budget = epochs * per_epoch if config.steps is None else config.steps
+    bar = tqdm(range(epochs), desc=desc, disable=not progress)
     for epoch in bar:
         model.train()
         order = torch.randperm(len(x_all), generator=gen)
+        order = order[: min(len(order), (budget - epoch * per_epoch) * config.batch)]  # the last pass may be short
         total = 0.0
         for i in range(0, len(order), config.batch):
             b = order[i : i + config.batch]
@@ -203,7 +210,12 @@ def fit_pointnet(
     model.load_state_dict(best)
     # what is shipped is fp16: use the fp16-rounded weights from here on, so reported figures are the file's
     model.load_state_dict({k: v.half().float() for k, v in model.state_dict().items()})
-    info = {"best_epoch": best_epoch, "seconds": round(time.perf_counter() - start, 1), "history": history}
+    info = {
+        "best_epoch": best_epoch,
+        "steps": budget,
+        "seconds": round(time.perf_counter() - start, 1),
+        "history": history,
+    }
     if val_clouds is not None:
         info["val_accuracy"] = round(best_acc, 2)
     return Classifier(model, classes, config, kind, info)
@@ -297,3 +309,19 @@ def train_realism_classifier(
     model = fit_pointnet(x, y, ["real", "generated"], config, xv, yv, "pointnet-realism", progress, "realism PointNet")
     model.info.update(balance=balance, trained_on={"real": len(real), "generated": len(fake)})
     return model
+
+
+def train_realism_classifiers(
+    real_shapes, generated_shapes, config: PointNetConfig, count: int, progress: bool = False, balance: str = "counts"
+) -> list[Classifier]:
+    """``count`` realism PointNets (``train_realism_classifier``) of seeds ``config.seed``, ``+ 1``, ...: each
+    draws its own real shapes (with ``balance="counts"``), initial weights and batches.  Not in the paper:
+    Fool read from one classifier trained on a few dozen shapes moves by tens of points with its seed."""
+    if count < 1:
+        raise SpsmError(f"Fool needs at least one realism classifier, got count={count}.")
+    return [
+        train_realism_classifier(
+            real_shapes, generated_shapes, replace(config, seed=config.seed + k), progress=progress, balance=balance
+        )
+        for k in range(count)
+    ]

@@ -4,7 +4,8 @@ Methods:
 
     ours           the shipped where / what / how modules, symmetry re-ranking on
     no-symmetry    the same without the symmetry re-ranking of Sec. 5
-    no-duplicate   the same, never two parts from one source shape
+    no-duplicate   the same, never two parts of one source shape attached to each other (Fig. 8d)
+    no-duplicate-anywhere  not in the paper: never two parts of one source shape anywhere in the shape
     random         the what module replaced by a uniform choice among cliques with enough slots
     consistent-edges  not in the paper: ours, with a part that joins G' at two or more slots taking the
                    admissible edges that lay out best (``spsm/generate/consistency.py``)
@@ -25,13 +26,18 @@ import numpy as np
 
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
-from .classifiers import PointNetConfig, train_realism_classifier
+from .classifiers import PointNetConfig, train_realism_classifiers
 from .table import evaluate_shapes
 
-METHODS = ("ours", "no-symmetry", "no-duplicate", "random", "consistent-edges")
+METHODS = ("ours", "no-symmetry", "no-duplicate", "no-duplicate-anywhere", "random", "consistent-edges")
 
-REALISM = PointNetConfig(epochs=10)
-"""Not in the paper: the real-vs-generated PointNet trains for 10 epochs (about 30 s on a toy category)."""
+REALISM = PointNetConfig(steps=200)
+"""Not in the paper: each real-vs-generated PointNet trains for 200 optimisation steps of 32 clouds, however
+many shapes the row has (10 epochs were 20 steps on 32 shapes, after which it gave every test shape one answer)."""
+
+REALISM_CLASSIFIERS = 3
+"""Not in the paper: Fool is the mean over this many realism PointNets of successive seeds (each draws its own
+real shapes); one classifier's Fool on the held-out-real row lies anywhere from 30 to 80."""
 
 REALISM_BALANCE = "counts"
 """Not in the paper: the real-vs-generated PointNet sees as many real shapes as generated ones
@@ -47,6 +53,7 @@ def method_options(method: str) -> dict:
         "ours": {},
         "no-symmetry": {"symmetry": False},
         "no-duplicate": {"duplicates": False},
+        "no-duplicate-anywhere": {"duplicates": False, "duplicate_scope": "anywhere"},
         "random": {"retrieval": "random"},
         "consistent-edges": {"consistent_edges": True},
     }[method]
@@ -79,8 +86,8 @@ def evaluate_method(
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
     realism = None
     if fool and len(report.shapes) > 1:
-        realism = train_realism_classifier(
-            load_toy(category, "train"), report.shapes, REALISM, progress=progress, balance=balance
+        realism = train_realism_classifiers(
+            load_toy(category, "train"), report.shapes, REALISM, REALISM_CLASSIFIERS, progress, balance
         )
     row = evaluate_shapes(category, report.shapes, realism=realism, seed=seed, progress=progress)
     return {
@@ -100,14 +107,16 @@ def held_out_real_row(
     balance: str = REALISM_BALANCE,
     progress: bool = False,
     config: PointNetConfig = REALISM,
+    classifiers: int = REALISM_CLASSIFIERS,
 ):
     """The Table 1 row of ``n`` dataset shapes scored as if generated: Fool's sanity check.
 
     ``2n`` distinct train-split shapes are drawn: the first ``n`` play the generated shapes, the realism
     PointNet is trained on them against the other ``n`` (and, with ``balance="weights"``, every other
     train shape) exactly as for a method's row, and Fool is read on the test split.  No classifier can tell
-    the two halves apart, so a sound protocol gives this row about 50.  ``config``: the realism PointNet's
-    (default ``REALISM``, as every method's row).
+    the two halves apart, so a sound protocol gives this row about 50.  ``config`` and ``classifiers``: the
+    realism PointNets' settings and how many Fool averages (default ``REALISM``, ``REALISM_CLASSIFIERS``, as
+    every method's row).
     """
     check_category(category)
     train = load_toy(category, "train")
@@ -118,6 +127,6 @@ def held_out_real_row(
     order = np.random.default_rng(seed).permutation(len(train))
     picked = [train[k] for k in np.sort(order[:n])]
     others = [train[k] for k in np.sort(order[n:] if balance == "weights" else order[n : 2 * n])]
-    realism = train_realism_classifier(others, picked, config, progress=progress, balance=balance)
+    realism = train_realism_classifiers(others, picked, config, classifiers, progress, balance)
     row = evaluate_shapes(category, picked, realism=realism, seed=seed, progress=progress)
     return {**row, "method": "held-out-real"}

@@ -59,12 +59,14 @@ def evaluate_shapes(
     - ``training``: the structures novelty compares against (default: the shipped train-split graphs);
     - ``classifier``: the category PointNet whose features FD reads (default: the shipped one);
     - ``realism``: a real-vs-generated classifier of this category (``train_realism_classifier``),
-      trained on other generated shapes than these; without one ``fool`` is None;
+      trained on other generated shapes than these, or a list of them (``train_realism_classifiers``:
+      ``fool`` is then their mean, ``fool_by_classifier`` each one's); without one ``fool`` is None;
     - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``).
 
     Returns ``root, stab, fool, fd, parts, novel`` plus ``multi_source`` (% using parts of two or more
     source shapes), ``shapes``, ``stab_failures`` (reason -> count), ``seconds`` and ``intervals``: the
-    95 % Wilson interval ``[low, high]`` of each share (Fool's over the shapes it classifies).
+    95 % Wilson interval ``[low, high]`` of each share (Fool's over the shapes it classifies, pooled over
+    the classifiers: it covers the test shapes' draw, not the spread between classifiers).
     """
     check_category(category)
     start = time.perf_counter()
@@ -75,8 +77,10 @@ def evaluate_shapes(
     classifier = load_category_classifier() if classifier is None else classifier
     fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed)) if len(items) > 1 else None
     fool, fooled = None, ref if fool_shapes is None else as_eval_shapes(fool_shapes)
-    if realism is not None:
-        fool = realism.fool(fooled, seed)
+    judges = [] if realism is None else list(realism) if isinstance(realism, (list, tuple)) else [realism]
+    fools = [judge.fool(fooled, seed) for judge in judges]
+    if fools:
+        fool = float(np.mean(fools))
     failures = Counter(s.reason for s in stabs if not s.stable)
     row = {
         "root": 100.0 * float(np.mean([r.rooted for r in roots])),
@@ -90,7 +94,10 @@ def evaluate_shapes(
         "stab_failures": dict(sorted(failures.items())),
         "seconds": round(time.perf_counter() - start, 1),
     }
-    trials = {"fool": len(fooled)}  # every other share is over the scored shapes
+    if len(fools) > 1:
+        row["fool_by_classifier"] = [round(f, 2) for f in fools]
+    # Fool's share is over the held-out shapes, pooled over the classifiers; every other over the scored shapes
+    trials = {"fool": len(fooled) * max(len(fools), 1)}
     row["intervals"] = {
         k: list(share_interval(row[k], trials.get(k, len(items)))) for k in SHARES if row[k] is not None
     }

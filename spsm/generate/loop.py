@@ -43,11 +43,22 @@ the first); each further query of the same step scores twice as many, up to ``HO
 HOW_CHUNK_MAX = 512
 
 
+DUPLICATE_SCOPES = ("attached", "anywhere")
+WIDE_WINDOWS = ("all", "symmetric")
+
+
 @dataclass(frozen=True)
 class GenerationOptions:
     sample: bool = False  # sample the modules instead of MAP (Sec. 5: "support random sampling")
     symmetry: bool = True  # re-rank by symmetry (Sec. 5); --no-symmetry switches it off
-    duplicates: bool = True  # False (--no-duplicate): never two parts from one source shape
+    duplicates: bool = True  # False (--no-duplicate): no two parts of one source shape ... (duplicate_scope)
+    duplicate_scope: str = "attached"  # ... attached to each other (Fig. 8d, the paper's); "anywhere" in the
+    # shape: not in the paper, stricter (--no-duplicate-anywhere)
+    how_decoys: int = 0  # not in the paper: unattached slots the how module sees highlighted beside V_target
+    # at test time, as in its training (spsm/nn/how_decoys.py); the official code uses 1
+    wide_window: str = "all"  # rule 3's margin of 100 "for parts involved in symmetry" (supp. C): "all"
+    # widens it for every candidate once the target slots are involved in symmetry; "symmetric" (the
+    # official code's reading) only for candidates that rank as symmetric (tiers 0-2 of symmetry.py)
     retrieval: str = "what"  # "random": Table 1's baseline, the what module replaced by a uniform
     # order over the bank (rule 2 then keeps the first with enough slots)
     consistent_edges: bool = False  # not in the paper: a multi-slot join takes the admissible assignment
@@ -56,6 +67,14 @@ class GenerationOptions:
     def __post_init__(self):
         if self.retrieval not in ("what", "random"):
             raise ValueError(f"retrieval must be 'what' or 'random', got {self.retrieval!r}.")
+        if self.duplicate_scope not in DUPLICATE_SCOPES:
+            raise ValueError(
+                f"duplicate_scope must be one of {', '.join(DUPLICATE_SCOPES)}, got {self.duplicate_scope!r}."
+            )
+        if isinstance(self.how_decoys, bool) or not isinstance(self.how_decoys, int) or self.how_decoys < 0:
+            raise ValueError(f"how_decoys must be a whole number >= 0, got {self.how_decoys!r}.")
+        if self.wide_window not in WIDE_WINDOWS:
+            raise ValueError(f"wide_window must be one of {', '.join(WIDE_WINDOWS)}, got {self.wide_window!r}.")
 
 
 @dataclass
@@ -194,10 +213,7 @@ class Attempt:
         """A sub-generator: the first candidate in ranked order that rule 2 keeps, within the rule-3
         window, as (entry, edge pairs, their probabilities); None (``step.outcome`` says why) if none."""
         bank, opts = self.bank, self.options
-        pool = np.arange(len(bank))
-        if not opts.duplicates:
-            used = np.unique(bank.graph_of[builder.part_bank])
-            pool = pool[~np.isin(bank.graph_of, used)]
+        pool = banned_sources_removed(np.arange(len(bank)), bank, builder, v, opts)
         step.pool = len(pool)
         if not len(pool):
             step.outcome = rules.NO_CANDIDATES
@@ -207,11 +223,20 @@ class Attempt:
         step.symmetric, step.siblings = symmetric, sorted(int(s) for s in siblings)
         step.margin = rules.nll_margin(symmetric)
         window = pool[rules.within_margin(nll[pool], step.margin)]
-        step.window, step.best_nll = len(window), float(nll[pool].min())
+        step.best_nll = float(nll[pool].min())
         # ranking key: the NLL (MAP), or the NLL minus Gumbel noise (a sample from softmax(-NLL))
         key = nll[window] - (rng.gumbel(size=len(window)) if opts.sample else 0.0)
         window = window[np.argsort(key, kind="stable")]
         tiers = group_tiers(window, bank, siblings, builder.part_bank) if symmetric else np.zeros(len(window), np.int64)
+        # the official code's reading of rule 3: beyond the plain margin of 60, symmetric candidates only
+        narrow = symmetric and opts.wide_window == "symmetric"
+        if narrow:
+            other = tiers == TIER_OTHER
+            if siblings and other.any():
+                tiers[other] = self.approx.tiers(window[other], siblings)
+            keep = (tiers < TIER_OTHER) | (nll[window] <= step.best_nll + rules.NLL_MARGIN)
+            window, tiers = window[keep], tiers[keep]
+        step.window = len(window)
         order = np.argsort(tiers, kind="stable")
         window, tiers = window[order], tiers[order]
         head = tiers < TIER_OTHER
@@ -219,7 +244,7 @@ class Attempt:
         found = yield from self._try(graph, v, nll, window[head], tier_of, step, rng)
         if found is None and (~head).any():
             rest = window[~head]
-            if symmetric and siblings:
+            if symmetric and siblings and not narrow:  # narrow windows have their tiers already
                 t = self.approx.tiers(rest, siblings)
                 rest = rest[np.argsort(t, kind="stable")]
                 tier_of.update(zip(rest.tolist(), np.sort(t, kind="stable").tolist()))
@@ -260,7 +285,8 @@ class Attempt:
                 for c in chunk
                 if not rules.too_few_slots(len(v), bank.num_slots[c]) and not (len(v) == 1 and bank.num_slots[c] == 1)
             ]
-            matrices = dict(zip(ask, (yield "how", (graph, v, ask)))) if ask else {}
+            query = (graph, v, ask, self.options.how_decoys) if self.options.how_decoys else (graph, v, ask)
+            matrices = dict(zip(ask, (yield "how", query))) if ask else {}
             for c in chunk:
                 n_c = int(bank.num_slots[c])
                 pairs, probs = [], []
@@ -286,6 +312,21 @@ class Attempt:
                     continue
                 return c, pairs, probs
         return None
+
+
+def banned_sources_removed(pool: np.ndarray, bank, builder, v_target, opts: GenerationOptions) -> np.ndarray:
+    """The bank entries of ``pool`` that ``--no-duplicate`` allows (all of them when duplicates are on).
+
+    Fig. 8d: "no parts coming from the same source shape can be attached together", so a candidate
+    may not come from the source shape of a part that owns a target slot (``duplicate_scope="attached"``);
+    ``"anywhere"`` (not in the paper) bans the source shapes of every part already in G'."""
+    if opts.duplicates:
+        return pool
+    parts = builder.part_bank
+    if opts.duplicate_scope == "attached":
+        slot_part = np.asarray(builder._slot_part)
+        parts = [builder.part_bank[p] for p in np.unique(slot_part[np.asarray(v_target, np.int64)])]
+    return pool[~np.isin(bank.graph_of[pool], np.unique(bank.graph_of[np.asarray(parts, np.int64)]))]
 
 
 def run_attempt(scorer, attempt: Attempt, rng, start=None, index: int = 0, seed: int = 0, name: str = ""):

@@ -156,6 +156,9 @@ class GenerationModel:
         retrieval: str = "what",
         consistent_edges: bool = False,
         assembly: AssemblyConfig | None = None,
+        duplicate_scope: str = "attached",
+        wide_window: str = "all",
+        how_decoys: int = 0,
     ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
@@ -163,19 +166,24 @@ class GenerationModel:
         (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
         Sec. 6 optimizer's configuration (default ``ASSEMBLY``, the paper's Adam schedule, one attempt);
         ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster.
+        ``duplicate_scope`` (with ``duplicates=False``), ``wide_window``, ``how_decoys``: ``GenerationOptions``.
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
-        if retrieval not in ("what", "random"):
-            raise SpsmError(f"retrieval must be 'what' or 'random', got {retrieval!r}.")
-        options = GenerationOptions(
-            sample=sample,
-            symmetry=symmetry,
-            duplicates=duplicates,
-            retrieval=retrieval,
-            consistent_edges=consistent_edges,
-        )
+        try:
+            options = GenerationOptions(
+                sample=sample,
+                symmetry=symmetry,
+                duplicates=duplicates,
+                retrieval=retrieval,
+                consistent_edges=consistent_edges,
+                duplicate_scope=duplicate_scope,
+                wide_window=wide_window,
+                how_decoys=how_decoys,
+            )
+        except ValueError as exc:
+            raise SpsmError(str(exc)) from None
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0
         t0 = time.perf_counter()

@@ -25,7 +25,7 @@ import torch
 
 from ..errors import SpsmError
 from . import rules
-from .loop import HOW_CHUNK_MAX, GenerationOptions, assign_edges
+from .loop import HOW_CHUNK_MAX, GenerationOptions, assign_edges, banned_sources_removed
 from .replay import builder_before
 from .symmetry import TIER_OTHER, group_tiers, targets_and_siblings
 
@@ -144,7 +144,8 @@ def step_candidates(
     before the step is rebuilt from the trace (``replay``), the what module scores every bank clique,
     the how module every clique within ``reach`` of the best (as many as that takes), and the order
     is the loop's: symmetry tier first (Sec. 5), then NLL.  ``options``: the generation's options
-    (``symmetry``, ``duplicates``); default ``GenerationOptions()``, what ``model.run`` uses."""
+    (``symmetry``, ``duplicates``, ``duplicate_scope``, ``wide_window``, ``how_decoys``); default
+    ``GenerationOptions()``, what ``model.run`` uses."""
     opts = options or GenerationOptions()
     if trace.sample or opts.sample:
         raise SpsmError("step_candidates replays MAP steps only: a sampled step's order depends on its Gumbel noise.")
@@ -169,9 +170,7 @@ def step_candidates(
     graph, v = builder.graph(), np.asarray(st.v_target, np.int64)
     with torch.inference_mode():
         nll = model.scorer.what_nll([(graph, v)])[0]
-    pool = np.arange(len(bank))
-    if not opts.duplicates:
-        pool = pool[~np.isin(bank.graph_of, np.unique(bank.graph_of[builder.part_bank]))]
+    pool = banned_sources_removed(np.arange(len(bank)), bank, builder, v, opts)
     if not len(pool):
         raise SpsmError(f"step {step} had no bank entry to retrieve (no-duplicate emptied the bank).")
     best = float(nll[pool].min())
@@ -190,7 +189,10 @@ def step_candidates(
         tiers[rest] = model.approx.tiers(within[rest], siblings)
     order = np.argsort(tiers, kind="stable")
     within, tiers = within[order], tiers[order]
-    probs = _edge_probs(model, graph, v, within)
+    if symmetric and opts.wide_window == "symmetric":  # beyond 60, the loop tries symmetric candidates only
+        keep = (tiers < TIER_OTHER) | (nll[within] <= best + rules.NLL_MARGIN)
+        within, tiers = within[keep], tiers[keep]
+    probs = _edge_probs(model, graph, v, within, opts)
     candidates = [
         RankedCandidate(
             int(e), bank.cliques[e].part_labels[0], float(nll[e]), int(t), int(bank.num_slots[e]), probs[int(e)]
@@ -201,7 +203,7 @@ def step_candidates(
     return StepCandidates(int(step), len(v), bool(symmetric), margin, best, len(pool), reach, candidates)
 
 
-def _edge_probs(model, graph, v, entries) -> dict:
+def _edge_probs(model, graph, v, entries, opts: GenerationOptions) -> dict:
     """entry -> probabilities of its MAP edges (``loop.assign_edges``), as the loop computes them."""
     bank, out = model.bank, {}
     ask = []
@@ -215,6 +217,6 @@ def _edge_probs(model, graph, v, entries) -> dict:
     with torch.inference_mode():
         for k in range(0, len(ask), HOW_CHUNK_MAX):
             chunk = ask[k : k + HOW_CHUNK_MAX]
-            for e, p in zip(chunk, model.scorer.how_probs([(graph, v, chunk)])[0]):
+            for e, p in zip(chunk, model.scorer.how_probs([(graph, v, chunk, opts.how_decoys)])[0]):
                 out[e] = [float(p[r, c]) for r, c in assign_edges(p, None)]
     return out

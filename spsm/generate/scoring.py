@@ -26,6 +26,7 @@ import torch
 
 from ..device import module_device
 from ..nn.batch import batch_graphs
+from ..nn.how_decoys import decoys
 from .bank import RetrievalBank
 
 if TYPE_CHECKING:
@@ -57,6 +58,16 @@ class View:
     graph: SlotGraph
     partial_slots: np.ndarray
     target_slots: np.ndarray
+
+
+def highlighted(graph, v_target, decoy_count: int) -> np.ndarray:
+    """V_target and, when ``decoy_count`` > 0, that many of G''s other unattached slots (``how_decoys``)."""
+    v = np.asarray(v_target, np.int64)
+    if not decoy_count:
+        return v
+    attached = np.asarray(graph.contact_edges, np.int64).ravel()
+    free = np.setdiff1d(np.arange(graph.num_slots), attached)
+    return np.union1d(v, decoys(free, v, decoy_count, graph.features.tobytes()))
 
 
 class BankScorer:
@@ -106,9 +117,10 @@ class BankScorer:
     # -- how: edge probabilities for candidate cliques -------------------------------------------
     @torch.inference_mode()
     def how_probs(self, queries):
-        """``queries``: (graph, sorted V_target, candidate entries).  Returns, per query, one
-        (|V_target|, |C|) matrix of p(e_ij) per candidate."""
-        keys = [self._key(g, v) for g, v, _ in queries]
+        """``queries``: (graph, sorted V_target, candidate entries[, test-time decoys]).  Returns, per query,
+        one (|V_target|, |C|) matrix of p(e_ij) per candidate.  With a decoy count k > 0 (not in the paper,
+        ``spsm.nn.how_decoys``) k random unattached slots are highlighted beside V_target."""
+        keys = [self._key(g, v) + (rest[1] if len(rest) > 1 else 0,) for g, v, *rest in queries]
         todo = [k for k, key in enumerate(keys) if key not in self._targets]
         # this call's features are held here: evicting the cache's oldest entries below may drop a key that a
         # query of this very batch found cached (a long run filled the cache and then crashed on that)
@@ -116,7 +128,8 @@ class BankScorer:
         if todo:
             graphs = [queries[k][0] for k in todo]
             hl = [
-                np.isin(np.arange(g.num_slots), queries[k][1]).astype(np.float32)[:, None] for g, k in zip(graphs, todo)
+                np.isin(np.arange(g.num_slots), highlighted(g, queries[k][1], keys[k][-1])).astype(np.float32)[:, None]
+                for g, k in zip(graphs, todo)
             ]
             b = batch_graphs(graphs, highlights=hl, nodes=[np.arange(g.num_slots) for g in graphs]).to(self.device)
             h, _, _ = self.how.encoder(b)
@@ -128,7 +141,7 @@ class BankScorer:
             while len(self._targets) > TARGET_CACHE:
                 self._targets.pop(next(iter(self._targets)))
         out = []
-        for k, (_, _v, cands) in enumerate(queries):
+        for k, (_, _v, cands, *_) in enumerate(queries):
             hv = held[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from ..nn.how_decoys import decoys
 from ..nn.what import mixture_nll
 
 
@@ -43,19 +44,24 @@ def average_rank(what, steps, bank, chunk: int = 64) -> float:
 
 
 @torch.no_grad()
-def predicted_edges(how, steps) -> list[set]:
-    """The how module's edge set for each step: {(V_target slot, clique slot)}, graph slot indices."""
+def predicted_edges(how, steps, decoy_count: int = 0) -> list[set]:
+    """The how module's edge set for each step: {(V_target slot, clique slot)}, graph slot indices.
+
+    ``decoy_count``: unattached slots highlighted beside V_target (not in the paper, ``nn/how_decoys.py``)."""
     how.eval()
     out = []
     for s in steps:
         clique = s.graph.clique(s.target_part)
-        pairs, _, _ = how.attach(s.graph, s.partial_slots, s.target_slots, clique)
+        key = s.graph.features.tobytes() + np.asarray(s.partial_slots, np.int64).tobytes()
+        extra = decoys(s.unattached(), s.target_slots, decoy_count, key)
+        pairs, _, _ = how.attach(s.graph, s.partial_slots, s.target_slots, clique, extra)
         out.append({(v, int(s.clique_slots[c])) for v, c in pairs})
     return out
 
 
-def edge_accuracy(how, steps) -> float:
+def edge_accuracy(how, steps, decoy_count: int = 0) -> float:
     hits = sum(
-        got == {(int(a), int(b)) for a, b in s.target_edges} for s, got in zip(steps, predicted_edges(how, steps))
+        got == {(int(a), int(b)) for a, b in s.target_edges}
+        for s, got in zip(steps, predicted_edges(how, steps, decoy_count))
     )
     return 100.0 * hits / max(len(steps), 1)

@@ -34,12 +34,16 @@ class HowModule(nn.Module):
         self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
         self.f_edge = mlp(2 * node_dim, 1)
 
-    def _flat_logits(self, graphs, partial_slots, v_slots, cliques):
+    def _flat_logits(self, graphs, partial_slots, v_slots, cliques, decoys=None):
         """Every (V slot, clique slot) pair of every case in one f_edge pass: (logits, case of each, sizes).
 
-        Pairs are listed case by case, row-major within a case (V slot, then clique slot)."""
+        Pairs are listed case by case, row-major within a case (V slot, then clique slot).  ``decoys``: per
+        case, slots highlighted beside V whose pairs are not scored (test-time decoys, ``how_decoys.py``)."""
         dev = self.f_edge[0].weight.device
-        hl = [np.isin(p, v).astype(np.float32)[:, None] for p, v in zip(partial_slots, v_slots)]
+        decoys = decoys or [()] * len(graphs)
+        hl = [
+            np.isin(p, np.union1d(v, d)).astype(np.float32)[:, None] for p, v, d in zip(partial_slots, v_slots, decoys)
+        ]
         b = batch_graphs(graphs, highlights=hl, nodes=partial_slots).to(dev)
         h, _, _ = self.encoder(b)
         bc = batch_graphs(cliques, use_contacts=False).to(dev)
@@ -57,9 +61,9 @@ class HowModule(nn.Module):
         logits = self.f_edge(torch.cat([h[rows], hc[cols]], 1)).squeeze(1)
         return logits, torch.from_numpy(np.concatenate(case).astype(np.int64)).to(dev), sizes
 
-    def pair_logits(self, graphs, partial_slots, v_slots, cliques):
+    def pair_logits(self, graphs, partial_slots, v_slots, cliques, decoys=None):
         """Per case, a (|V|, |C|) logit matrix for the slots ``v_slots`` of G' and the clique's slots."""
-        logits, _, sizes = self._flat_logits(graphs, partial_slots, v_slots, cliques)
+        logits, _, sizes = self._flat_logits(graphs, partial_slots, v_slots, cliques, decoys)
         return [m.reshape(r, c) for m, (r, c) in zip(logits.split([r * c for r, c in sizes]), sizes)]
 
     def loss(self, steps, rng: np.random.Generator, extra: int = 2) -> torch.Tensor:
@@ -88,14 +92,15 @@ class HowModule(nn.Module):
         return per_case.mean()
 
     @torch.no_grad()
-    def attach(self, graph, partial_slots, v_target, clique):
+    def attach(self, graph, partial_slots, v_target, clique, decoys=()):
         """(pairs (v slot id, clique slot index), their probabilities, the full probability matrix).
 
         One-to-one assignment of V_target to clique slots maximising the summed log probability.
+        ``decoys``: unattached slots highlighted beside V_target (not in the paper, ``how_decoys.py``).
         """
         v_target = np.sort(np.asarray(v_target, np.int64))
         if len(v_target) == 1 and clique.num_slots == 1:
             return [(int(v_target[0]), 0)], [1.0], np.ones((1, 1))
-        p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique])[0]).cpu().numpy()
+        p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique], [decoys])[0]).cpu().numpy()
         pairs = one_to_one(p)
         return [(int(v_target[r]), c) for r, c in pairs], [float(p[r, c]) for r, c in pairs], p

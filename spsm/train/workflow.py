@@ -220,7 +220,13 @@ TRAINED = Path("out/checkpoints")
 
 
 def evaluate_checkpoint(
-    category: str, checkpoints=None, eval_steps: int = EVAL_STEPS, seed: int = EVAL_SEED, data=None, device="cpu"
+    category: str,
+    checkpoints=None,
+    eval_steps: int = EVAL_STEPS,
+    seed: int = EVAL_SEED,
+    data=None,
+    device="cpu",
+    how_decoys: int = 0,
 ) -> dict:
     """Module metrics of a category's checkpoint on the protocol's test steps, and which checkpoint it was.
 
@@ -228,7 +234,9 @@ def evaluate_checkpoint(
     holds this category (what ``spsm train`` wrote), else the shipped checkpoints.  Beside ``edge_acc``:
     ``edge_acc_lookalike`` (a look-alike step's answer counted as right) and ``edge_ceiling`` (no model's
     exact Edge Acc averages above it), both not in the paper (``spsm.metrics.edge_symmetry``); and the
-    checkpoint's ``recipe`` (how each module was trained, when the file records it).
+    checkpoint's ``recipe`` (how each module was trained, when the file records it).  ``how_decoys``: the
+    how module sees that many unattached slots highlighted beside V_target (not in the paper,
+    ``spsm.nn.how_decoys``); its three edge figures are then of those inputs.
     """
     if checkpoints is None and (TRAINED / category / "modules.pt").exists():
         checkpoints = TRAINED
@@ -238,7 +246,9 @@ def evaluate_checkpoint(
     metrics = module_metrics(modules, test, eval_steps, seed)
     if "how" in modules:
         steps = test_steps(test, eval_steps, seed)
-        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps), digits=2)
+        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps, how_decoys), digits=2)
+        metrics["edge_acc"] = scores["edge_acc"]
+        metrics["how_decoys"] = how_decoys
         metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
         metrics["edge_ceiling"] = scores["exact_ceiling"]
     recipe = load_checkpoint(path).get("extra", {}).get("recipe") or "not recorded in this checkpoint"
