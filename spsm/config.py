@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
+SLOT_CUTS = ("tau", "official")
+
 
 @dataclass(frozen=True)
 class ExtractionConfig:
@@ -25,6 +27,11 @@ class ExtractionConfig:
     theta_symmetric_large: float = 0.3
     large_group_min_parts: int = 4  # "more than 3 parts"
     large_group_min_adjacent: int = 3  # "at least 3 other parts are adjacent to B"
+    # Supp. A: "We use the same threshold tau for computing the points for each slot": "tau" cuts a pair's
+    # slots at the theta * r that made it adjacent (up to 0.3 r beside symmetry groups).  "official" is the
+    # official code's reading (brownvc/spsm, parse_partnet.py create_adj): 1.5 * 0.05 r for a first-pass pair,
+    # 1.5 * 1.01 * the pair's smallest point distance for a second-pass one (not in the paper).
+    slot_cut: str = "tau"
     # Supp. A, filters: "We remove shapes that contain only 1 part or more than 30 parts."
     min_parts: int = 2
     max_parts: int = 30
@@ -45,6 +52,10 @@ class ExtractionConfig:
     dbscan_points: int = 600  # DBSCAN runs on this many of the part's samples
     floating_cluster_ratio: float = 0.1
     seed: int = 0
+
+    def __post_init__(self):
+        if self.slot_cut not in SLOT_CUTS:
+            raise ValueError(f"slot_cut must be one of {', '.join(SLOT_CUTS)}, got {self.slot_cut!r}.")
 
     def to_dict(self) -> dict:
         return asdict(self)

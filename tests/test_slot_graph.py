@@ -95,3 +95,24 @@ def test_extraction_keeps_nothing_alive_after_it_returns():
     graphs = [extract_slot_graph(s) for s in shapes]
     assert all(g.num_slots > 0 for g in graphs)
     assert live_clouds() == before
+
+
+def test_the_official_slot_cut_is_one_and_a_half_times_the_first_pass_threshold():
+    from helpers import box, shape
+
+    from spsm.config import ExtractionConfig
+    from spsm.slots.adjacency import pair_radius
+    from spsm.slots.extract import part_clouds
+
+    # a seat on a leg: touching, so adjacent in the first pass (theta = 0.05)
+    s = shape(box([0, 1, 0], [1, 1.1, 1]), box([0.4, 0, 0.4], [0.6, 1, 0.6]))
+    paper = spsm.extract_slot_graph(s)
+    official = spsm.extract_slot_graph(s, ExtractionConfig(slot_cut="official"))
+    clouds = part_clouds(s, ExtractionConfig())
+    r = pair_radius(clouds[0], clouds[1])
+    assert paper.taus[(0, 1)] == pytest.approx(0.05 * r)
+    assert official.taus[(0, 1)] == pytest.approx(1.5 * 0.05 * r)
+    check_invariants(official, s)  # its slot points lie within its own tau of the other part
+    assert all(len(o) > len(p) for o, p in zip(official.slot_points, paper.slot_points))
+    with pytest.raises(ValueError, match="slot_cut"):
+        ExtractionConfig(slot_cut="wide")

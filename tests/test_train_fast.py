@@ -124,3 +124,29 @@ def test_same_label_negatives_share_the_target_label_and_add_to_the_loss(toy_gra
     loss = what.loss(steps, bank, np.random.default_rng(0), 8, "all", True, 5)
     loss.backward()
     assert torch.isfinite(loss)
+
+
+def test_negatives_from_graphs_take_every_clique_of_the_drawn_slot_graphs(toy_graphs):
+    """Supp. D's "32 randomly selected slot graphs", read as the official code's loader reads it."""
+    from spsm.nn.what import WhatModule
+
+    torch.manual_seed(0)
+    steps = steps_of(toy_graphs, "chair", 8)
+    graphs = toy_graphs("chair", 8)[1]
+    bank = [g.clique(i) for g in graphs for i in range(g.num_parts)]
+    what = WhatModule(rounds=4)
+    groups = what._graph_groups(bank)
+    assert sorted(np.concatenate(groups).tolist()) == list(range(len(bank)))  # a partition of the bank
+    assert [len(g) for g in groups] == [g.num_parts for g in graphs]
+    seen = []
+    embed = what.embed
+    what.embed = lambda cliques: seen.append([c.name for c in cliques]) or embed(cliques)
+    loss = what.loss(steps, bank, np.random.default_rng(0), 3, "all", negatives_from="graphs")
+    loss.backward()
+    assert torch.isfinite(loss)
+    drawn = seen[0][len(steps) :]
+    sources = {name.rsplit("[", 1)[0] for name in drawn}
+    assert len(sources) == 3  # three slot graphs, every clique of each
+    assert len(drawn) == sum(g.num_parts for g in graphs if g.name in sources)
+    with pytest.raises(ValueError, match="negatives_from"):
+        TrainConfig(negatives_from="shapes")

@@ -88,6 +88,16 @@ class WhatModule(nn.Module):
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
         return mixture_nll(x, *mixture)
 
+    def _graph_groups(self, bank) -> list[np.ndarray]:
+        """Bank indices grouped by the slot graph each clique comes from (clique names are ``graph[part]``)."""
+        key = (id(bank), len(bank))
+        if getattr(self, "_graph_index", (None,))[0] != key:  # built once per bank
+            by: dict[str, list[int]] = {}
+            for i, c in enumerate(bank):
+                by.setdefault(c.name.rsplit("[", 1)[0], []).append(i)
+            self._graph_index = (key, [np.asarray(v, np.int64) for v in by.values()])
+        return self._graph_index[1]
+
     def _same_label_negatives(self, targets, bank, rng, k: int):
         """``k`` random bank cliques per target with its part label (any clique when none share it)."""
         key = (id(bank), len(bank))
@@ -114,8 +124,13 @@ class WhatModule(nn.Module):
         use: str = "one",
         in_batch: bool = False,
         same_label: int = 0,
+        negatives_from: str = "cliques",
     ) -> torch.Tensor:
         """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
+
+        ``negatives_from="graphs"`` reads supp. D's "negative examples ... from 32 randomly selected slot
+        graphs" as the official code's loader does: every part clique of ``negatives`` random slot graphs of
+        the bank (about 8 cliques each on toy chairs).  ``"cliques"`` (ours) draws ``negatives`` cliques.
 
         ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
         (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
@@ -133,7 +148,13 @@ class WhatModule(nn.Module):
             raise ValueError(f"use must be 'one', 'all' or 'mean', got {use!r}.")
         mix = self.mixture(steps)
         targets = [s.graph.clique(s.target_part) for s in steps]
-        pick = rng.integers(len(bank), size=negatives)
+        if negatives_from not in ("cliques", "graphs"):
+            raise ValueError(f"negatives_from must be 'cliques' or 'graphs', got {negatives_from!r}.")
+        if negatives_from == "graphs":
+            groups = self._graph_groups(bank)
+            pick = np.concatenate([groups[int(g)] for g in rng.choice(len(groups), size=negatives, replace=False)])
+        else:
+            pick = rng.integers(len(bank), size=negatives)
         drawn = [bank[int(i)] for i in pick]
         x = self.embed(targets + drawn)  # one clique-encoder pass for positives and negatives
         pos, neg = x[: len(steps)], x[len(steps) :]

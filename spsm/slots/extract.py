@@ -53,6 +53,29 @@ class _SlotMasks:
         return any((self.mask(x, y) & self.mask(x, z)).any() for x, y, z in ((a, b, c), (b, a, c), (c, a, b)))
 
 
+OFFICIAL_CUT_FACTOR = 1.5
+"""The official code's slot cut (``ExtractionConfig.slot_cut="official"``): 1.5 times its adjacency threshold."""
+OFFICIAL_MIN_DISTANCE_FACTOR = 1.01
+"""... which, for a second-pass pair, is 1.01 times the pair's smallest point distance."""
+
+
+def slot_taus(clouds, thetas: dict, config: ExtractionConfig) -> dict:
+    """The radius each adjacent pair's slots are cut at (``config.slot_cut``).
+
+    ``"tau"`` (supp. A, "the same threshold tau"): theta * r, the threshold that made the pair adjacent.
+    ``"official"`` (not in the paper): 1.5 * 0.05 r for a pair adjacent in the first pass, 1.5 * 1.01 * d_min
+    for one the second pass added (d_min: the pair's smallest point distance)."""
+    taus = {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
+    if config.slot_cut == "tau":
+        return taus
+    out = {}
+    for i, j in thetas:
+        first = config.theta * pair_radius(clouds[i], clouds[j])
+        d_min = float(clouds[j].tree.query(clouds[i].points, k=1)[0].min())
+        out[(i, j)] = OFFICIAL_CUT_FACTOR * (first if d_min < first else OFFICIAL_MIN_DISTANCE_FACTOR * d_min)
+    return out
+
+
 def extract_slot_graph(
     shape: Shape, config: ExtractionConfig | None = None, *, details: dict | None = None
 ) -> SlotGraph:
@@ -75,7 +98,7 @@ def extract_slot_graph(
     groups = prune_symmetry_groups(raw_groups)
     thetas = detect_adjacency(clouds, bounds, raw_groups, config)
     check_connected(name, n, thetas)
-    taus = {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
+    taus = slot_taus(clouds, thetas, config)
     masks = _SlotMasks(clouds, taus)
     facts = PartFacts(
         parent=[p.parent for p in shape.parts], centroid=np.stack([c.points.mean(0) for c in clouds]), area=areas

@@ -11,7 +11,10 @@ from dataclasses import asdict, dataclass
 @dataclass(frozen=True)
 class TrainConfig:
     batch_size: int = 32  # supp. D
-    negatives: int = 32  # supp. D: negatives among 32 random cliques per step
+    negatives: int = 32  # supp. D: negatives "from 32 randomly selected slot graphs" per step ...
+    # ... "graphs": every clique of 32 random slot graphs (the official code's loader); "cliques": 32 random
+    # cliques (ours: a quarter of the encoder work per step)
+    negatives_from: str = "cliques"
     lr: float = 1e-3  # not in the paper (Adam's usual rate)
     epochs: int = 15  # toy scale: ours
     steps_per_epoch: int = 100  # toy scale: ours
@@ -30,6 +33,10 @@ class TrainConfig:
     # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
     val_from: int = 0
     seed: int = 0
+
+    def __post_init__(self):
+        if self.negatives_from not in ("cliques", "graphs"):
+            raise ValueError(f"negatives_from must be 'cliques' or 'graphs', got {self.negatives_from!r}.")
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -43,7 +43,7 @@ OBJECTIVES = {
         "avg_rank",
         lambda m, steps, bank: average_rank(m, steps, bank),
         lambda m, steps, bank, rng, tc: m.loss(
-            steps, bank, rng, tc.negatives, tc.semi_hard, tc.what_in_batch, tc.what_same_label
+            steps, bank, rng, tc.negatives, tc.semi_hard, tc.what_in_batch, tc.what_same_label, tc.negatives_from
         ),
     ),
     "how": Objective(
