@@ -4,10 +4,10 @@
 
 Trains the what module of one category twice from the same seed with the class schedule's what settings
 (``spsm.train.config.class_schedule``: in-batch negatives, Adam 1e-3) for ``--steps`` steps (whole epochs of
-200), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank on the protocol's 200 test steps, the training CPU
-seconds, and generation with it in place of the shipped what module (the shipped where and how, MAP, ``-n``
-shapes of two seeds, the paper's assembly): how many attempts rule 3 ends (``all-candidates-rejected``), how
-many are accepted, Root and Stab.
+200), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank on the protocol's 200
+test steps, the training CPU seconds, and generation with it in place of the shipped what module (the shipped
+where and how, MAP, ``-n`` shapes of two seeds, the paper's assembly): how many attempts rule 3 ends
+(``all-candidates-rejected``), how many are accepted, Root and Stab.
 """
 
 from __future__ import annotations
