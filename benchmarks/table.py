@@ -5,7 +5,7 @@
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/table.py --category lamp --method random   # one row again
     .venv/bin/python benchmarks/table.py --markdown                  # rewrite table.md from table.json
 
-Rows per category: ours, no-symmetry, no-duplicate, random, consistent-edges
+Rows per category: ours, no-symmetry, no-duplicate, no-duplicate-anywhere, random, consistent-edges
 (``spsm.evaluation.rows.evaluate_method``: generate ``-n`` shapes with the shipped checkpoint, assemble,
 score Root, Stab, Fool, FD, Parts, Novel), held-out-real (``held_out_real_row``: ``-n`` train-split shapes
 scored as if generated, Fool's sanity check) and ground-truth (``ground_truth_row``: the toy test split).
@@ -59,7 +59,8 @@ def _commit() -> str:
 
 COMMIT = _commit()
 ROWS = METHODS + ("held-out-real", "ground-truth")
-NOT_IN_PAPER = ("random", "consistent-edges", "held-out-real")  # rows of ours: a baseline, an option, a sanity check
+NOT_IN_PAPER = ("no-duplicate-anywhere", "random", "consistent-edges", "held-out-real")  # ours: a stricter ablation,
+# a baseline, an option, a sanity check
 
 
 def method_row(category: str, method: str, n: int, seed: int, model, fool: bool) -> dict:
