@@ -150,3 +150,5 @@ def test_negatives_from_graphs_take_every_clique_of_the_drawn_slot_graphs(toy_gr
     assert len(drawn) == sum(g.num_parts for g in graphs if g.name in sources)
     with pytest.raises(ValueError, match="negatives_from"):
         TrainConfig(negatives_from="shapes")
+    # the paper's reading is the default; the class schedule keeps the cliques it was timed with
+    assert TrainConfig().negatives_from == "graphs" and class_schedule()["what"].negatives_from == "cliques"

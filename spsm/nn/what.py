@@ -3,7 +3,8 @@
 X_C = f_emb(h_C)                                  h_C: graph feature of the clique alone
 P(X | G', V_target) = MDN(h_G', h_G'_target)      V_target highlighted; h_G'_target = readout over V_target
 l(X_C) = -log sum_k pi_k N(X_C | mu_k, sigma_k^2) (supp. B)
-L = max(m + l(X_target) - l(X_negative), 0),  m = 20, semi-hard negatives among 32 random cliques
+L = max(m + l(X_target) - l(X_negative), 0),  m = 20, semi-hard negatives among every clique of 32 random
+slot graphs (supp. D)
 """
 
 from __future__ import annotations
@@ -124,13 +125,14 @@ class WhatModule(nn.Module):
         use: str = "one",
         in_batch: bool = False,
         same_label: int = 0,
-        negatives_from: str = "cliques",
+        negatives_from: str = "graphs",
     ) -> torch.Tensor:
         """Triplet loss against semi-hard negatives drawn among ``negatives`` random bank cliques.
 
         ``negatives_from="graphs"`` reads supp. D's "negative examples ... from 32 randomly selected slot
         graphs" as the official code's loader does: every part clique of ``negatives`` random slot graphs of
-        the bank (about 8 cliques each on toy chairs).  ``"cliques"`` (ours) draws ``negatives`` cliques.
+        the bank (about 8 cliques each on toy chairs; the default).  ``"cliques"`` (not in the paper) draws
+        ``negatives`` cliques.
 
         ``use="one"`` is supp. B: one random negative with a non-zero loss per step.  ``use="all"``
         (ours) averages over every such negative of the draw: the same triplets, 30x the signal per
@@ -152,7 +154,8 @@ class WhatModule(nn.Module):
             raise ValueError(f"negatives_from must be 'cliques' or 'graphs', got {negatives_from!r}.")
         if negatives_from == "graphs":
             groups = self._graph_groups(bank)
-            pick = np.concatenate([groups[int(g)] for g in rng.choice(len(groups), size=negatives, replace=False)])
+            chosen = rng.choice(len(groups), size=min(negatives, len(groups)), replace=False)  # all, in a small bank
+            pick = np.concatenate([groups[int(g)] for g in chosen])
         else:
             pick = rng.integers(len(bank), size=negatives)
         drawn = [bank[int(i)] for i in pick]

@@ -12,9 +12,10 @@ from dataclasses import asdict, dataclass
 class TrainConfig:
     batch_size: int = 32  # supp. D
     negatives: int = 32  # supp. D: negatives "from 32 randomly selected slot graphs" per step ...
-    # ... "graphs": every clique of 32 random slot graphs (the official code's loader); "cliques": 32 random
-    # cliques (ours: a quarter of the encoder work per step)
-    negatives_from: str = "cliques"
+    # ... "graphs": every clique of 32 random slot graphs, as the official code's loader reads it (on toy chairs
+    # 600 steps: Avg Rank 93.2 against 88.2, at 1.7x the CPU time; experiments/what_negatives.py); "cliques":
+    # 32 random cliques (not in the paper)
+    negatives_from: str = "graphs"
     lr: float = 1e-3  # not in the paper (Adam's usual rate)
     epochs: int = 15  # toy scale: ours
     steps_per_epoch: int = 100  # toy scale: ours
@@ -54,12 +55,14 @@ def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
     Not in the paper (it gives no schedule): the step counts, the rates, the where module's one-prefix
     loss and the what module's in-batch negatives, chosen by time-to-accuracy runs on toy chairs
     (``benchmarks/train.py --curve``; one thread, validation metric against CPU seconds).  The paper's
-    numbers stay: Adam, batch 32, 32 random negatives per step.  Validation runs on the last three
+    numbers stay: Adam, batch 32, 32 random negatives per step (drawn as 32 cliques, not from 32 slot graphs:
+    the schedule was timed so).  Validation runs on the last three
     epochs only (``val_from``), so that it costs little of the budget; the best of them is kept.
     """
     base = dict(seed=seed, lr_floor=0.05, val_steps=100, epochs=10, val_from=7)
     return {
         "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=140, where_prefixes="one"),
-        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=200, what_in_batch=True),
+        # the recipe as it was timed: 32 random cliques per step (graphs' negatives cost 1.7x per step)
+        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=200, what_in_batch=True, negatives_from="cliques"),
         "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=120),
     }
