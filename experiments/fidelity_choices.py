@@ -11,6 +11,7 @@ trained), each a ``GenerationModel.run`` option:
     no-duplicate-anywhere  no two parts of one source shape anywhere in the shape (stricter, not in the paper)
     wide-window-symmetric  rule 3's margin of 100 for symmetric candidates only (the official code's reading)
     how-decoys-1           the how module sees one random unattached slot highlighted beside V_target
+    consistent-edges       not in the paper: a multi-slot join takes the admissible edges that lay out best
 
 Each row keeps Root, Stab (and why shapes fail), FD, Novel, Parts, the attempts and their rejection reasons
 (``all-candidates-rejected`` is rule 3 ending an attempt).  ``--modules`` instead scores the how module on the
@@ -40,6 +41,7 @@ VARIANTS = {
     "no-duplicate-anywhere": {"duplicates": False, "duplicate_scope": "anywhere"},
     "wide-window-symmetric": {"wide_window": "symmetric"},
     "how-decoys-1": {"how_decoys": 1},
+    "consistent-edges": {"consistent_edges": True},
 }
 RESULTS = Path(__file__).resolve().parent / "results" / "fidelity_choices.json"
 
