@@ -264,6 +264,16 @@ CLI_ROWS = [
     pytest.param(
         lambda t: ["evaluate", "--method", "nearest"], "unknown method 'nearest'", id="evaluate unknown method"
     ),
+    pytest.param(
+        lambda t: ["generate", "--category", "lamp", "-n", "1", "--how-decoys", "-1"],
+        "how_decoys must be a whole number >= 0, got -1",
+        id="generate negative decoys",
+    ),
+    pytest.param(
+        lambda t: ["eval-modules", "--category", "lamp", "--how-decoys", "-2"],
+        "--how-decoys must be a whole number >= 0, got -2",
+        id="eval-modules negative decoys",
+    ),
     pytest.param(lambda t: _convert(t, "--category", "Sofa"), "unknown PartNet category 'Sofa'", id="unknown category"),
     pytest.param(
         lambda t: _convert(t, "--category", "Chair", root=str(t / "nowhere")),
