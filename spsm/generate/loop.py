@@ -322,11 +322,12 @@ def banned_sources_removed(pool: np.ndarray, bank, builder, v_target, opts: Gene
     ``"anywhere"`` (not in the paper) bans the source shapes of every part already in G'."""
     if opts.duplicates:
         return pool
-    parts = builder.part_bank
-    if opts.duplicate_scope == "attached":
+    entries = builder.part_bank  # the bank entry of every part in G'
+    if opts.duplicate_scope == "attached":  # ... or of the parts that own a target slot
         slot_part = np.asarray(builder._slot_part)
-        parts = [builder.part_bank[p] for p in np.unique(slot_part[np.asarray(v_target, np.int64)])]
-    return pool[~np.isin(bank.graph_of[pool], np.unique(bank.graph_of[np.asarray(parts, np.int64)]))]
+        entries = [builder.part_bank[p] for p in np.unique(slot_part[np.asarray(v_target, np.int64)])]
+    banned = np.unique(bank.graph_of[np.asarray(entries, np.int64)])
+    return pool[~np.isin(bank.graph_of[pool], banned)]
 
 
 def run_attempt(scorer, attempt: Attempt, rng, start=None, index: int = 0, seed: int = 0, name: str = ""):
