@@ -46,7 +46,7 @@ def evaluate_shapes(
     reference=None,
     training=None,
     classifier: Classifier | None = None,
-    realism: Classifier | None = None,
+    realism: Classifier | list[Classifier] | None = None,
     fool_shapes=None,
     root: RootConfig = RootConfig(),
     stability: StabilityConfig = StabilityConfig(),
@@ -77,7 +77,7 @@ def evaluate_shapes(
     classifier = load_category_classifier() if classifier is None else classifier
     fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed)) if len(items) > 1 else None
     fool, fooled = None, ref if fool_shapes is None else as_eval_shapes(fool_shapes)
-    judges = [] if realism is None else list(realism) if isinstance(realism, (list, tuple)) else [realism]
+    judges = [realism] if isinstance(realism, Classifier) else list(realism or [])  # one classifier, or several
     fools = [judge.fool(fooled, seed) for judge in judges]
     if fools:
         fool = float(np.mean(fools))

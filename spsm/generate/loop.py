@@ -234,7 +234,7 @@ class Attempt:
             other = tiers == TIER_OTHER
             if siblings and other.any():
                 tiers[other] = self.approx.tiers(window[other], siblings)
-            keep = (tiers < TIER_OTHER) | (nll[window] <= step.best_nll + rules.NLL_MARGIN)
+            keep = rules.kept_by_symmetric_window(nll[window], step.best_nll, tiers < TIER_OTHER)
             window, tiers = window[keep], tiers[keep]
         step.window = len(window)
         order = np.argsort(tiers, kind="stable")
@@ -285,6 +285,7 @@ class Attempt:
                 for c in chunk
                 if not rules.too_few_slots(len(v), bank.num_slots[c]) and not (len(v) == 1 and bank.num_slots[c] == 1)
             ]
+            # a decoy count only when there is one: the how query stays (G', V_target, candidates) otherwise
             query = (graph, v, ask, self.options.how_decoys) if self.options.how_decoys else (graph, v, ask)
             matrices = dict(zip(ask, (yield "how", query))) if ask else {}
             for c in chunk:

@@ -190,7 +190,7 @@ def step_candidates(
     order = np.argsort(tiers, kind="stable")
     within, tiers = within[order], tiers[order]
     if symmetric and opts.wide_window == "symmetric":  # beyond 60, the loop tries symmetric candidates only
-        keep = (tiers < TIER_OTHER) | (nll[within] <= best + rules.NLL_MARGIN)
+        keep = rules.kept_by_symmetric_window(nll[within], best, tiers < TIER_OTHER)
         within, tiers = within[keep], tiers[keep]
     probs = _edge_probs(model, graph, v, within, opts)
     candidates = [

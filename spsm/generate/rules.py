@@ -85,6 +85,12 @@ def within_margin(nll: np.ndarray, margin: float) -> np.ndarray:
     return nll <= nll.min() + margin
 
 
+def kept_by_symmetric_window(nll: np.ndarray, best: float, symmetric: np.ndarray) -> np.ndarray:
+    """Rule 3 as the official code reads "100 for parts involved in symmetry" (``wide_window="symmetric"``):
+    of a window of 100, only candidates that rank as ``symmetric`` stay beyond the plain margin of 60."""
+    return np.asarray(symmetric, bool) | (np.asarray(nll, float) <= best + NLL_MARGIN)
+
+
 def too_many_parts(num_parts: int) -> bool:
     """Rule 4 (supp. C): more than 20 parts rejects the graph."""
     return num_parts > MAX_PARTS

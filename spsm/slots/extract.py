@@ -65,9 +65,8 @@ def slot_taus(clouds, thetas: dict, config: ExtractionConfig) -> dict:
     ``"tau"`` (supp. A, "the same threshold tau"): theta * r, the threshold that made the pair adjacent.
     ``"official"`` (not in the paper): 1.5 * 0.05 r for a pair adjacent in the first pass, 1.5 * 1.01 * d_min
     for one the second pass added (d_min: the pair's smallest point distance)."""
-    taus = {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
     if config.slot_cut == "tau":
-        return taus
+        return {p: th * pair_radius(clouds[p[0]], clouds[p[1]]) for p, th in thetas.items()}
     out = {}
     for i, j in thetas:
         first = config.theta * pair_radius(clouds[i], clouds[j])

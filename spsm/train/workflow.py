@@ -243,7 +243,8 @@ def evaluate_checkpoint(
     path = checkpoint_path(category, checkpoints)
     modules, _, _ = load_modules(path, device=device)
     test = toy_graphs(category, "test", root=data)
-    metrics = module_metrics(modules, test, eval_steps, seed)
+    # the how module is scored once, below: its exact Edge Acc comes with the look-alike figures
+    metrics = module_metrics({k: m for k, m in modules.items() if k != "how"}, test, eval_steps, seed)
     if "how" in modules:
         steps = test_steps(test, eval_steps, seed)
         scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps, how_decoys), digits=2)
