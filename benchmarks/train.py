@@ -34,7 +34,7 @@ from spsm.nn.build import MODULES, build_module
 from spsm.nn.config import ModelConfig
 from spsm.slots.cache import toy_graphs
 from spsm.train.config import TrainConfig, class_schedule
-from spsm.train.loop import bank_of, train_module, train_step
+from spsm.train.loop import METRIC, adam, bank_of, train_module, train_step
 from spsm.train.samples import TeacherForcingSamples
 from spsm.train.workflow import module_metrics
 
@@ -46,7 +46,7 @@ def seconds_per_step(name: str, train, steps: int, tc: TrainConfig, device="cpu"
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     module = build_module(name, ModelConfig()).to(device)
-    opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
+    opt = adam(module, tc.lr)
     samples = TeacherForcingSamples(train, seed=0, length=10**9)
     bank = bank_of(train) if name == "what" else None
     module.train()
@@ -65,7 +65,19 @@ def schedule_of(name: str, args) -> TrainConfig:
     for key in ("epochs", "steps_per_epoch", "lr"):
         if getattr(args, key) is not None:
             over[key] = getattr(args, key)
-    return replace(tc, **over)
+    return replace(tc, **over, **settings(args.set, tc))
+
+
+def settings(pairs: list[str], tc: TrainConfig) -> dict:
+    """``--set key=value`` pairs as TrainConfig fields, each value read with the type of the field's value."""
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not hasattr(tc, key):
+            raise SystemExit(f"--set {pair!r}: expected FIELD=VALUE with a TrainConfig field, e.g. batch_size=64.")
+        kind = type(getattr(tc, key))
+        out[key] = value.lower() in ("1", "true", "yes") if kind is bool else kind(value)
+    return out
 
 
 def curve(name: str, category: str, args) -> dict:
@@ -73,13 +85,21 @@ def curve(name: str, category: str, args) -> dict:
     train, val, test = (toy_graphs(category, s) for s in ("train", "val", "test"))
     tc = schedule_of(name, args)
     load = os.getloadavg()[0]
-    module, hist = train_module(name, train, val, tc=tc, progress=False, device=args.device)
+    test_curve = []
+
+    def score_test(epoch, module):  # not timed: train_module pauses its clocks around it
+        test_curve.append(module_metrics({name: module}, test)[METRIC[name]])
+
+    watch = score_test if args.test_curve else None
+    module, hist = train_module(name, train, val, tc=tc, progress=False, device=args.device, on_validation=watch)
     return {
-        "config": {k: v for k, v in tc.to_dict().items() if k in ("lr", "epochs", "steps_per_epoch", "where_prefixes")},
+        "config": {k: v for k, v in tc.to_dict().items() if k != "seed"},
+        "metric": METRIC[name],
         "step": [(e + 1) * tc.steps_per_epoch for e in hist.val_epochs],
         "val": [round(v, 2) for v in hist.val],
         "wall_s": [round(s, 1) for s in hist.val_seconds],
         "cpu_s": [round(s, 1) for s in hist.val_cpu_seconds],
+        **({"test_each_validation": test_curve} if args.test_curve else {}),
         "best_epoch": hist.best_epoch,
         "test": module_metrics({name: module}, test),
         "load_start_end": [round(load, 2), round(os.getloadavg()[0], 2)],
@@ -98,6 +118,18 @@ def main() -> None:
     p.add_argument("--steps-per-epoch", type=int, default=None)
     p.add_argument("--lr", type=float, default=None)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--test-curve",
+        action="store_true",
+        help="with --curve: also score the test metric after every validation (a measurement, not used to select)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override one TrainConfig field of the schedule, e.g. --set batch_size=64 (repeatable)",
+    )
     p.add_argument("--device", default="cpu", help="cpu (default), cuda or auto: a GPU row when there is one")
     args = p.parse_args()
     args.device = str(resolve_device(args.device))

@@ -152,3 +152,17 @@ def test_negatives_from_graphs_take_every_clique_of_the_drawn_slot_graphs(toy_gr
         TrainConfig(negatives_from="shapes")
     # the paper's reading is the default; the class schedule keeps the cliques it was timed with
     assert TrainConfig().negatives_from == "graphs" and class_schedule()["what"].negatives_from == "cliques"
+
+
+def test_on_validation_sees_each_validated_epoch_and_leaves_training_unchanged(toy_graphs):
+    from spsm.train.loop import train_module
+
+    _, graphs = toy_graphs("lamp", 8)
+    tc = TrainConfig(epochs=3, steps_per_epoch=2, val_steps=4, val_from=1)
+    seen = []
+    watched, hist = train_module(
+        "how", graphs, graphs, tc=tc, progress=False, on_validation=lambda e, m: seen.append((e, m.training))
+    )
+    plain, _ = train_module("how", graphs, graphs, tc=tc, progress=False)
+    assert seen == [(1, False), (2, False)] == [(e, False) for e in hist.val_epochs]  # after scoring: eval mode
+    assert all(torch.equal(v, plain.state_dict()[k]) for k, v in watched.state_dict().items())

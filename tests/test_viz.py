@@ -253,3 +253,19 @@ def test_nothing_upstream_imports_viz_and_pythreejs_stays_in_widgets():
             assert not re.search(r"^\s*(from|import)\s+(spsm\.viz|\.+viz)\b", text, re.M), rel
         if not rel.startswith("viz/widgets/"):
             assert not re.search(r"^\s*(from|import)\s+pythreejs\b", text, re.M), rel
+
+
+def test_time_to_accuracy_draws_each_curve_with_its_target_and_budget(tmp_path):
+    from spsm.viz.still import plot_time_to_accuracy
+
+    curves = {
+        "where": {"metric": "attach_acc", "cpu_s": [10, 20], "val": [50, 70], "test_each_validation": [40, 60]},
+        "how": {"metric": "edge_acc", "cpu_s": [5, 9, 12], "val": [30, 60, 80]},
+    }
+    fig = plot_time_to_accuracy(curves, {"where": 90.0}, {"how": 11.0}, path=tmp_path / "t.png")
+    where, how = fig.axes
+    lines = {line.get_label(): line for line in where.get_lines()}
+    assert list(lines["test (200)"].get_ydata()) == [40, 60] and list(lines["target 90"].get_ydata()) == [90, 90]
+    assert [line.get_label() for line in how.get_lines()] == ["validation (100 steps)", "budget"]  # no test curve
+    assert list(how.get_lines()[1].get_xdata()) == [11.0, 11.0] and how.get_ylabel() == "Edge Acc"
+    assert (tmp_path / "t.png").stat().st_size > 1000

@@ -34,6 +34,8 @@ def cmd_train(args) -> dict:
         )
         if v is not None
     }
+    if args.recipe is not None:
+        return train_with_recipe(args, overrides)
     if args.schedule == "class" and overrides:
         raise SpsmError(
             "--schedule class sets epochs, steps, validation and rates per module; drop "
@@ -59,6 +61,45 @@ def cmd_train(args) -> dict:
             device=args.device,
             workers=workers,
             seed=args.seed,
+        ),
+    )
+
+
+def train_with_recipe(args, overrides: dict) -> dict:
+    """``spsm train --recipe NAME``: every module of the category from scratch, as the recipe's runs made it."""
+    from ..train.recipes import RECIPES
+    from ..train.workflow import train_recipe
+    from ..viz.still import plot_training_curves
+
+    if args.recipe not in RECIPES:
+        raise SpsmError(f"unknown recipe {args.recipe!r}; choose one of {', '.join(RECIPES)}.")
+    clashing = [
+        flag
+        for flag, given in (
+            ("--module " + args.module, args.module != "all"),
+            ("--schedule " + args.schedule, args.schedule != "default"),
+            ("--update", args.update),
+            ("--resume", args.resume),
+            ("--seed", args.seed != 0),
+            *(("--" + k.replace("steps_per_epoch", "steps").replace("_", "-"), True) for k in overrides),
+        )
+        if given
+    ]
+    if clashing:
+        raise SpsmError(
+            f"--recipe {args.recipe} sets every module's runs, seeds and rates; drop {', '.join(clashing)}."
+        )
+    return per_category(
+        args.category,
+        lambda category: train_recipe(
+            category,
+            args.out,
+            args.recipe,
+            eval_steps=args.eval_steps,
+            data=args.data,
+            plot_curves=plot_training_curves,
+            device=args.device,
+            workers=args.workers or 2,
         ),
     )
 
@@ -96,6 +137,12 @@ def add_modules(sub) -> None:
         default="default",
         help="default: every module with the flags below; class (not in the paper): each module's own steps "
         "and rate, a shorter schedule in two processes (spsm.train.config.class_schedule; timed in docs/results.md)",
+    )
+    sp.add_argument(
+        "--recipe",
+        default=None,
+        help="shipped: every module from scratch through the runs that made the shipped checkpoint "
+        "(spsm.train.recipes; hours of CPU for chair and storage, in two processes)",
     )
     sp.add_argument("--epochs", type=int, default=None, help=f"default {defaults.epochs}")
     sp.add_argument(

@@ -61,8 +61,8 @@ def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
     """
     base = dict(seed=seed, lr_floor=0.05, val_steps=100, epochs=10, val_from=7)
     return {
-        "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=140, where_prefixes="one"),
+        "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=120, where_prefixes="one"),
         # the recipe as it was timed: 32 random cliques per step (graphs' negatives cost 1.7x per step)
-        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=200, what_in_batch=True, negatives_from="cliques"),
-        "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=120),
+        "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=150, what_in_batch=True, negatives_from="cliques"),
+        "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=110),
     }

@@ -70,9 +70,15 @@ def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConf
     loss = OBJECTIVES[name].loss(module, steps, bank, rng, tc)
     opt.zero_grad()
     loss.backward()
-    torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip)
+    torch.nn.utils.clip_grad_norm_(module.parameters(), tc.grad_clip, foreach=True)
     opt.step()
     return float(loss.detach())
+
+
+def adam(module, lr: float) -> torch.optim.Adam:
+    """Adam over the module's ~300 weight tensors in one vectorised update (``foreach``): the same numbers
+    as the per-tensor loop, which torch picks on the CPU, at a smaller share of a training step."""
+    return torch.optim.Adam(module.parameters(), lr=lr, foreach=True)
 
 
 @dataclass
@@ -97,15 +103,18 @@ def train_module(
     progress: bool = True,
     device: str = "cpu",
     start_from: torch.nn.Module | None = None,
+    on_validation=None,
 ):
     """(trained module with its best epoch's weights, History).
 
     ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
     its own validation score is the one to beat, so a resumed module never comes back worse on validation.
     At a given number of threads the run is reproducible bit for bit (``deterministic_algorithms``).
+    ``on_validation(epoch, module)``: called after each validation, e.g. to score another split for a
+    time-to-accuracy curve; its time counts neither as training nor as validation.
     """
     with deterministic_algorithms():
-        return _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from)
+        return _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation)
 
 
 @contextlib.contextmanager
@@ -127,13 +136,13 @@ def deterministic_algorithms():
         torch.use_deterministic_algorithms(before, warn_only=warn_only)
 
 
-def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from):
+def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation):
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc).to(device)
     if start_from is not None:
         module.load_state_dict(start_from.state_dict())
-    opt = torch.optim.Adam(module.parameters(), lr=tc.lr)
+    opt = adam(module, tc.lr)
     total = tc.epochs * tc.steps_per_epoch
     # Cosine decay (ours): at a constant rate the validation metric swung by +-5 points between epochs.
     schedule = torch.optim.lr_scheduler.LambdaLR(
@@ -164,6 +173,8 @@ def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, star
         hist.val_cpu_seconds.append(time.process_time() - cpu_start - cpu_paused)
         t0, c0 = time.perf_counter(), time.process_time()
         score = score_module(name, module, val_steps, val_bank)
+        if on_validation is not None:
+            on_validation(epoch, module)
         paused, cpu_paused = paused + time.perf_counter() - t0, cpu_paused + time.process_time() - c0
         hist.val.append(score)
         hist.val_epochs.append(epoch)

@@ -28,6 +28,7 @@ from ..nn.modules_io import load_modules, save_modules
 from ..slots.cache import toy_graphs
 from .config import SCHEDULES, TrainConfig, class_schedule
 from .loop import METRIC, bank_of, score_module, train_module
+from .recipes import module_chains, recipe_runs
 
 
 def module_metrics(modules: dict, graphs, n: int = EVAL_STEPS, seed: int = EVAL_SEED) -> dict:
@@ -215,6 +216,102 @@ def train_category(
     }
 
 
+def train_chain(name: str, train, val, mc: ModelConfig, runs, progress: bool = False, device="cpu"):
+    """One module through a recipe's chain of runs: each run after the first continues from the weights the
+    one before it stored (rounded to fp16 as the checkpoint kept them).  (module, History of every run)."""
+    module, histories = None, []
+    for k, run in enumerate(runs):
+        if k:
+            round_to_stored(module)
+        module, hist = train_module(name, train, val, mc, run.config(), progress, device, start_from=module)
+        histories.append(hist)
+    return module, histories
+
+
+def _chain_in_worker(name, category, data, runs, device, threads):
+    torch.set_num_threads(threads)
+    train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
+    module, histories = train_chain(name, train, val, ModelConfig(), runs, device=device)
+    return {k: v.cpu() for k, v in module.state_dict().items()}, histories
+
+
+def train_recipe(
+    category: str,
+    out,
+    recipe: str = "shipped",
+    eval_steps: int = EVAL_STEPS,
+    data=None,
+    plot_curves=None,
+    device="cpu",
+    workers: int = 2,
+) -> dict:
+    """Make ``<out>/<category>/modules.pt`` from scratch with a named recipe (``spsm.train.recipes``).
+
+    Each module's chain of runs trains on its own, in ``workers`` processes of one thread (the longest chain
+    first); the checkpoint stores, per module, the recipe's name and the commands of its chain.
+    """
+    chains = module_chains(recipe_runs(recipe, category))
+    device = str(resolve_device(device))
+    workers = 1 if device.startswith("cuda") else max(1, min(workers, len(chains)))
+    steps = {n: sum(r.epochs * r.config().steps_per_epoch for r in runs) for n, runs in chains.items()}
+    start_wall = time.perf_counter()
+    if workers == 1:
+        results = {n: _chain_in_worker(n, category, data, chains[n], device, torch.get_num_threads()) for n in chains}
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            order = sorted(chains, key=lambda n: -steps[n] * COST[n])
+            futures = {n: pool.submit(_chain_in_worker, n, category, data, chains[n], device, 1) for n in order}
+            results = {n: f.result() for n, f in futures.items()}
+    modules, histories = {}, {}
+    for n in MODULES:
+        state, histories[n] = results[n]
+        modules[n] = build_module(n, ModelConfig()).to(device)
+        modules[n].load_state_dict(state)
+        round_to_stored(modules[n].eval())
+    metrics = module_metrics(modules, toy_graphs(category, "test", root=data), eval_steps)
+    stored = {
+        n: {
+            "recipe": recipe,
+            "runs": [r.command(category) for r in chains[n]],
+            "steps": steps[n],
+            "best_epoch": histories[n][-1].best_epoch,
+            "seconds": round(sum(h.seconds for h in histories[n]), 1),
+            "workers": workers,
+            "threads": 1 if workers > 1 else torch.get_num_threads(),
+            "config": chains[n][-1].config().to_dict(),
+        }
+        for n in MODULES
+    }
+    path = save_modules(Path(out) / category / "modules.pt", modules, ModelConfig(), metrics, recipe=stored)
+    curves = path.parent / f"curves_recipe_{recipe}.png" if plot_curves is not None else None
+    if curves is not None:
+        plot_curves({n: h[-1] for n, h in histories.items()}, path=curves)  # the last run of each chain
+    return {
+        **metrics,
+        "recipe": recipe,
+        "runs": {n: stored[n]["runs"] for n in MODULES},
+        "seconds_per_module": {n: stored[n]["seconds"] for n in MODULES},
+        "wall_seconds": round(time.perf_counter() - start_wall, 1),
+        "device": device,
+        "workers": workers,
+        "checkpoint": str(path),
+        "curves": None if curves is None else str(curves),
+    }
+
+
+def recipe_of_file(category: str, path) -> dict | str:
+    """The recipe of a checkpoint that stores none: the shipped file's runs (``spsm.train.recipes.SHIPPED``,
+    written down before checkpoints stored them), else "not recorded"."""
+    if Path(path).resolve() != checkpoint_path(category, None).resolve():
+        return "not recorded in this checkpoint"
+    chains = module_chains(recipe_runs("shipped", category))
+    return {
+        n: {"recipe": "shipped", "runs": [r.command(category) for r in runs], "stored": "not in the file"}
+        for n, runs in chains.items()
+    }
+
+
 TRAINED = Path("out/checkpoints")
 """Where ``spsm train`` writes by default; ``evaluate_checkpoint`` prefers it to the shipped checkpoints."""
 
@@ -252,7 +349,7 @@ def evaluate_checkpoint(
         metrics["how_decoys"] = how_decoys
         metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
         metrics["edge_ceiling"] = scores["exact_ceiling"]
-    recipe = load_checkpoint(path).get("extra", {}).get("recipe") or "not recorded in this checkpoint"
+    recipe = load_checkpoint(path).get("extra", {}).get("recipe") or recipe_of_file(category, path)
     return {
         **metrics,
         "checkpoint": str(path),

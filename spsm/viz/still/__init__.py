@@ -23,7 +23,7 @@ from .modules import (
     plot_where_rollout,
 )
 from .shape import gallery, plot_shape, plot_slot_graph
-from .training import plot_live_run, plot_training_curves
+from .training import plot_live_run, plot_time_to_accuracy, plot_training_curves
 
 __all__ = [
     "ACTIVE",
@@ -53,6 +53,7 @@ __all__ = [
     "plot_shape",
     "plot_slot_graph",
     "plot_step",
+    "plot_time_to_accuracy",
     "plot_training_curves",
     "plot_where_rollout",
     "save_png",

@@ -65,3 +65,32 @@ def plot_live_run(run):
     axes[1].set(ylim=(0, 105), ylabel=run.metric, title="the 200 test steps")
     fig.tight_layout()
     return fig
+
+
+LABELS = {"attach_acc": "Attach Acc", "avg_rank": "Avg Rank", "edge_acc": "Edge Acc"}
+
+
+def plot_time_to_accuracy(curves: dict, targets: dict | None = None, budgets: dict | None = None, path=None, dpi=100):
+    """Metric against training CPU seconds, one panel per module (``benchmarks/train.py --curve --test-curve``).
+
+    ``curves`` maps a module to its curve (``cpu_s``, ``val``, optional ``test_each_validation``, ``metric``);
+    ``targets`` draws a horizontal line per module, ``budgets`` a vertical one (seconds of one core).
+    """
+    names = list(curves)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 3.2), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        c = curves[name]
+        ax.plot(c["cpu_s"], c["val"], "o--", color=part_colour(1), markersize=3, label="validation (100 steps)")
+        if c.get("test_each_validation"):
+            ax.plot(c["cpu_s"], c["test_each_validation"], "o-", color=part_colour(0), markersize=3, label="test (200)")
+        if targets and name in targets:
+            ax.axhline(targets[name], color="grey", linewidth=0.8, linestyle=":", label=f"target {targets[name]:g}")
+        if budgets and name in budgets:
+            ax.axvline(budgets[name], color="grey", linewidth=0.8, label="budget")
+        ax.set(xlabel="training CPU seconds (one thread)", ylabel=LABELS.get(c.get("metric"), c.get("metric", "")))
+        ax.set_title(name)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    if path is not None:
+        save_png(fig, path, dpi=dpi)
+    return fig
