@@ -54,15 +54,17 @@ def class_schedule(seed: int = 0) -> dict[str, TrainConfig]:
 
     Not in the paper (it gives no schedule): the step counts, the rates, the where module's one-prefix
     loss and the what module's in-batch negatives, chosen by time-to-accuracy runs on toy chairs
-    (``benchmarks/train.py --curve``; one thread, validation metric against CPU seconds).  The paper's
-    numbers stay: Adam, batch 32, 32 random negatives per step (drawn as 32 cliques, not from 32 slot graphs:
-    the schedule was timed so).  Validation runs on the last three
-    epochs only (``val_from``), so that it costs little of the budget; the best of them is kept.
+    (``benchmarks/train.py --curve``; one thread, validation metric against CPU seconds).  The step counts
+    are sized by the time: each process gets about 280 s of one core on the 2-core machine, which is less
+    than the shipped modules' accuracy needs (docs/results.md, *Training speed*).  The paper's numbers stay:
+    Adam, batch 32, 32 random negatives per step (drawn as 32 cliques, not from 32 slot graphs: the schedule
+    was timed so).  Validation runs on the last three epochs only (``val_from``), so that it costs little
+    of the budget; the best of them is kept.
     """
     base = dict(seed=seed, lr_floor=0.05, val_steps=100, epochs=10, val_from=7)
     return {
         "where": TrainConfig(**base, lr=3e-4, steps_per_epoch=120, where_prefixes="one"),
         # the recipe as it was timed: 32 random cliques per step (graphs' negatives cost 1.7x per step)
         "what": TrainConfig(**base, lr=1e-3, steps_per_epoch=150, what_in_batch=True, negatives_from="cliques"),
-        "how": TrainConfig(**base, lr=1e-3, steps_per_epoch=110),
+        "how": TrainConfig(**base, lr=5e-4, steps_per_epoch=110),
     }
