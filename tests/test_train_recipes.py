@@ -40,14 +40,14 @@ def test_a_chain_starts_at_the_last_fresh_run_of_its_module():
     assert {r.config().negatives_from for rs in SHIPPED.values() for r in rs} == {"cliques"}
 
 
-def test_a_tiny_recipe_trains_each_chain_and_stores_its_commands(tmp_path, monkeypatch):
+def test_a_tiny_recipe_trains_each_chain_and_stores_its_commands(tmp_path, monkeypatch, capsys):
     tiny = (
         Run("all", epochs=1, steps_per_epoch=2),
         Run("what", "resume", epochs=1, steps_per_epoch=2, lr=5e-4, seed=1),
         Run("how", epochs=1, steps_per_epoch=3),
     )
     monkeypatch.setitem(recipes.RECIPES, "tiny", {"lamp": tiny})
-    result = train_recipe("lamp", tmp_path, "tiny", eval_steps=6, workers=1)
+    result = train_recipe("lamp", tmp_path, "tiny", eval_steps=6, workers=1, progress=True)
     modules, _, metrics = load_modules(result["checkpoint"])
     stored = torch.load(result["checkpoint"], weights_only=True)["extra"]["recipe"]
     assert stored["what"]["runs"] == [
@@ -56,6 +56,11 @@ def test_a_tiny_recipe_trains_each_chain_and_stores_its_commands(tmp_path, monke
     ]
     assert stored["how"]["steps"] == 3 and stored["where"]["steps"] == 2
     assert {k: result[k] for k in ("attach_acc", "avg_rank", "edge_acc")} == metrics
+    lines = capsys.readouterr().err.splitlines()  # one line per run of each chain
+    assert [line.split(",")[0] for line in lines if line.startswith("lamp what")] == [
+        "lamp what: run 1 of 2 done",
+        "lamp what: run 2 of 2 done",
+    ]
 
     # the same runs by hand: the what module continues from the first run's fp16 weights
     train, val = toy_graphs("lamp", "train"), toy_graphs("lamp", "val")

@@ -100,6 +100,7 @@ def train_with_recipe(args, overrides: dict) -> dict:
             plot_curves=plot_training_curves,
             device=args.device,
             workers=args.workers or 2,
+            progress=not args.quiet,
         ),
     )
 

@@ -9,6 +9,7 @@ and the loss curves.  ``evaluate_checkpoint`` scores a checkpoint on the same st
 from __future__ import annotations
 
 import multiprocessing
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -216,22 +217,28 @@ def train_category(
     }
 
 
-def train_chain(name: str, train, val, mc: ModelConfig, runs, progress: bool = False, device="cpu"):
+def train_chain(name: str, train, val, mc: ModelConfig, runs, device="cpu", report=None):
     """One module through a recipe's chain of runs: each run after the first continues from the weights the
-    one before it stored (rounded to fp16 as the checkpoint kept them).  (module, History of every run)."""
+    one before it stored (rounded to fp16 as the checkpoint kept them).  (module, History of every run).
+    ``report(line)``: called with one line after each run (its best validation score and seconds)."""
     module, histories = None, []
     for k, run in enumerate(runs):
         if k:
             round_to_stored(module)
-        module, hist = train_module(name, train, val, mc, run.config(), progress, device, start_from=module)
+        module, hist = train_module(name, train, val, mc, run.config(), False, device, start_from=module)
         histories.append(hist)
+        if report is not None:
+            best = max(hist.val) if hist.val else float("nan")
+            report(f"{name}: run {k + 1} of {len(runs)} done, best validation {best:.2f}, {hist.seconds:.0f} s")
     return module, histories
 
 
-def _chain_in_worker(name, category, data, runs, device, threads):
+def _chain_in_worker(name, category, data, runs, device, threads, progress=False):
     torch.set_num_threads(threads)
     train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
-    module, histories = train_chain(name, train, val, ModelConfig(), runs, device=device)
+    # one line per finished run on stderr: a chain can run for an hour without a bar
+    report = (lambda line: print(f"{category} {line}", file=sys.stderr, flush=True)) if progress else None
+    module, histories = train_chain(name, train, val, ModelConfig(), runs, device=device, report=report)
     return {k: v.cpu() for k, v in module.state_dict().items()}, histories
 
 
@@ -244,11 +251,13 @@ def train_recipe(
     plot_curves=None,
     device="cpu",
     workers: int = 2,
+    progress: bool = False,
 ) -> dict:
     """Make ``<out>/<category>/modules.pt`` from scratch with a named recipe (``spsm.train.recipes``).
 
     Each module's chain of runs trains on its own, in ``workers`` processes of one thread (the longest chain
     first); the checkpoint stores, per module, the recipe's name and the commands of its chain.
+    ``progress``: one line on stderr as each run of a chain ends.
     """
     chains = module_chains(recipe_runs(recipe, category))
     device = str(resolve_device(device))
@@ -256,12 +265,15 @@ def train_recipe(
     steps = {n: sum(r.epochs * r.config().steps_per_epoch for r in runs) for n, runs in chains.items()}
     start_wall = time.perf_counter()
     if workers == 1:
-        results = {n: _chain_in_worker(n, category, data, chains[n], device, torch.get_num_threads()) for n in chains}
+        threads = torch.get_num_threads()
+        results = {n: _chain_in_worker(n, category, data, chains[n], device, threads, progress) for n in chains}
     else:
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             order = sorted(chains, key=lambda n: -steps[n] * COST[n])
-            futures = {n: pool.submit(_chain_in_worker, n, category, data, chains[n], device, 1) for n in order}
+            futures = {
+                n: pool.submit(_chain_in_worker, n, category, data, chains[n], device, 1, progress) for n in order
+            }
             results = {n: f.result() for n, f in futures.items()}
     modules, histories = {}, {}
     for n in MODULES:
