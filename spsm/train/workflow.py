@@ -65,23 +65,29 @@ def module_configs(names: list[str], tc: TrainConfig | None, schedule: str | Non
     raise UnknownNameError(f"unknown schedule {schedule!r}; choose one of {', '.join(SCHEDULES)}.")
 
 
-def _train_in_worker(name, category, data, mc_dict, tc_dict, device, threads):
-    """One module trained in a worker process (``workers > 1``): its state dict and History."""
+def _train_in_worker(name, category, data, mc_dict, tc_dict, device, threads, progress=False):
+    """One module trained in a worker process (``workers > 1``): its state dict and History.
+    ``progress``: one line on stderr when it is done (bars from two processes would garble each other)."""
     torch.set_num_threads(threads)
     train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
     module, hist = train_module(
         name, train, val, ModelConfig.from_dict(mc_dict), TrainConfig(**tc_dict), progress=False, device=device
     )
+    if progress:
+        best = max(hist.val) if hist.val else float("nan")
+        print(f"{category} {name}: done, best validation {best:.2f}, {hist.seconds:.0f} s", file=sys.stderr, flush=True)
     return {k: v.cpu() for k, v in module.state_dict().items()}, hist
 
 
-def _train_parallel(names, configs, category, data, mc, device, workers, threads):
+def _train_parallel(names, configs, category, data, mc, device, workers, threads, progress=False):
     """Train ``names`` in ``workers`` processes, the longest run first (each worker takes the next when free)."""
     ctx = multiprocessing.get_context("spawn")
     order = sorted(names, key=lambda n: -configs[n].epochs * configs[n].steps_per_epoch * COST[n])
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         futures = {
-            n: pool.submit(_train_in_worker, n, category, data, mc.to_dict(), configs[n].to_dict(), device, threads)
+            n: pool.submit(
+                _train_in_worker, n, category, data, mc.to_dict(), configs[n].to_dict(), device, threads, progress
+            )
             for n in order
         }
         results = {n: f.result() for n, f in futures.items()}
@@ -169,7 +175,7 @@ def train_category(
     start_wall = time.perf_counter()
     modules, histories = dict(kept), {}
     if workers > 1:
-        trained, histories = _train_parallel(names, configs, category, data, mc, device, workers, threads)
+        trained, histories = _train_parallel(names, configs, category, data, mc, device, workers, threads, progress)
         modules.update(trained)
     else:
         previous = torch.get_num_threads()
