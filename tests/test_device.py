@@ -82,7 +82,8 @@ def test_modules_trained_in_two_worker_processes_write_one_checkpoint(tmp_path, 
 
     tc = TrainConfig(epochs=1, steps_per_epoch=2, val_steps=2)
     result = train_category("lamp", tmp_path, "all", tc, eval_steps=3, progress=True, workers=2, device="cpu")
-    done = sorted(line.split(":")[0] for line in capfd.readouterr().err.splitlines() if ": done, best" in line)
+    err = capfd.readouterr().err.splitlines()
+    done = sorted(line.split(":")[0] for line in err if ": run 1 of 1 done, best validation" in line)
     assert done == ["lamp how", "lamp what", "lamp where"]  # one line per module from the worker processes
     assert result["workers"] == 2 and set(result["seconds_per_module"]) == {"where", "what", "how"}
     modules, _, metrics = load_modules(result["checkpoint"])

@@ -65,34 +65,51 @@ def module_configs(names: list[str], tc: TrainConfig | None, schedule: str | Non
     raise UnknownNameError(f"unknown schedule {schedule!r}; choose one of {', '.join(SCHEDULES)}.")
 
 
-def _train_in_worker(name, category, data, mc_dict, tc_dict, device, threads, progress=False):
-    """One module trained in a worker process (``workers > 1``): its state dict and History.
-    ``progress``: one line on stderr when it is done (bars from two processes would garble each other)."""
+def train_chain(name: str, train, val, mc: ModelConfig, configs, device="cpu", report=None):
+    """One module through a chain of runs (one ``TrainConfig`` each): each run after the first continues from
+    the weights the one before it stored (rounded to fp16 as the checkpoint kept them).
+    (module, History of every run).  ``report(line)``: called with one line after each run."""
+    module, histories = None, []
+    for k, tc in enumerate(configs):
+        if k:
+            round_to_stored(module)
+        module, hist = train_module(name, train, val, mc, tc, False, device, start_from=module)
+        histories.append(hist)
+        if report is not None:
+            best = max(hist.val) if hist.val else float("nan")
+            report(f"{name}: run {k + 1} of {len(configs)} done, best validation {best:.2f}, {hist.seconds:.0f} s")
+    return module, histories
+
+
+def stderr_lines(category: str):
+    """A ``report`` for ``train_chain``: each line on stderr, after the category's name."""
+    return lambda line: print(f"{category} {line}", file=sys.stderr, flush=True)
+
+
+def _chain_in_worker(name, category, data, mc_dict, tc_dicts, device, threads, progress=False):
+    """One module's chain trained in a worker process: its state dict and Histories.  ``progress``: one line
+    on stderr per finished run (bars from two processes would garble each other; a chain can run for an hour)."""
     torch.set_num_threads(threads)
     train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
-    module, hist = train_module(
-        name, train, val, ModelConfig.from_dict(mc_dict), TrainConfig(**tc_dict), progress=False, device=device
-    )
-    if progress:
-        best = max(hist.val) if hist.val else float("nan")
-        print(f"{category} {name}: done, best validation {best:.2f}, {hist.seconds:.0f} s", file=sys.stderr, flush=True)
-    return {k: v.cpu() for k, v in module.state_dict().items()}, hist
+    report = stderr_lines(category) if progress else None
+    configs = [TrainConfig(**d) for d in tc_dicts]
+    module, histories = train_chain(name, train, val, ModelConfig.from_dict(mc_dict), configs, device, report)
+    return {k: v.cpu() for k, v in module.state_dict().items()}, histories
 
 
-def _train_parallel(names, configs, category, data, mc, device, workers, threads, progress=False):
-    """Train ``names`` in ``workers`` processes, the longest run first (each worker takes the next when free)."""
+def _train_parallel(chains: dict, category, data, mc, device, workers, threads, progress=False):
+    """Train each module's chain of TrainConfigs in ``workers`` processes, the longest first (each worker takes
+    the next when free): ({name: module in eval mode}, {name: [History per run]})."""
     ctx = multiprocessing.get_context("spawn")
-    order = sorted(names, key=lambda n: -configs[n].epochs * configs[n].steps_per_epoch * COST[n])
+    cost = {n: COST[n] * sum(tc.epochs * tc.steps_per_epoch for tc in chain) for n, chain in chains.items()}
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futures = {
-            n: pool.submit(
-                _train_in_worker, n, category, data, mc.to_dict(), configs[n].to_dict(), device, threads, progress
-            )
-            for n in order
-        }
+        futures = {}
+        for n in sorted(chains, key=lambda n: -cost[n]):
+            runs = [tc.to_dict() for tc in chains[n]]
+            futures[n] = pool.submit(_chain_in_worker, n, category, data, mc.to_dict(), runs, device, threads, progress)
         results = {n: f.result() for n, f in futures.items()}
     modules, histories = {}, {}
-    for n in names:
+    for n in chains:
         state, histories[n] = results[n]
         modules[n] = build_module(n, mc).to(device)
         modules[n].load_state_dict(state)
@@ -175,8 +192,10 @@ def train_category(
     start_wall = time.perf_counter()
     modules, histories = dict(kept), {}
     if workers > 1:
-        trained, histories = _train_parallel(names, configs, category, data, mc, device, workers, threads, progress)
+        chains = {n: [configs[n]] for n in names}
+        trained, runs = _train_parallel(chains, category, data, mc, device, workers, threads, progress)
         modules.update(trained)
+        histories = {n: h[-1] for n, h in runs.items()}
     else:
         previous = torch.get_num_threads()
         torch.set_num_threads(threads)
@@ -223,31 +242,6 @@ def train_category(
     }
 
 
-def train_chain(name: str, train, val, mc: ModelConfig, runs, device="cpu", report=None):
-    """One module through a recipe's chain of runs: each run after the first continues from the weights the
-    one before it stored (rounded to fp16 as the checkpoint kept them).  (module, History of every run).
-    ``report(line)``: called with one line after each run (its best validation score and seconds)."""
-    module, histories = None, []
-    for k, run in enumerate(runs):
-        if k:
-            round_to_stored(module)
-        module, hist = train_module(name, train, val, mc, run.config(), False, device, start_from=module)
-        histories.append(hist)
-        if report is not None:
-            best = max(hist.val) if hist.val else float("nan")
-            report(f"{name}: run {k + 1} of {len(runs)} done, best validation {best:.2f}, {hist.seconds:.0f} s")
-    return module, histories
-
-
-def _chain_in_worker(name, category, data, runs, device, threads, progress=False):
-    torch.set_num_threads(threads)
-    train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
-    # one line per finished run on stderr: a chain can run for an hour without a bar
-    report = (lambda line: print(f"{category} {line}", file=sys.stderr, flush=True)) if progress else None
-    module, histories = train_chain(name, train, val, ModelConfig(), runs, device=device, report=report)
-    return {k: v.cpu() for k, v in module.state_dict().items()}, histories
-
-
 def train_recipe(
     category: str,
     out,
@@ -266,38 +260,32 @@ def train_recipe(
     ``progress``: one line on stderr as each run of a chain ends.
     """
     chains = module_chains(recipe_runs(recipe, category))
+    configs = {n: [r.config() for r in runs] for n, runs in chains.items()}
     device = str(resolve_device(device))
     workers = 1 if device.startswith("cuda") else max(1, min(workers, len(chains)))
-    steps = {n: sum(r.epochs * r.config().steps_per_epoch for r in runs) for n, runs in chains.items()}
+    threads = 1 if workers > 1 else torch.get_num_threads()
     start_wall = time.perf_counter()
-    if workers == 1:
-        threads = torch.get_num_threads()
-        results = {n: _chain_in_worker(n, category, data, chains[n], device, threads, progress) for n in chains}
+    if workers > 1:
+        modules, histories = _train_parallel(configs, category, data, ModelConfig(), device, workers, 1, progress)
     else:
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            order = sorted(chains, key=lambda n: -steps[n] * COST[n])
-            futures = {
-                n: pool.submit(_chain_in_worker, n, category, data, chains[n], device, 1, progress) for n in order
-            }
-            results = {n: f.result() for n, f in futures.items()}
-    modules, histories = {}, {}
-    for n in MODULES:
-        state, histories[n] = results[n]
-        modules[n] = build_module(n, ModelConfig()).to(device)
-        modules[n].load_state_dict(state)
-        round_to_stored(modules[n].eval())
+        train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
+        report = stderr_lines(category) if progress else None
+        modules, histories = {}, {}
+        for n in chains:
+            modules[n], histories[n] = train_chain(n, train, val, ModelConfig(), configs[n], device, report)
+    for m in modules.values():
+        round_to_stored(m.eval())
     metrics = module_metrics(modules, toy_graphs(category, "test", root=data), eval_steps)
     stored = {
         n: {
             "recipe": recipe,
             "runs": [r.command(category) for r in chains[n]],
-            "steps": steps[n],
+            "steps": sum(tc.epochs * tc.steps_per_epoch for tc in configs[n]),
             "best_epoch": histories[n][-1].best_epoch,
             "seconds": round(sum(h.seconds for h in histories[n]), 1),
             "workers": workers,
-            "threads": 1 if workers > 1 else torch.get_num_threads(),
-            "config": chains[n][-1].config().to_dict(),
+            "threads": threads,
+            "config": configs[n][-1].to_dict(),
         }
         for n in MODULES
     }
