@@ -4,13 +4,15 @@
     OMP_NUM_THREADS=1 .venv/bin/python experiments/fidelity_choices.py --modules --out   # how decoys, Edge Acc
 
 Variants of the shipped checkpoints' generation (MAP, the paper's assembly, ``-n`` shapes per row, Fool not
-trained), each a ``GenerationModel.run`` option:
+trained), each a ``GenerationModel.run`` option over the paper's test input for the how module (V_target alone
+highlighted, ``how_decoys=0``), so that every row is one reading apart from "ours":
 
-    ours                   the defaults
+    ours                   the defaults, with the paper's how input
     no-duplicate           Fig. 8d: no two parts of one source shape attached to each other
     no-duplicate-anywhere  no two parts of one source shape anywhere in the shape (stricter, not in the paper)
     wide-window-symmetric  rule 3's margin of 100 for symmetric candidates only (the official code's reading)
     how-decoys-1           the how module sees one random unattached slot highlighted beside V_target
+                           (generation's default, ``spsm.nn.how_decoys.TEST_DECOYS``)
     consistent-edges       not in the paper: a multi-slot join takes the admissible edges that lay out best
 
 Each row keeps Root, Stab (and why shapes fail), FD, Novel, Parts, the attempts and their rejection reasons
@@ -35,13 +37,17 @@ from spsm.generate.model import load_pretrained
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the shared command-line tail
 from _common import parser  # noqa: E402
 
+PAPER_HOW_INPUT = {"how_decoys": 0}
 VARIANTS = {
-    "ours": {},
-    "no-duplicate": {"duplicates": False},
-    "no-duplicate-anywhere": {"duplicates": False, "duplicate_scope": "anywhere"},
-    "wide-window-symmetric": {"wide_window": "symmetric"},
-    "how-decoys-1": {"how_decoys": 1},
-    "consistent-edges": {"consistent_edges": True},
+    name: PAPER_HOW_INPUT | options
+    for name, options in {
+        "ours": {},
+        "no-duplicate": {"duplicates": False},
+        "no-duplicate-anywhere": {"duplicates": False, "duplicate_scope": "anywhere"},
+        "wide-window-symmetric": {"wide_window": "symmetric"},
+        "how-decoys-1": {"how_decoys": 1},
+        "consistent-edges": {"consistent_edges": True},
+    }.items()
 }
 RESULTS = Path(__file__).resolve().parent / "results" / "fidelity_choices.json"
 

@@ -145,7 +145,8 @@ class Scripted:
     How: the leg joins the apron with its apron slot; the top scores ``DIAGONAL_P``."""
 
     def answer(self, kind, queries):
-        return [getattr(self, kind)(*q) for q in queries]
+        # a how query may carry the test-time decoy count (spsm.nn.how_decoys); a scripted how ignores it
+        return [getattr(self, kind)(*(q[:3] if kind == "how" else q)) for q in queries]
 
     @staticmethod
     def _free(graph):

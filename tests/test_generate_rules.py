@@ -103,7 +103,8 @@ class Scripted:
 
     def answer(self, kind, queries):
         self.log.append(kind)
-        return [self.fns[kind](*q) for q in queries]
+        # a how query may carry the test-time decoy count (spsm.nn.how_decoys); a scripted how ignores it
+        return [self.fns[kind](*(q[:3] if kind == "how" else q)) for q in queries]
 
 
 class AcceptAll:

@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import torch
 
+from spsm.generate.loop import GenerationOptions
 from spsm.generate.model import load_pretrained
 from spsm.generate.scoring import highlighted
 from spsm.metrics.modules import edge_accuracy, predicted_edges
 from spsm.metrics.protocol import test_steps
-from spsm.nn.how_decoys import decoys
+from spsm.nn.how_decoys import TEST_DECOYS, decoys
 from spsm.slots.cache import toy_graphs
 
 
@@ -65,3 +66,19 @@ def test_edge_accuracy_without_decoys_is_the_papers_and_decoys_stay_off_the_rows
     for s, got in zip(steps, with_decoy):
         assert {a for a, _ in got} == set(int(x) for x in s.target_slots)  # rows are V_target only
     assert edge_accuracy(how, steps, 0) == edge_accuracy(how, steps)
+
+
+def test_generation_highlights_the_default_decoys_and_zero_gives_the_papers_input(table, monkeypatch):
+    assert GenerationOptions().how_decoys == TEST_DECOYS == 1  # the official code's number
+    asked = []
+    real = table.scorer.how_probs
+
+    def recording(queries):
+        asked.extend(len(q) for q in queries)
+        return real(queries)
+
+    monkeypatch.setattr(table.scorer, "how_probs", recording)
+    for count, query_length in ((TEST_DECOYS, 4), (0, 3)):
+        asked.clear()
+        list(table.attempts(range(2), 0, GenerationOptions(how_decoys=count)))
+        assert asked and set(asked) == {query_length}  # (graph, V_target, candidates[, decoys])

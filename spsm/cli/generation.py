@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..errors import SpsmError
+from ..nn.how_decoys import TEST_DECOYS
 from .common import add_device, categories, check_positive, common, per_category
 
 
@@ -140,9 +141,9 @@ def add_generate_and_evaluate(sub) -> None:
     sp.add_argument(
         "--how-decoys",
         type=int,
-        default=0,
+        default=TEST_DECOYS,
         help="not in the paper: the how module sees this many random unattached slots highlighted beside "
-        "V_target, as in its training (default 0)",
+        f"V_target, as in its training (default {TEST_DECOYS}, the official code's; 0 is the paper's test input)",
     )
     sp.add_argument(
         "--consistent-edges",

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
+from ..nn.how_decoys import TEST_DECOYS
 from .classifiers import PointNetConfig, train_realism_classifiers
 from .table import evaluate_shapes
 
@@ -93,6 +94,7 @@ def evaluate_method(
     return {
         **row,
         "method": method,
+        "how_decoys": options.get("how_decoys", TEST_DECOYS),
         "attempts": report.attempts,
         "accepted": report.accepted,
         "rejected": report.rejected,

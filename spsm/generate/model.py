@@ -27,6 +27,7 @@ from ..device import resolve_device
 from ..errors import SpsmError
 from ..nn.checkpoint import CheckpointError, PretrainedMissing
 from ..nn.checkpoint_path import checkpoint_path
+from ..nn.how_decoys import TEST_DECOYS
 from ..nn.modules_io import load_modules
 from ..slots.cache import toy_graphs
 from .bank import RetrievalBank
@@ -158,7 +159,7 @@ class GenerationModel:
         assembly: AssemblyConfig | None = None,
         duplicate_scope: str = "attached",
         wide_window: str = "all",
-        how_decoys: int = 0,
+        how_decoys: int = TEST_DECOYS,
     ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
