@@ -6,8 +6,9 @@ Trains the what module of one category twice from the same seed with the class s
 (``spsm.train.config.class_schedule``: in-batch negatives, Adam 1e-3) for ``--steps`` steps (whole epochs of
 200), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank on the protocol's 200
 test steps, the training CPU seconds, and generation with it in place of the shipped what module (the shipped
-where and how, MAP, ``-n`` shapes of two seeds, the paper's assembly): how many attempts rule 3 ends
-(``all-candidates-rejected``), how many are accepted, Root and Stab.
+where and how, MAP, the paper's test input for the how module (``how_decoys=0``), ``-n`` shapes of two seeds,
+the paper's assembly): how many attempts rule 3 ends (``all-candidates-rejected``), how many are accepted, Root
+and Stab.
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ def main(argv=None) -> dict:
             save_modules(path, {**shipped, "what": what}, mc)
             model = load_pretrained(path, category=args.category)
             for seed in args.seeds:
-                report = model.run(args.n, seed)
+                report = model.run(args.n, seed, how_decoys=0)
                 scored = evaluate_shapes(args.category, report.shapes, seed=seed)
                 row[f"seed{seed}"] = {
                     "attempts": report.attempts,
