@@ -14,6 +14,7 @@ highlighted, ``how_decoys=0``), so that every row is one reading apart from "our
     how-decoys-1           the how module sees one random unattached slot highlighted beside V_target
                            (generation's default, ``spsm.nn.how_decoys.TEST_DECOYS``)
     consistent-edges       not in the paper: a multi-slot join takes the admissible edges that lay out best
+    consistent-edges-how-decoys-1   both: ``spsm generate --consistent-edges`` with generation's defaults
 
 Each row keeps Root, Stab (and why shapes fail), FD, Novel, Parts, the attempts and their rejection reasons
 (``all-candidates-rejected`` is rule 3 ending an attempt).  ``--modules`` instead scores the how module on the
@@ -47,6 +48,7 @@ VARIANTS = {
         "wide-window-symmetric": {"wide_window": "symmetric"},
         "how-decoys-1": {"how_decoys": 1},
         "consistent-edges": {"consistent_edges": True},
+        "consistent-edges-how-decoys-1": {"consistent_edges": True, "how_decoys": 1},
     }.items()
 }
 RESULTS = Path(__file__).resolve().parent / "results" / "fidelity_choices.json"
