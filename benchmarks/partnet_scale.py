@@ -11,8 +11,8 @@ teacher-forcing step per part insertion of every training shape, parts - 1 per s
 every prefix of V_target for the where module, negatives from 32 slot graphs for the what module):
 
 - the seconds per training step of each module (``benchmarks/train.py``'s timing, 5 warm-up steps);
-- the memory the training split's slot graphs take (resident set growth on loading them) and the peak
-  resident set of the process while it trains.
+- the memory the training split's slot graphs take (the bytes of their arrays: features, edges, slot points)
+  and the peak resident set of the process while it trains.
 
 The projection scales the toy figures by PartNet's size: time per step by the ratio of mean parts per shape
 (a step's cost grows about linearly with the slots of its graphs: an assumption, stated as one), epoch time
@@ -21,13 +21,11 @@ by the number of steps, and the graphs' memory by shapes x parts.  Prints one JS
 
 from __future__ import annotations
 
-import gc
 import resource
 
 import numpy as np
 import torch
 from _common import finish, parser
-from memory import rss_mb
 from train import seconds_per_step
 
 from spsm.data.toy import CATEGORIES
@@ -47,16 +45,24 @@ PARTNET_PARTS = {"chair": 11.1, "table": 9.3, "storage": 13.6, "lamp": 4.2}  # T
 BATCH = TrainConfig().batch_size  # 32, supp. D
 
 
+def graph_bytes(graph) -> int:
+    """Bytes of a slot graph's arrays, those in lists (slot points, distances) included; strings and tuples are
+    small beside them and left out."""
+    total = 0
+    for value in vars(graph).values():
+        for item in value if isinstance(value, list) else [value]:
+            total += item.nbytes if isinstance(item, np.ndarray) else 0
+    return total
+
+
 def peak_rss_mb() -> float:
     """The largest resident set this process has had, in MB (Linux reports kilobytes)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
 def category_row(category: str, steps: int, device: str) -> dict:
-    gc.collect()
-    before = rss_mb()
     train = toy_graphs(category, "train")
-    graphs_mb = max(rss_mb() - before, 0.0)
+    graphs_mb = sum(graph_bytes(g) for g in train) / 2**20
     toy_parts = float(np.mean([g.num_parts for g in train]))
     per_step = {name: seconds_per_step(name, train, steps, TrainConfig(), device) for name in MODULES}
     pn_shapes, pn_parts = PARTNET_SHAPES[category]["train"], PARTNET_PARTS[category]
