@@ -18,8 +18,11 @@ highlighted, ``how_decoys=0``), so that every row is one reading apart from "our
 
 Each row keeps Root, Stab (and why shapes fail), FD, Novel, Parts, the attempts and their rejection reasons
 (``all-candidates-rejected`` is rule 3 ending an attempt).  ``--modules`` instead scores the how module on the
-test steps of two protocol seeds with 0, 1 and 2 test-time decoys.  Rows are merged into the output file as
-they finish, so several processes (one per category) can share it, and a row already in the file is not run again.
+test steps of two protocol seeds with 0, 1 and 2 test-time decoys; ``--mixed-corners`` counts, with 0 and 1 decoy,
+the accepted MAP graphs of 96 attempts per seed that have a *mixed-corner join* (a multi-slot join whose edges
+``--consistent-edges`` would choose otherwise, the same attempts run both ways; graphs only, no assembly).  Rows
+are merged into the output file as they finish, so several processes (one per category) can share it, and a row
+already in the file is not run again.
 """
 
 from __future__ import annotations
@@ -101,6 +104,29 @@ def module_rows(categories, seeds) -> list:
     return out
 
 
+def mixed_corner_rows(categories, seeds, attempts: int = 96) -> list:
+    from spsm.generate.loop import GenerationOptions
+
+    out = []
+    for category in categories:
+        model = load_pretrained(category)
+        for seed in seeds:
+            for k in (0, 1):
+                runs = [
+                    list(model.attempts(range(attempts), seed, GenerationOptions(how_decoys=k, consistent_edges=c)))
+                    for c in (False, True)
+                ]
+                pairs = [(a, b) for a, b in zip(*runs) if a.accepted]
+                mixed = sum(
+                    a.graph.name == b.graph.name and a.graph.contact_edges.tolist() != b.graph.contact_edges.tolist()
+                    for a, b in pairs
+                )
+                out.append(
+                    {"category": category, "seed": seed, "how_decoys": k, "accepted": len(pairs), "mixed_corner": mixed}
+                )
+    return out
+
+
 def main(argv=None) -> None:
     ap = parser(__doc__, __file__)
     ap.add_argument("--category", default="chair,table,storage", help="comma-separated (lamp too with --modules)")
@@ -108,10 +134,18 @@ def main(argv=None) -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
     ap.add_argument("-n", type=int, default=64)
     ap.add_argument("--modules", action="store_true", help="the how module's Edge Acc with 0, 1, 2 decoys")
+    ap.add_argument(
+        "--mixed-corners", action="store_true", help="accepted graphs with a mixed-corner join, 0 and 1 decoy"
+    )
     args = ap.parse_args(argv)
     torch.set_num_threads(1)
     path = Path(args.out or RESULTS)  # rows are merged into it in any case
     categories = args.category.split(",")
+    if args.mixed_corners:
+        rows = mixed_corner_rows(categories, args.seeds)
+        merge(path, "mixed_corners", rows)
+        print(json.dumps(rows, indent=1))
+        return
     if args.modules:
         rows = module_rows(categories, args.seeds)
         merge(path, "modules", rows)
