@@ -31,6 +31,7 @@ from train import seconds_per_step
 from spsm.data.toy import CATEGORIES
 from spsm.device import resolve_device
 from spsm.errors import SpsmError
+from spsm.evaluation.paper import PAPER_TABLE1
 from spsm.nn.build import MODULES
 from spsm.slots.cache import toy_graphs
 from spsm.train.config import TrainConfig
@@ -41,7 +42,7 @@ PARTNET_SHAPES = {  # supp. A, "Dataset statistics before and after our filterin
     "storage": {"train": 1123, "val": 152, "test": 290},
     "lamp": {"train": 1187, "val": 181, "test": 321},
 }
-PARTNET_PARTS = {"chair": 11.1, "table": 9.3, "storage": 13.6, "lamp": 4.2}  # Table 1, Ground Truth, Parts
+PARTNET_PARTS = {c: rows["Ground Truth"]["parts"] for c, rows in PAPER_TABLE1.items()}  # Table 1, Parts
 BATCH = TrainConfig().batch_size  # 32, supp. D
 
 

@@ -36,6 +36,7 @@ from pathlib import Path
 import torch
 
 from spsm.evaluation.table import evaluate_shapes
+from spsm.generate.loop import GenerationOptions
 from spsm.generate.model import load_pretrained
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the shared command-line tail
@@ -105,8 +106,6 @@ def module_rows(categories, seeds) -> list:
 
 
 def mixed_corner_rows(categories, seeds, attempts: int = 96) -> list:
-    from spsm.generate.loop import GenerationOptions
-
     out = []
     for category in categories:
         model = load_pretrained(category)

@@ -266,7 +266,7 @@ def train_recipe(
     threads = 1 if workers > 1 else torch.get_num_threads()
     start_wall = time.perf_counter()
     if workers > 1:
-        modules, histories = _train_parallel(configs, category, data, ModelConfig(), device, workers, 1, progress)
+        modules, histories = _train_parallel(configs, category, data, ModelConfig(), device, workers, threads, progress)
     else:
         train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
         report = stderr_lines(category) if progress else None
