@@ -36,17 +36,21 @@ BANK_CHUNK = 512  # cliques per encoder pass while the bank is encoded (memory o
 TARGET_CACHE = 256  # how-encoder features of recent (G', V_target) kept for the next candidate chunk
 
 
-def bank_nll(x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
+def bank_nll(
+    x: torch.Tensor, log_pi: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor, x_squared=None
+) -> torch.Tensor:
     """l(X_C) = -log sum_k pi_k N(X_C | mu_k, diag sigma_k^2) (supp. B) of every row of ``x`` (M, D)
     under one mixture ((K,), (K, D), (K, D)), in float64.
 
     The same value as ``spsm.nn.what.mixture_nll``, with the square expanded so that the (M, K, D)
     differences are never formed: sum_d (x_d - mu_kd)^2 / s_kd^2 = x^2 . (1/s^2) - 2 x . (mu/s^2) + c_k.
+    ``x_squared``: ``x * x`` in float64 when the caller keeps it (the bank's is computed once).
     """
     x = x.double()
+    xx = x * x if x_squared is None else x_squared
     inv = torch.exp(-2 * log_sigma.double())  # (K, D) 1 / sigma^2
     mu = mu.double()
-    sq = (x * x) @ inv.T - 2 * x @ (mu * inv).T + (mu * mu * inv).sum(1)  # (M, K)
+    sq = xx @ inv.T - 2 * x @ (mu * inv).T + (mu * mu * inv).sum(1)  # (M, K)
     log_n = -0.5 * sq - log_sigma.double().sum(1) - 0.5 * x.shape[1] * math.log(2 * math.pi)
     return -torch.logsumexp(log_pi.double() + log_n, dim=1)
 
@@ -82,6 +86,7 @@ class BankScorer:
                 emb.append(self.what.embed(chunk))
                 hq.append(self.how.clique_encoder(batch_graphs(chunk, use_contacts=False).to(self.device))[0])
         self.embeddings = torch.cat(emb).double()  # (M, D): X_C of every bank entry
+        self.embeddings_squared = self.embeddings * self.embeddings
         self.clique_slots = torch.cat(hq)  # (sum of slots, node_dim): h' of every bank slot
         self._targets: dict = {}  # (G', V_target) -> h of the target slots (how encoder)
 
@@ -112,7 +117,10 @@ class BankScorer:
         """``queries``: (graph, V_target).  Returns the (M,) NLL l(X_C) of every bank entry, each."""
         views = [View(g, np.arange(g.num_slots), np.asarray(v, np.int64)) for g, v in queries]
         log_pi, mu, log_sigma = self.what.mixture(views)
-        return [bank_nll(self.embeddings, log_pi[k], mu[k], log_sigma[k]).cpu().numpy() for k in range(len(queries))]
+        return [
+            bank_nll(self.embeddings, log_pi[k], mu[k], log_sigma[k], self.embeddings_squared).cpu().numpy()
+            for k in range(len(queries))
+        ]
 
     # -- how: edge probabilities for candidate cliques -------------------------------------------
     @torch.inference_mode()

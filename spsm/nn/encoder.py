@@ -73,9 +73,13 @@ class SlotGraphEncoder(nn.Module):
         return self.norm[t](self.f_update[t](torch.cat([h, m, h0], 1)))
 
     # -- readouts -------------------------------------------------------------------------------
-    def readout(self, k: int, h: torch.Tensor, graph: torch.Tensor, num_graphs: int, mask=None) -> torch.Tensor:
-        """h_G^t: gated sum over the nodes of each graph (or over the masked subset)."""
-        z = self.f_project[k](h) * torch.sigmoid(self.f_gate[k](h))
+    def gated(self, k: int, h: torch.Tensor) -> torch.Tensor:
+        """f_project^t(h_u^t) * sigmoid(f_gate^t(h_u^t)) of every node: the terms of readout k."""
+        return self.f_project[k](h) * torch.sigmoid(self.f_gate[k](h))
+
+    @staticmethod
+    def readout(z: torch.Tensor, graph: torch.Tensor, num_graphs: int, mask=None) -> torch.Tensor:
+        """h_G^t: the sum of the gated terms ``z`` over the nodes of each graph (or over the masked subset)."""
         if mask is not None:
             z = z * mask.unsqueeze(1).to(z.dtype)
         return z.new_zeros(num_graphs, z.shape[1]).index_add_(0, graph, z)
@@ -98,12 +102,9 @@ class SlotGraphEncoder(nn.Module):
             if t % 2 == 1:
                 kept.append(h)
         nodes = self.f_node(torch.cat(kept, 1))
-        g = self.f_graph(
-            torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs) for k, hk in enumerate(kept)], 1)
-        )
+        terms = [self.gated(k, hk) for k, hk in enumerate(kept)]  # shared by the graph and subset readouts
+        g = self.f_graph(torch.cat([self.readout(z, batch.graph, batch.num_graphs) for z in terms], 1))
         sub = None
         if subset is not None:
-            sub = self.f_graph(
-                torch.cat([self.readout(k, hk, batch.graph, batch.num_graphs, subset) for k, hk in enumerate(kept)], 1)
-            )
+            sub = self.f_graph(torch.cat([self.readout(z, batch.graph, batch.num_graphs, subset) for z in terms], 1))
         return nodes, g, sub

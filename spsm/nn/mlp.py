@@ -3,12 +3,33 @@
 from __future__ import annotations
 
 from torch import nn
+from torch.nn import functional as F
 
 
-def mlp(in_dim: int, out_dim: int, hidden: int | None = None) -> nn.Sequential:
+class MLP(nn.Sequential):
+    """An ``nn.Sequential`` of linear and leaky-ReLU layers that calls their functions directly.
+
+    The numbers are those of ``nn.Sequential`` (the same functions on the same weights); skipping five
+    module calls per MLP matters because an encoder pass runs about fifty MLPs on a few dozen slots,
+    where the per-call overhead of ``nn.Module`` costs as much as the arithmetic.  Forward hooks of
+    the inner layers do not fire.
+    """
+
+    def forward(self, x):
+        for layer in self:
+            if type(layer) is nn.Linear:
+                x = F.linear(x, layer.weight, layer.bias)
+            elif type(layer) is nn.LeakyReLU:
+                x = F.leaky_relu(x, layer.negative_slope, layer.inplace)
+            else:
+                x = layer(x)
+        return x
+
+
+def mlp(in_dim: int, out_dim: int, hidden: int | None = None) -> MLP:
     """Linear -> LeakyReLU -> Linear -> LeakyReLU -> Linear ("all MLPs have 2 hidden layers", supp. D)."""
     hidden = hidden or max(out_dim, min(in_dim, 128))  # hidden width: not given in the paper
-    net = nn.Sequential(
+    net = MLP(
         nn.Linear(in_dim, hidden),
         nn.LeakyReLU(0.2),
         nn.Linear(hidden, hidden),
