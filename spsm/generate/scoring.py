@@ -143,9 +143,9 @@ class BankScorer:
             h, _, _ = self.how.encoder(b)
             off = b.offsets().tolist()
             for j, k in enumerate(todo):
-                held[keys[k]] = self._targets[keys[k]] = h[
-                    torch.from_numpy(np.asarray(queries[k][1], np.int64) + off[j]).to(self.device)
-                ]
+                held[keys[k]] = self._targets[keys[k]] = h.index_select(
+                    0, torch.from_numpy(np.asarray(queries[k][1], np.int64) + off[j]).to(self.device)
+                )
             while len(self._targets) > TARGET_CACHE:
                 self._targets.pop(next(iter(self._targets)))
         out = []
@@ -153,7 +153,7 @@ class BankScorer:
             hv = held[keys[k]]
             counts = self.bank.num_slots[cands]
             rows = np.concatenate([np.arange(self.bank.slot_start[c], self.bank.slot_start[c + 1]) for c in cands])
-            hq = self.clique_slots[torch.from_numpy(rows).to(self.device)]
+            hq = self.clique_slots.index_select(0, torch.from_numpy(rows).to(self.device))
             pairs = torch.cat([hv.unsqueeze(1).expand(-1, len(hq), -1), hq.unsqueeze(0).expand(len(hv), -1, -1)], 2)
             p = torch.sigmoid(self.how.f_edge(pairs).squeeze(2)).double().cpu().numpy()
             out.append(np.split(p, np.cumsum(counts)[:-1], axis=1))

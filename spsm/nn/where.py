@@ -70,7 +70,7 @@ class WhereModule(nn.Module):
         empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
         chosen_feat = torch.where(empty[:, None], torch.zeros_like(chosen_feat), chosen_feat)
         cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
-        nxt = self.f_next(torch.cat([node_feat, chosen_feat[b.graph]], 1)).squeeze(1)
+        nxt = self.f_next(torch.cat([node_feat, chosen_feat.index_select(0, b.graph)], 1)).squeeze(1)
         return cont, nxt, b.offsets()
 
     def loss(self, steps, rng: np.random.Generator, prefixes: str = "all") -> torch.Tensor:
