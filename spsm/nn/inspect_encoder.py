@@ -67,7 +67,7 @@ def _as_batch(graphs, highlights=None, nodes=None, use_contacts=True) -> GraphBa
 
 @torch.no_grad()
 def trace_encoder(encoder, graphs, highlights=None, subset=None, use_contacts=True) -> EncoderTrace:
-    """Run ``encoder`` step by step (its own ``message`` / ``aggregate`` / ``update`` / ``readout``).
+    """Run ``encoder`` step by step (its own ``message`` / ``aggregate`` / ``update`` / ``gated`` / ``readout``).
 
     ``graphs``: a SlotGraph, a list of them, or a GraphBatch; ``highlights`` as ``batch_graphs`` takes
     them (for one graph: an (S, H) array).  ``subset`` (S,) bool: also read out over those slots.
@@ -89,14 +89,13 @@ def trace_encoder(encoder, graphs, highlights=None, subset=None, use_contacts=Tr
         if t % 2 == 1:
             kept.append(h[-1])
     nodes = encoder.f_node(torch.cat(kept, 1))
-    readouts = [encoder.readout(k, hk, b.graph, b.num_graphs) for k, hk in enumerate(kept)]
+    terms = [encoder.gated(k, hk) for k, hk in enumerate(kept)]
+    readouts = [encoder.readout(z, b.graph, b.num_graphs) for z in terms]
     graph = encoder.f_graph(torch.cat(readouts, 1))
     sub = None
     if subset is not None:
         mask = torch.as_tensor(np.asarray(subset, bool))
-        sub = encoder.f_graph(
-            torch.cat([encoder.readout(k, hk, b.graph, b.num_graphs, mask) for k, hk in enumerate(kept)], 1)
-        )
+        sub = encoder.f_graph(torch.cat([encoder.readout(z, b.graph, b.num_graphs, mask) for z in terms], 1))
     return EncoderTrace(b.x, h, kinds, edges, messages, summed, nodes, readouts, graph, sub)
 
 
