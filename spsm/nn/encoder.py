@@ -54,17 +54,14 @@ class SlotGraphEncoder(nn.Module):
         """
         u, v = edges
         f = self.f_msg[t]
-        # index_select, not h[u]: the same rows, several times faster than advanced indexing on CPU
         if not self.training or u.numel() <= h.shape[0]:
-            return f(
-                torch.cat([h.index_select(0, u), h.index_select(0, v), h0.index_select(0, u), h0.index_select(0, v)], 1)
-            )
+            return f(torch.cat([h[u], h[v], h0[u], h0[v]], 1))
         n = h.shape[1]
         w = f[0].weight  # (hidden, 4n): columns for h_u, h_v, h0_u, h0_v
         hh = torch.cat([h, h0], 1)
         side_u = hh @ torch.cat([w[:, :n], w[:, 2 * n : 3 * n]], 1).T + f[0].bias
         side_v = hh @ torch.cat([w[:, n : 2 * n], w[:, 3 * n :]], 1).T
-        return f[1:](side_u.index_select(0, u) + side_v.index_select(0, v))
+        return f[1:](side_u[u] + side_v[v])
 
     @staticmethod
     def aggregate(messages: torch.Tensor, edges: torch.Tensor, num_nodes: int) -> torch.Tensor:
