@@ -2,16 +2,16 @@
 
     OMP_NUM_THREADS=1 .venv/bin/python experiments/what_negatives.py --category chair --steps 800 --out
     OMP_NUM_THREADS=1 .venv/bin/python experiments/what_negatives.py --category table --start shipped \
-        --steps 1200 --lr 3e-4 --out experiments/results/what_negatives_table.json
+        --steps 2000 --lr 3e-4 --out experiments/results/what_negatives_table.json
 
 Trains the what module of one category twice from the same seed with the class schedule's what settings
-(``spsm.train.config.class_schedule``: in-batch negatives, Adam 1e-3) for ``--steps`` steps (whole epochs of
-200), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank on the protocol's 200
-test steps, the training CPU seconds, and generation with it in place of the shipped what module (the shipped
-where and how, MAP, the paper's test input for the how module (``how_decoys=0``), ``-n`` shapes of two seeds,
-the paper's assembly): how many attempts rule 3 ends (``all-candidates-rejected``), how many are accepted, Root
-and Stab.  On tables it also counts the pedestals and the mixed-star pedestals among them (a column and foot
-arms from tables of two star types, ``table_failures.py``) and how many of each stand.
+(``spsm.train.config.class_schedule``: in-batch negatives, Adam 1e-3) for ``--steps`` steps (rounded down to whole
+epochs of the schedule's 150), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank
+on the protocol's 200 test steps, the training CPU seconds, and generation with it in place of the shipped what
+module (the shipped where and how, MAP, the paper's test input for the how module (``how_decoys=0``), ``-n`` shapes
+of two seeds, the paper's assembly): how many attempts rule 3 ends (``all-candidates-rejected``), how many are
+accepted, Root and Stab. On tables it also counts the pedestals and the mixed-star pedestals among them (a column
+and foot arms from tables of two star types, ``table_failures.py``) and how many of each stand.
 
 ``--start shipped`` continues both runs from the shipped what module instead of training from scratch, so the
 two readings are compared near the shipped module's accuracy, and keeps the best trained epoch even when the
@@ -83,7 +83,11 @@ def main(argv=None) -> dict:
         if start is not None:
             tc = replace(tc, val_from=0)  # every epoch validated: the best trained one is kept
         t0 = time.process_time()
-        trained = {}  # epoch -> weights at its validation: the best trained epoch, whatever the start scored
+        trained = {}  # epoch -> weights at its validation (--start shipped keeps the best trained epoch)
+
+        def keep(epoch, module, kept=trained):
+            kept[epoch] = copy.deepcopy(module.state_dict())
+
         what, history = train_module(
             "what",
             train,
@@ -92,7 +96,7 @@ def main(argv=None) -> dict:
             tc,
             progress=False,
             start_from=start,
-            on_validation=lambda epoch, m, kept=trained: kept.__setitem__(epoch, copy.deepcopy(m.state_dict())),
+            on_validation=keep if start is not None else None,
         )
         cpu = time.process_time() - t0
         if start is not None:

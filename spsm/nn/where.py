@@ -70,6 +70,7 @@ class WhereModule(nn.Module):
         empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
         chosen_feat = torch.where(empty[:, None], torch.zeros_like(chosen_feat), chosen_feat)
         cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
+        # index_select: the rows chosen_feat[b.graph], with less indexing overhead on a generation hot path
         nxt = self.f_next(torch.cat([node_feat, chosen_feat.index_select(0, b.graph)], 1)).squeeze(1)
         return cont, nxt, b.offsets()
 
