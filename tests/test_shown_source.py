@@ -50,7 +50,7 @@ def test_the_parser_reads_a_listing_of_show_source():
     from spsm.nn.mlp import MLP
 
     listing = show_source(MLP.forward)
-    (name, file, first, last, body), = listings(repr(listing))
+    ((name, file, first, last, body),) = listings(repr(listing))
     assert (name, file, first, last) == (listing.name, listing.file, listing.first_line, listing.last_line)
     assert [body[n] for n in range(first, last + 1)] == [line.rstrip() for line in listing.lines]
 
