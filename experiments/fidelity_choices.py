@@ -15,6 +15,10 @@ highlighted, ``how_decoys=0``), so that every row is one reading apart from "our
                            (generation's default, ``spsm.nn.how_decoys.TEST_DECOYS``)
     consistent-edges       not in the paper: a multi-slot join takes the admissible edges that lay out best
     consistent-edges-how-decoys-1   both: ``spsm generate --consistent-edges`` with generation's defaults
+    sibling-copies-how-decoys-1     not in the paper: ``spsm generate --sibling-copies``, generation's defaults
+                           besides (a symmetry group goes on with copies of its first member's source group,
+                           even beyond rule 3's margin)
+    consistent-edges-sibling-copies-how-decoys-1   ``spsm generate --consistent-edges --sibling-copies``
 
 Each row keeps Root, Stab (and why shapes fail), FD, Novel, Parts, the attempts and their rejection reasons
 (``all-candidates-rejected`` is rule 3 ending an attempt).  ``--modules`` instead scores the how module on the
@@ -53,6 +57,12 @@ VARIANTS = {
         "how-decoys-1": {"how_decoys": 1},
         "consistent-edges": {"consistent_edges": True},
         "consistent-edges-how-decoys-1": {"consistent_edges": True, "how_decoys": 1},
+        "sibling-copies-how-decoys-1": {"sibling_copies": True, "how_decoys": 1},
+        "consistent-edges-sibling-copies-how-decoys-1": {
+            "consistent_edges": True,
+            "sibling_copies": True,
+            "how_decoys": 1,
+        },
     }.items()
 }
 RESULTS = Path(__file__).resolve().parent / "results" / "fidelity_choices.json"

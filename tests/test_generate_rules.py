@@ -291,6 +291,23 @@ def test_rule_3_wide_window_for_every_candidate_or_symmetric_ones_only():
         GenerationOptions(wide_window="some")
 
 
+def test_sibling_copies_beyond_rule_3s_margin_only_with_the_option():
+    # start from one of the star's legs: the seat joins it, and the seat's other slot held the leg's
+    # group mate in the source.  The star's legs score 150 there, beyond rule 3's margin of 100 above the
+    # twin's posts (0, tier 1): the paper's loop takes a post; sibling_copies tries the leg's own group first.
+    table = nll_table({0: 0.0, 9: 0.0, 10: 0.0, 1: 150.0, 2: 150.0})
+    paper = attempt(Scripted(first_free_where(), table), start=1)
+    copies = attempt(Scripted(first_free_where(), table), start=1, sibling_copies=True)
+    for res in (paper, copies):
+        assert res.accepted and res.builder.part_bank[:2] == [1, 0]
+        assert res.trace.steps[1].siblings == [1] and res.trace.steps[1].margin == 100
+    assert paper.trace.steps[1].chosen == 9
+    assert copies.trace.steps[1].chosen in (1, 2)
+    assert copies.trace.steps[1].window == paper.trace.steps[1].window + 2
+    # no sibling (the first step): the option changes nothing
+    assert copies.trace.steps[0].window == paper.trace.steps[0].window
+
+
 def test_symmetric_siblings_come_first():
     # seat + leg on slot 0; for slot 1 the twin's posts (tier 1) score best, the star's other leg worse
     table = nll_table({1: 0.0, 9: 1.0, 10: 1.0, 2: 50.0})

@@ -146,6 +146,8 @@ def test_steps_that_cannot_be_scored_again_say_why():
 
     with pytest.raises(SpsmError, match="MAP steps only"):
         step_candidates(model, dataclasses.replace(trace, sample=True), 0)
+    with pytest.raises(SpsmError, match="sibling_copies"):
+        step_candidates(model, trace, 0, options=GenerationOptions(sibling_copies=True))
     other = spsm.load_pretrained("lamp")
     with pytest.raises(SpsmError):
         step_candidates(other, trace, 0)

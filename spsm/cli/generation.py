@@ -64,6 +64,7 @@ def cmd_generate(args) -> dict:
             how_decoys=args.how_decoys,
             assemble=not args.no_assemble,
             consistent_edges=args.consistent_edges,
+            sibling_copies=args.sibling_copies,
             max_attempts=args.max_attempts,
             device=args.device,
         ),
@@ -150,6 +151,12 @@ def add_generate_and_evaluate(sub) -> None:
         action="store_true",
         help="not in the paper: a part joining at two or more slots takes the admissible edges that "
         "lay out best (spsm/generate/consistency.py)",
+    )
+    sp.add_argument(
+        "--sibling-copies",
+        action="store_true",
+        help="not in the paper: a symmetry group goes on with the copies of the group its first member came "
+        "from, even beyond rule 3's margin (legs of one length)",
     )
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")

@@ -32,7 +32,7 @@ from ..nn.how_decoys import TEST_DECOYS
 from . import rules
 from .build import GraphBuilder
 from .consistency import consistent_assignment
-from .symmetry import TIER_OTHER, ApproxSymmetry, group_tiers, targets_and_siblings
+from .symmetry import TIER_OTHER, TIER_SIBLING_GROUP, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
 
 if TYPE_CHECKING:
@@ -64,6 +64,8 @@ class GenerationOptions:
     # order over the bank (rule 2 then keeps the first with enough slots)
     consistent_edges: bool = False  # not in the paper: a multi-slot join takes the admissible assignment
     # that lays out best (consistency.py); --consistent-edges
+    sibling_copies: bool = False  # not in the paper: the copies of a sibling's source symmetry group
+    # (tier 0 of symmetry.py) are tried first even when their NLL lies beyond rule 3's margin; --sibling-copies
 
     def __post_init__(self):
         if self.retrieval not in ("what", "random"):
@@ -225,6 +227,11 @@ class Attempt:
         step.margin = rules.nll_margin(symmetric)
         window = pool[rules.within_margin(nll[pool], step.margin)]
         step.best_nll = float(nll[pool].min())
+        if symmetric and siblings and opts.sibling_copies:
+            # a group as one source made it (legs of one length), wherever the what module ranks its copies
+            outside = np.setdiff1d(pool, window)
+            tier = group_tiers(outside, bank, siblings, builder.part_bank)
+            window = np.concatenate([window, outside[tier == TIER_SIBLING_GROUP]])
         # ranking key: the NLL (MAP), or the NLL minus Gumbel noise (a sample from softmax(-NLL))
         key = nll[window] - (rng.gumbel(size=len(window)) if opts.sample else 0.0)
         window = window[np.argsort(key, kind="stable")]

@@ -160,6 +160,7 @@ class GenerationModel:
         duplicate_scope: str = "attached",
         wide_window: str = "all",
         how_decoys: int = TEST_DECOYS,
+        sibling_copies: bool = False,
     ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
@@ -182,6 +183,7 @@ class GenerationModel:
                 duplicate_scope=duplicate_scope,
                 wide_window=wide_window,
                 how_decoys=how_decoys,
+                sibling_copies=sibling_copies,
             )
         except ValueError as exc:
             raise SpsmError(str(exc)) from None

@@ -151,6 +151,11 @@ def step_candidates(
         raise SpsmError("step_candidates replays MAP steps only: a sampled step's order depends on its Gumbel noise.")
     if opts.retrieval != "what":
         raise SpsmError("step_candidates scores with the what module; retrieval='random' has no NLL to re-rank.")
+    if opts.sibling_copies:
+        raise SpsmError(
+            "step_candidates re-applies rule 3's margin as the paper does; sibling_copies=True tries candidates "
+            "beyond it, which the re-scored window does not model."
+        )
     if not 0 <= int(step) < len(trace.steps):
         raise SpsmError(f"the trace has steps 0 to {len(trace.steps) - 1}, not {step}.")
     st = trace.steps[int(step)]
