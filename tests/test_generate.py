@@ -337,3 +337,26 @@ def test_generate_command(trained, tmp_path, capsys):
         ]
     )
     assert code == 0 and json.loads(capsys.readouterr().out.strip().splitlines()[-1])["shapes"] == 1
+
+
+def test_sibling_copies_reaches_generation_from_generate_and_demo(monkeypatch, tmp_path):
+    """``--sibling-copies`` (not in the paper) is passed to ``GenerationModel.run`` by both commands."""
+    seen = []
+
+    class Stop(Exception):
+        pass
+
+    def run(self, n, seed, **options):
+        seen.append(options.get("sibling_copies"))
+        raise Stop
+
+    monkeypatch.setattr(GenerationModel, "run", run)
+    for argv in (
+        ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "g"), "--sibling-copies", "--quiet"],
+        ["demo", "--category", "lamp", "--per-category", "1", "--out", str(tmp_path / "d"), "--sibling-copies"],
+        ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "p"), "--quiet"],
+    ):
+        with pytest.raises(Stop):
+            main(argv)
+    assert seen == [True, True, False]
+    assert GenerationOptions().sibling_copies is False  # the paper's rule 3 by default

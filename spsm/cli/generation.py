@@ -27,6 +27,7 @@ def cmd_demo(args) -> dict:
         max_attempts=args.max_attempts,
         progress=not args.quiet,
         consistent_edges=args.consistent_edges,
+        sibling_copies=args.sibling_copies,
         device=args.device,
     )
     for line in result["summary"]:
@@ -109,9 +110,19 @@ def add_demo(sub) -> None:
         help="not in the paper: a part joining at two or more slots takes the admissible edges that "
         "lay out best (spsm/generate/consistency.py)",
     )
+    add_sibling_copies(sp)
     add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_demo)
+
+
+def add_sibling_copies(sp) -> None:
+    sp.add_argument(
+        "--sibling-copies",
+        action="store_true",
+        help="not in the paper: a symmetry group goes on with the copies of the group its first member came "
+        "from, even beyond rule 3's margin (legs of one length)",
+    )
 
 
 def add_generate_and_evaluate(sub) -> None:
@@ -152,12 +163,7 @@ def add_generate_and_evaluate(sub) -> None:
         help="not in the paper: a part joining at two or more slots takes the admissible edges that "
         "lay out best (spsm/generate/consistency.py)",
     )
-    sp.add_argument(
-        "--sibling-copies",
-        action="store_true",
-        help="not in the paper: a symmetry group goes on with the copies of the group its first member came "
-        "from, even beyond rule 3's margin (legs of one length)",
-    )
+    add_sibling_copies(sp)
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
     sp.add_argument(

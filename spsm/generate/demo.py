@@ -53,11 +53,12 @@ def run_demo(
     max_attempts: int | None = None,
     progress: bool = True,
     consistent_edges: bool = False,
+    sibling_copies: bool = False,
     device="auto",
 ) -> dict:
     """Generate, assemble, test, write and draw; returns the counts, the verdicts and the files.
 
-    ``consistent_edges``: not in the paper (``spsm/generate/consistency.py``), as ``spsm generate``.
+    ``consistent_edges``, ``sibling_copies``: not in the paper (``GenerationOptions``), as ``spsm generate``.
 
     ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature (passed in, so that
     generation never imports the picture layer).
@@ -71,7 +72,12 @@ def run_demo(
     for category in categories:
         model = load_pretrained(category, device=device)
         report = model.run(
-            per_category, seed, progress=progress, max_attempts=max_attempts, consistent_edges=consistent_edges
+            per_category,
+            seed,
+            progress=progress,
+            max_attempts=max_attempts,
+            consistent_edges=consistent_edges,
+            sibling_copies=sibling_copies,
         )
         files = write_generated(report.shapes, out / category, category)
         shapes += [(category, s) for s in report.shapes]
