@@ -51,7 +51,7 @@ class StepTrace:
     siblings: list  # bank entries of symmetric siblings already in G'
     margin: float  # rule 3 margin used
     pool: int  # bank entries that could be retrieved (after --no-duplicate)
-    window: int  # of those, within the margin of the best
+    window: int  # of those, within the margin of the best (with sibling_copies, also the group copies beyond it)
     best_nll: float | None  # lowest NLL in the pool (None before retrieval)
     candidates: list = field(default_factory=list)  # CandidateTrace, in tried order, then the untried best
     tried: int = 0  # candidates rule 2 was applied to
