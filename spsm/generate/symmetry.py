@@ -22,7 +22,8 @@ Our reading, where the paper leaves room:
   1. any part that was in a symmetry group in its source shape -- "(a)";
   2. a part approximately symmetric to a sibling by chamfer distance -- "(b)";
   3. every other candidate.
-- The margin of rule 3 is then 100 instead of 60 (``rules.nll_margin``).
+- The margin of rule 3 is then 100 instead of 60 (``rules.nll_margin``), and the tiers order only the candidates
+  within it.  ``GenerationOptions.sibling_copies`` (not in the paper) lets tier 0 in beyond the margin too.
 """
 
 from __future__ import annotations
