@@ -35,9 +35,13 @@ UNEVEN = 0.01
 """Feet further apart in height than this share of the unit's height make "uneven legs"."""
 
 
+def legs_of(shape) -> list[int]:
+    """The parts labelled leg, in the order the attempt attached them (part k > 0 came at step k - 1)."""
+    return [p for p, label in enumerate(shape.graph.part_labels) if label == "leg"]
+
+
 def uneven_legs(shape, bank) -> bool:
-    labels = shape.graph.part_labels
-    legs = [p for p, label in enumerate(labels) if label == "leg"]
+    legs = legs_of(shape)
     if len({bank.source(shape.part_bank[p])[0] for p in legs}) < 2:
         return False
     bounds = np.stack([np.asarray(m.bounds, float) for m in shape.part_meshes])
@@ -49,15 +53,12 @@ def uneven_legs(shape, bank) -> bool:
 def first_group_gap(model, shape) -> float | None:
     """How far the best of the first leg's own source group lay above the best NLL, at the step that
     retrieved the second leg (None when the first leg had no group, or its group lay beyond 300)."""
-    bank, trace = model.bank, shape.trace
-    entries = [trace.start_entry] + [s.chosen for s in trace.steps]
-    labels = [bank.cliques[e].part_labels[0] if e is not None else None for e in entries]
-    legs = [k for k, label in enumerate(labels) if label == "leg"]
+    legs = legs_of(shape)
     if len(legs) < 2:
         return None
-    group = bank.group_of[entries[legs[0]]]
-    step = legs[1] - 1  # entry k > 0 was chosen at step k - 1
-    scored = step_candidates(model, trace, step)  # every clique within REACH (300) of the best
+    bank = model.bank
+    group = bank.group_of[shape.part_bank[legs[0]]]
+    scored = step_candidates(model, shape.trace, legs[1] - 1)  # every clique within REACH (300) of the best
     own = [c.nll for c in scored.candidates if group >= 0 and bank.group_of[c.entry] == group]
     return round(min(own) - scored.best_nll, 1) if own else None  # None: no group, or beyond 300
 
