@@ -4,10 +4,10 @@
     OMP_NUM_THREADS=1 .venv/bin/python experiments/fidelity_choices.py --modules --out   # how decoys, Edge Acc
 
 Variants of the shipped checkpoints' generation (MAP, the paper's assembly, ``-n`` shapes per row, Fool not
-trained), each a ``GenerationModel.run`` option over the paper's test input for the how module (V_target alone
-highlighted, ``how_decoys=0``), so that every row is one reading apart from "ours":
+trained), each a ``GenerationModel.run`` option over the how module's input with V_target alone highlighted
+(``how_decoys=0``), so that every row is one reading apart from "ours":
 
-    ours                   the defaults, with the paper's how input
+    ours                   the defaults, with no how decoy
     no-duplicate           Fig. 8d: no two parts of one source shape attached to each other
     no-duplicate-anywhere  no two parts of one source shape anywhere in the shape (stricter, not in the paper)
     wide-window-symmetric  rule 3's margin of 100 for symmetric candidates only (the official code's reading)

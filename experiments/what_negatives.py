@@ -8,7 +8,7 @@ Trains the what module of one category twice from the same seed with the class s
 (``spsm.train.config.class_schedule``: in-batch negatives, Adam 1e-3) for ``--steps`` steps (rounded down to whole
 epochs of the schedule's 150), once per reading of ``TrainConfig.negatives_from``, and reports for each: Avg Rank
 on the protocol's 200 test steps, the training CPU seconds, and generation with it in place of the shipped what
-module (the shipped where and how, MAP, the paper's test input for the how module (``how_decoys=0``), ``-n`` shapes
+module (the shipped where and how, MAP, V_target alone highlighted for the how module (``how_decoys=0``), ``-n`` shapes
 of two seeds, the paper's assembly): how many attempts rule 3 ends (``all-candidates-rejected``), how many are
 accepted, Root and Stab. On tables it also counts the pedestals and the mixed-star pedestals among them (a column
 and foot arms from tables of two star types, ``table_failures.py``) and how many of each stand.

@@ -68,8 +68,8 @@ class ExtractionConfig:
 class AssemblyConfig:
     """Parameters of the assembly optimizer (Sec. 6, "Optimization Process").
 
-    The schedule numbers are the paper's.  The rest are ours or the official code's; each comment
-    says why (``benchmarks/assembly.py`` measures the options).
+    The schedule's iteration counts are the paper's.  The rest (Adam, its rate, the start) are ours or
+    the official code's; each comment says why (``benchmarks/assembly.py`` measures the options).
     """
 
     # Sec. 6: "we optimize for translation only for the first 1000 iterations, and then alternate
@@ -77,10 +77,13 @@ class AssemblyConfig:
     translation_iterations: int = 1000
     alternating_iterations: int = 500
     alternate_every: int = 50
-    # Sec. 6 says "gradient descent"; Adam at this rate is what the official code and our prototype use.
+    # Sec. 6 says "we minimize this objective using gradient descent"; Adam is our choice (the official
+    # code's too).  The official code's rate is 0.005, dropped to 0.001 at iteration 1000; ours stays
+    # 0.005 throughout (see ``keep_best``).
     learning_rate: float = 0.005
-    # Not in the paper: "slots" is a least-squares start from the slot centroids (forgets the world
-    # pose but is not blind); the paper's random start ("random") falls into local minima at 1-2 %.
+    # Not in the paper (Sec. 6 says nothing about the initial poses): "slots", the default, is a
+    # least-squares start from the slot centroids (forgets the world pose but is not blind); the
+    # official code's random start ("random") falls into local minima at 1-2 %.
     init: str = "slots"
     # Not in the paper: the slot start matches the centroids of each slot's contact core, the points
     # whose d_o lies in the lowest 30 % of the slot's range.  Whole-slot centroids are biased by
@@ -91,7 +94,8 @@ class AssemblyConfig:
     # The official code computes 100 * sum (1 - s)^4 but never adds it to the loss; without it,
     # parts with a free end change length by 27-100 % at no cost, so we add it.
     scale_prior_weight: float = 100.0
-    # The official code retries five times; we retry only runs whose loss stays up.
+    # The official code makes up to five attempts, retrying only after an error; we retry runs whose
+    # loss stays up.
     restarts: int = 4
     # Not in the paper: a run counts as stuck when its RMS residual per slot point is above this
     # (shapes are about unit size; sampling noise of a true fit is far below it).
@@ -121,7 +125,7 @@ class AssemblyConfig:
     # of 1e-13) and then keeps stepping about it, so the last iterate is a draw from a band one to
     # two orders of magnitude wide (benchmarks/assembly.py); the lowest one is what the run found.
     keep_best: bool = True
-    # Not in the paper: "adam" runs the schedule above (the paper's); "gauss-newton" minimises the
+    # Not in the paper: "adam" runs Adam on the paper's schedule above; "gauss-newton" minimises the
     # same objective (and prior) with damped Gauss-Newton steps on nearest neighbours searched again
     # at every step, translations first, then translations and scales (``assembly/gauss_newton.py``);
     # a faster option, see ``FAST_ASSEMBLY``.

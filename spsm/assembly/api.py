@@ -14,7 +14,7 @@ from .starts import start
 
 def solve(graphs, starts, config: AssemblyConfig, **options):
     """One attempt per graph from the given start translations, with ``config.solver``: "adam"
-    (the paper's schedule, vectorised over the batch, ``optimize.py``) or "gauss-newton"
+    (Adam on the paper's schedule, vectorised over the batch, ``optimize.py``) or "gauss-newton"
     (``gauss_newton.py``, one graph at a time, float64 on the CPU)."""
     if config.solver == "adam":
         return optimize(graphs, starts, config, **options)
@@ -38,9 +38,9 @@ def assemble_many(
     """Assemble several slot graphs in one vectorised batch; results do not depend on the batch.
 
     Each graph gets attempt 0 from ``init`` ("slots": the least-squares slot start, the default;
-    "random": the paper's random start).  A graph whose RMS residual stays above
-    ``config.restart_rms`` gets up to ``config.restarts`` more attempts (jittered or new random
-    starts, seeded by ``(seed, attempt)``); the attempt with the lowest objective is kept.
+    "random": the official code's random start; neither is in the paper).  A graph whose RMS residual
+    stays above ``config.restart_rms`` gets up to ``config.restarts`` more attempts (jittered or new
+    random starts, seeded by ``(seed, attempt)``); the attempt with the lowest objective is kept.
     ``config.solver`` picks the optimizer (``solve``); with "gauss-newton" every step is a
     trajectory frame and ``dtype`` / ``device`` do not apply (float64 numpy).
     """

@@ -1,12 +1,13 @@
-"""Where the parts start: the paper's random start, or a least-squares start from the slots.
+"""Where the parts start (not in the paper): a random start, or a least-squares start from the slots.
 
-Both forget the world pose: every part starts centred at the origin of its own frame, plus an
-offset.  The paper (following its official code) offsets parts at random; that start falls into
-local minima where the margin band of a slot pushes back as hard as the off-patch points pull
-(1-2 % errors on benches, chairs, ladders).  The slot start instead solves, in least squares over
-all contacts (i, j),  core(S_ij) + t_i = core(S_ji) + t_j,  using only part-frame slot data,
-where core(S) is the centroid of the slot's points that actually touch (lowest d_o).  It lands
-within about 1 % of the truth, and the Sec. 6 objective finishes the job.
+Sec. 6 says nothing about the initial poses.  Both starts forget the world pose: every part starts
+centred at the origin of its own frame, plus an offset.  The official code offsets parts at random
+(``init="random"``); that start falls into local minima where the margin band of a slot pushes back
+as hard as the off-patch points pull (1-2 % errors on benches, chairs, ladders).  The slot start
+(``init="slots"``, ``AssemblyConfig``'s default) instead solves, in least squares over all contacts
+(i, j),  core(S_ij) + t_i = core(S_ji) + t_j,  using only part-frame slot data, where core(S) is the
+centroid of the slot's points that actually touch (lowest d_o).  It lands within about 1 % of the
+truth, and the Sec. 6 objective finishes the job.
 """
 
 from __future__ import annotations

@@ -155,7 +155,7 @@ def add_generate_and_evaluate(sub) -> None:
         type=int,
         default=TEST_DECOYS,
         help="not in the paper: the how module sees this many random unattached slots highlighted beside "
-        f"V_target, as in its training (default {TEST_DECOYS}, the official code's; 0 is the paper's test input)",
+        f"V_target, as in its training (default {TEST_DECOYS}, the official code's; 0: V_target alone)",
     )
     sp.add_argument(
         "--consistent-edges",

@@ -195,7 +195,7 @@ def add_modules(sub) -> None:
         type=int,
         default=0,
         help="not in the paper: the how module sees this many random unattached slots highlighted beside "
-        "V_target, as in its training (default 0, the paper's test input)",
+        "V_target, as in its training (default 0: V_target alone, as training's validation scores it)",
     )
     sp.add_argument("--data", default=None)
     add_device(sp)

@@ -6,11 +6,13 @@
   ``torch.load(weights_only=True)``); ``python -m spsm.evaluation classifier --write`` retrains it
   from its seed.
 - Realism classifier, one per category: dataset shapes (label "real") against generated ones
-  ("generated"), classes balanced by loss weights.  Paper, Sec. 7: "Realism (Fool) is the percentage
-  of test set shapes classified as 'generated' by a PointNet trained to distinguish between dataset
-  and generated shapes" -- so ``fool`` is the share of held-out *dataset* shapes it calls generated
-  (up to 50 for a generator it cannot tell from the data).  ``generated_as_real`` gives the other
-  reading (held-out generated shapes it calls real) for comparison.
+  ("generated").  Not in the paper: by default (``balance="counts"``) a seeded draw keeps as many real
+  shapes as there are generated ones (when there are more), and the loss weights each class by the
+  inverse of its count (``fit_pointnet``; all 1 once the counts are equal).  Paper, Sec. 7: "Realism
+  (Fool) is the percentage of test set shapes classified as 'generated' by a PointNet trained to
+  distinguish between dataset and generated shapes" -- so ``fool`` is the share of held-out *dataset*
+  shapes it calls generated (up to 50 for a generator it cannot tell from the data).
+  ``generated_as_real`` gives the other reading (held-out generated shapes it calls real) for comparison.
 """
 
 from __future__ import annotations
@@ -153,9 +155,10 @@ def fit_pointnet(
     """Train a PointNet on (M, P, 3) clouds, P >= ``config.points``; keep the best validation epoch
     (highest accuracy, then lowest loss).
 
-    Classes are balanced by loss weights.  Without validation clouds the last epoch is kept.  With
-    ``config.steps`` set, training stops after that many optimisation steps (a pass may end early), so
-    the training a classifier gets does not depend on how many clouds it has.
+    The cross-entropy weights each class by the inverse of its count (all 1 when the counts are equal,
+    as ``train_realism_classifier`` draws them by default).  Without validation clouds the last epoch is
+    kept.  With ``config.steps`` set, training stops after that many optimisation steps (a pass may end
+    early), so the training a classifier gets does not depend on how many clouds it has.
     Deterministic for a given ``config.seed`` (call ``torch.set_num_threads(1)`` for bit-identical runs).
     """
     torch.manual_seed(config.seed)

@@ -56,7 +56,7 @@ class GenerationOptions:
     duplicate_scope: str = "attached"  # ... attached to each other (Fig. 8d, the paper's); "anywhere" in the
     # shape: not in the paper, stricter (--no-duplicate-anywhere)
     how_decoys: int = TEST_DECOYS  # not in the paper: unattached slots the how module sees highlighted beside
-    # V_target at test time, as in its training (spsm/nn/how_decoys.py, the official code's 1); 0 is the paper's input
+    # V_target at test time, as in its training (spsm/nn/how_decoys.py, the official code's 1); 0: V_target alone
     wide_window: str = "all"  # rule 3's margin of 100 "for parts involved in symmetry" (supp. C): "all"
     # widens it for every candidate once the target slots are involved in symmetry; "symmetric" (the
     # official code's reading) only for candidates that rank as symmetric (tiers 0-2 of symmetry.py)

@@ -166,7 +166,7 @@ class GenerationModel:
 
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
         (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
-        Sec. 6 optimizer's configuration (default ``ASSEMBLY``, the paper's Adam schedule, one attempt);
+        Sec. 6 optimizer's configuration (default ``ASSEMBLY``, Adam on the paper's schedule, one attempt);
         ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster.
         ``duplicate_scope`` (with ``duplicates=False``), ``wide_window``, ``how_decoys``: ``GenerationOptions``.
         """

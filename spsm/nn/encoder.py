@@ -7,8 +7,8 @@
     h_G^t = sum_u f_project^t(h_u^t) * sigmoid(f_gate^t(h_u^t))                (Eq. graph readout)
     h_G   = f_graph(h_G^0, h_G^2, ..., h_G^T)                                  (Eq. graph feature)
 
-Every MLP has its own weights per round.  The skip connection to h^0 enters each update.  Ours,
-not the paper's: each update ends in a LayerNorm, and the MLPs' hidden widths are node_dim / graph_dim.
+Every MLP has its own weights per round; the skip connection to h^0 enters each update.  Ours, not the
+paper's: the gate's sigmoid, a LayerNorm ending each update, and the hidden widths node_dim / graph_dim.
 """
 
 from __future__ import annotations

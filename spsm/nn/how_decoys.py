@@ -1,13 +1,13 @@
 """Test-time decoys for the how module: unattached slots highlighted beside V_target (not in the paper).
 
-Sec. 5 trains the how module with V_target "augmented with random unattached slots" of G'
-(``TrainConfig.how_extra_slots``, 2 by default), so in training the highlighted slots are nearly always
-more than the rows it must join; at test time the paper highlights V_target alone.  The official code
-(brownvc/spsm) highlights one random decoy at test time too, so that test inputs look like training
-inputs.  ``decoys`` picks them; the pairs of a decoy are never scored.  Generation highlights ``TEST_DECOYS`` of
-them by default (``--how-decoys 0`` gives the paper's test input); the module metrics keep the paper's input
-unless asked (``spsm eval-modules --how-decoys K``), so that Edge Acc stays comparable with Table 2 and with
-every training run.
+In training, Sec. 5 says "we augment V_target with random unattached slots in G'" (``TrainConfig.how_extra_slots``,
+2 by default); their pairs are not in E_target, so they are negatives (p = 0).  For test time the paper says only
+that it queries the three modules: neither Sec. 5 nor supp. C says whether such slots are highlighted then.
+The official code (brownvc/spsm) highlights one random unattached slot at test time, as it adds one in
+training.  ``decoys`` picks them; the pairs of a decoy are never scored.  Generation highlights
+``TEST_DECOYS`` of them by default (``--how-decoys 0``: V_target alone); the module metrics highlight V_target
+alone unless asked (``spsm eval-modules --how-decoys K``), as training's validation does, so that Edge Acc
+stays comparable with every training run.
 
 The choice is a pure function of G' and V_target (a generator seeded by their bytes), so a generation
 run and the metrics give the same answer for the same step whatever the order of queries.
@@ -20,9 +20,9 @@ import zlib
 import numpy as np
 
 TEST_DECOYS = 1
-"""Not in the paper: decoys at test time by default, the official code's number.  The paper is silent on the
-test input; with one decoy, MAP generation stood more often in 7 of 8 chair and table Table 1 rows (Stab
-77.1 -> 82.6 on average, n = 64, seeds 1-4), and Edge Acc moved within its 200-step noise."""
+"""Not in the paper: decoys at test time by default, the official code's number.  The paper does not say whether
+test time highlights any; with one decoy, MAP generation stood more often in 7 of 8 chair and table Table 1 rows
+(Stab 77.1 -> 82.6 on average, n = 64, seeds 1-4), and Edge Acc moved within its 200-step noise."""
 
 
 def decoys(unattached, v_target, count: int, key: bytes = b"") -> np.ndarray:

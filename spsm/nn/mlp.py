@@ -27,7 +27,8 @@ class MLP(nn.Sequential):
 
 
 def mlp(in_dim: int, out_dim: int, hidden: int | None = None) -> MLP:
-    """Linear -> LeakyReLU -> Linear -> LeakyReLU -> Linear ("all MLPs have 2 hidden layers", supp. D)."""
+    """Linear -> LeakyReLU -> Linear -> LeakyReLU -> Linear ("All MLP we use have 2 hidden layers and uses
+    leaky ReLU as the activation function", supp. D); the negative slope 0.2 is ours, not the paper's."""
     hidden = hidden or max(out_dim, min(in_dim, 128))  # hidden width: not given in the paper
     net = MLP(
         nn.Linear(in_dim, hidden),

@@ -8,7 +8,7 @@ A re-run uses ``EXPLORE_SCHEDULE``, a shorter schedule than the paper's so that 
 seconds: 600 translation-only iterations, then 300 with scale and translation in turns of 50 (Sec. 6:
 1000, then 500), one attempt.  The scale prior 100 sum (1 - s)^4 is not in the paper either
 (``AssemblyConfig.scale_prior_weight``: the official code computes it but never adds it); the
-learning rate is the paper's Adam step (0.005 by default).
+learning rate is Adam's (0.005 by default; Adam is ours, Sec. 6 says "gradient descent").
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def assembly_outcome(
 ) -> AssemblyOutcome:
     """Assemble ``graph`` (Sec. 6) with scale prior weight ``weight`` and Adam learning rate ``rate``,
     the rest from ``config`` (default ``EXPLORE_SCHEDULE``, shorter than the paper's), from the
-    ``init`` start ("random": the paper's; "slots": the package's default)."""
+    ``init`` start ("random": the official code's; "slots": the package's default; neither is in the paper)."""
     from ...assembly import assemble
 
     weight, rate = _check(weight, "the scale prior weight"), _check(rate, "the learning rate")
