@@ -4,13 +4,14 @@ import pytest
 import torch
 
 from spsm.course import LIVE_STEPS, train_live
+from spsm.course.live_training import LiveRun
 from spsm.metrics.protocol import test_steps
 from spsm.nn.build import build_module
 from spsm.nn.checkpoint_path import checkpoint_path
 from spsm.nn.config import ModelConfig
 from spsm.nn.modules_io import load_modules
 from spsm.slots.cache import toy_graphs
-from spsm.train.loop import score_module
+from spsm.train.loop import METRIC, score_module
 
 
 @pytest.fixture(scope="module")
@@ -58,3 +59,37 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="too few"):
         train_live("how", steps=2)
     assert set(LIVE_STEPS) == {"where", "what", "how"}
+
+
+def _run_with(name, before, after, shipped, losses):
+    return LiveRun(name, "chair", METRIC[name], None, [0.0] * 3, [0.0] * 3, before, after, shipped, losses, 1.0)
+
+
+def test_claims_hold_for_a_run_that_learned():
+    run = _run_with("how", 45.0, 72.0, 91.5, (0.68, 0.43, 0.16))
+    assert all(holds for _, holds in run.claims())
+    assert run.report().count(": True") == 4
+
+
+def test_claims_fail_for_a_run_that_did_not_learn():
+    stuck = _run_with("what", 47.0, 49.0, 97.8, (20.0, 19.5, 0.9))
+    claims = dict(stuck.claims())
+    assert not claims["the test loss fell by more than 30%"]
+    assert not claims["Avg Rank rose by more than 20 points"]
+    assert stuck.report().count(": False") == 2
+
+
+def test_the_where_claim_is_a_band_not_a_rise():
+    # an untrained where module already scores the one-slot share: a short run may land a little below it
+    claims = dict(_run_with("where", 73.0, 68.5, 97.0, (4.7, 2.49, 1.46)).claims())
+    assert claims["Attach Acc stays within 10 points of where it started"]
+    assert not dict(_run_with("where", 73.0, 50.0, 97.0, (4.7, 2.49, 1.46)).claims())[
+        "Attach Acc stays within 10 points of where it started"
+    ]
+
+
+def test_the_short_run_makes_every_claim(run):
+    # the fixture's 12-step how run: the loss falls, the shipped module is better still
+    claims = dict(run.claims())
+    assert claims["the shipped module's test loss is lower still"]
+    assert claims["the shipped module scores higher still on Edge Acc"]

@@ -3,9 +3,10 @@
 A figure that a markdown cell copies from an output goes stale the day the output changes (another
 checkpoint, another CPU, a changed rule), and nbval never compares markdown.  This test reads every
 markdown cell and flags a number that also appears in the notebook's saved outputs but nowhere in its code
-cells (a number typed in the code is a setting the prose may name).  Small integers (counts below 10,
-section numbers) and paper references are left alone; ``PAPER_NUMBERS`` lists the paper's own numbers a
-lesson quotes beside its outputs (batch size, margins, iteration counts), each with where it comes from.
+cells (a number typed in the code is a setting the prose may name); code inside the prose is skipped.
+Small integers (counts below 10, section numbers) and paper references are left alone; ``PAPER_NUMBERS``
+lists the paper's own numbers a lesson quotes beside its outputs (batch size, margins, iteration counts),
+each with where it comes from.
 """
 
 from __future__ import annotations
@@ -19,8 +20,15 @@ import pytest
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 NUMBER = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)(?![\w])")
 # Section, table, figure, equation and supplement references, and link targets, are not figures.
-REFERENCE = re.compile(r"(Sec\.|Secs\.|Table|Tables|Fig\.|Figs\.|Eq\.|supp\.|section|sections|notebook|notebooks)\s[\d.,–\- ]+")
+REFERENCE = re.compile(
+    r"(Sec\.|Secs\.|Table|Tables|Fig\.|Figs\.|Eq\.|supp\.|section|sections|notebook|notebooks)\s[\d.,–\- ]+"
+)
 LINK = re.compile(r"\]\([^)]*\)")
+# Code in the prose (an answer's code block, an inline expression such as `features[:, 6:12]`) is read by the
+# code cells' rule, not this one.
+CODE = re.compile(r"```.*?```|`[^`\n]*`", re.S)
+# A show_source listing: its header line, then numbered source lines.
+LISTING = re.compile(r"^spsm\.\S+ — \S+, lines \d+–\d+\n(?:\s*\d+ .*\n?)*", re.M)
 
 # The paper's own numbers (or the package's defaults that equal them) that a lesson may name in prose.
 PAPER_NUMBERS = {
@@ -47,6 +55,7 @@ def _text(cell) -> str:
 
 
 def _outputs(nb) -> str:
+    """The text every code cell printed, less ``show_source`` listings (their line numbers are no figures)."""
     parts = []
     for cell in nb["cells"]:
         for out in cell.get("outputs", []):
@@ -54,7 +63,7 @@ def _outputs(nb) -> str:
                 parts.append("".join(out["text"]))
             elif "data" in out and "text/plain" in out["data"]:
                 parts.append("".join(out["data"]["text/plain"]))
-    return "\n".join(parts)
+    return "\n".join(LISTING.sub("", p) for p in parts)
 
 
 def computed_numbers_in_prose(nb) -> list[tuple[int, str]]:
@@ -65,7 +74,7 @@ def computed_numbers_in_prose(nb) -> list[tuple[int, str]]:
     for i, cell in enumerate(nb["cells"]):
         if cell["cell_type"] != "markdown":
             continue
-        prose = REFERENCE.sub(" ", LINK.sub("]", _text(cell)))
+        prose = REFERENCE.sub(" ", LINK.sub("]", CODE.sub(" ", _text(cell))))
         for number in NUMBER.findall(prose):
             small = "." not in number and int(number) < 10
             if number in printed and number not in typed and number not in PAPER_NUMBERS and not small:
@@ -76,7 +85,11 @@ def computed_numbers_in_prose(nb) -> list[tuple[int, str]]:
 def test_the_detector_finds_a_copied_figure():
     nb = {
         "cells": [
-            {"cell_type": "code", "source": ["print(acc)"], "outputs": [{"output_type": "stream", "text": ["acc 68.5\n"]}]},
+            {
+                "cell_type": "code",
+                "source": ["print(acc)"],
+                "outputs": [{"output_type": "stream", "text": ["acc 68.5\n"]}],
+            },
             {"cell_type": "markdown", "source": ["The module reaches 68.5 (Sec. 7.2), batch 32."]},
         ]
     }

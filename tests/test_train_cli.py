@@ -38,7 +38,7 @@ def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
     evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
     recipe = evaluated.pop("recipe")
     lookalike, ceiling = evaluated.pop("edge_acc_lookalike"), evaluated.pop("edge_ceiling")
-    assert evaluated.pop("how_decoys") == 0  # the paper's test input: V_target alone highlighted
+    assert evaluated.pop("how_decoys") == 0  # V_target alone highlighted
     assert evaluated == {
         **{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
         "checkpoint": trained["checkpoint"],

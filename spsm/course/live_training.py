@@ -29,6 +29,16 @@ LIVE_STEPS = {"where": 75, "what": 81, "how": 120}
 """Optimisation steps of a lesson's run (not in the paper, which trains to convergence): each run, scoring
 included, takes about 25 s on one CPU core."""
 
+LIVE_CLAIMS = {"where": (-10, 0.4), "what": (20, 0.3), "how": (15, 0.25)}
+"""Per module: (metric points the run gains at least, share of the test loss it removes at least) in the
+statements a lesson checks (``LiveRun.claims``).  The chair runs measured under four math-library code paths
+(MKL's COMPATIBLE, SSE4_2 and default paths, ATen's scalar, AVX2 and AVX-512 kernels) gain 23-32 points of
+Avg Rank and 26-33 of Edge Acc, and remove 44-52 % of the what loss, 37-43 % of the how loss and 47 % of
+the where loss; each threshold leaves several points of room below that.  The where run's metric may move
+either way (the lesson says why): its entry is the width of the band it stays in, as a negative gain."""
+
+METRIC_LABEL = {"attach_acc": "Attach Acc", "avg_rank": "Avg Rank", "edge_acc": "Edge Acc"}
+
 LIVE_THREADS = 1
 """One thread, as the notebooks' other cells: the same floating-point order wherever the lesson runs, and no
 slowdown beside another job (two OpenMP threads on a busy 2-core machine wait on each other at every
@@ -58,6 +68,35 @@ class LiveRun:
     test_loss: tuple  # the training loss on the test steps: (before, after, shipped)
     seconds: float  # training time (scoring not counted)
     total_seconds: float = 0.0  # training and scoring, what the lesson's cell waits for
+
+    def claims(self) -> list[tuple[str, bool]]:
+        """What the run shows, as statements that hold on any CPU: (sentence, whether it holds).
+
+        A few hundred steps from scratch are chaotic: another CPU, thread count or math-library code path
+        changes the last bits of a sum, and a different step counts as right, so the exact figures of
+        ``summary`` differ from machine to machine by a few points.  These statements leave room for that
+        (``LIVE_CLAIMS``) and still say what the lesson teaches: the loss falls, the metric moves, the
+        shipped module is better still.
+        """
+        before, after, shipped = self.test_loss
+        rise, loss_drop = LIVE_CLAIMS[self.name]
+        label = METRIC_LABEL[self.metric]
+        found = [
+            (f"the test loss fell by more than {loss_drop:.0%}", after < (1 - loss_drop) * before),
+            (f"{label} rose by more than {rise} points", self.after - self.before > rise),
+            (f"the shipped module scores higher still on {label}", self.shipped > self.after),
+            ("the shipped module's test loss is lower still", shipped < after),
+        ]
+        if rise <= 0:  # the where run: its metric need not rise yet (the lesson says why)
+            found[1] = (
+                f"{label} stays within {-rise} points of where it started",
+                abs(self.after - self.before) <= -rise,
+            )
+        return found
+
+    def report(self) -> str:
+        """The claims, one per line: what a lesson's checked cell prints."""
+        return "\n".join(f"{text}: {holds}" for text, holds in self.claims())
 
     def summary(self) -> str:
         rows = [(self.metric, (self.before, self.after, self.shipped), "6.1f"), ("test loss", self.test_loss, "6.2f")]
