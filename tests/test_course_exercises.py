@@ -1,12 +1,20 @@
-"""Every exercise accepts a correct answer written independently of spsm and rejects a plausible wrong one."""
+"""Every exercise accepts correct answers written independently of spsm, in the containers a student may use,
+and rejects the usual slips; ``check`` answers any answer with True or False and one sentence, never a traceback."""
 
+import inspect
 import itertools
+import json
+import math
+import re
 
 import numpy as np
 import pytest
 import torch
+from scipy.optimize import linear_sum_assignment
 
-from spsm.course import EXERCISES, check, show_source
+from spsm.course import EXERCISES, case, check, exercises, show_source
+from spsm.course.exercises import _describe
+from spsm.data.locate import packaged_notebooks
 from spsm.errors import SpsmError
 
 
@@ -20,6 +28,12 @@ def adjacent(points_a, points_b, theta):
     return bool(gaps.min() < theta * (radius[0] + radius[1]) / 2)
 
 
+def adjacent_torch(points_a, points_b, theta):  # a 0-d torch bool
+    a, b = torch.as_tensor(points_a), torch.as_tensor(points_b)
+    r = [(p - (p.amin(0) + p.amax(0)) / 2).norm(dim=1).max() for p in (a, b)]
+    return torch.cdist(a, b).min() < theta * (r[0] + r[1]) / 2
+
+
 def one_round(encoder, t, h, h0, edges):
     u, v = edges
     messages = encoder.f_msg[t](torch.cat([h[u], h[v], h0[u], h0[v]], 1))
@@ -27,8 +41,24 @@ def one_round(encoder, t, h, h0, edges):
     return encoder.norm[t](encoder.f_update[t](torch.cat([h, summed, h0], 1)))
 
 
-def log_p(p_continue, p_next):
+def one_round_by_node(encoder, t, h, h0, edges):  # a loop over receivers, in float64
+    rows, n = [], h.shape[1]
+    for x in range(h.shape[0]):
+        senders = edges[1][edges[0] == x]
+        own = torch.cat([h[x], h0[x]]).expand(len(senders), -1)
+        pair = torch.cat([own[:, :n], h[senders], own[:, n:], h0[senders]], 1)
+        rows.append(encoder.f_msg[t](pair).sum(0) if len(senders) else torch.zeros(h.shape[1]))
+    out = encoder.norm[t](encoder.f_update[t](torch.cat([h, torch.stack(rows), h0], 1)))
+    return out.double()
+
+
+def log_p(p_continue, p_next):  # a Python or numpy float
     return sum(np.log(c * n) for c, n in zip(p_continue, p_next)) + np.log(1 - p_continue[-1])
+
+
+def log_p_torch(p_continue, p_next):  # a 0-d tensor
+    c, n = torch.tensor(p_continue, dtype=torch.float64), torch.tensor(p_next, dtype=torch.float64)
+    return c[:-1].log().sum() + n.log().sum() + torch.log1p(-c[-1])
 
 
 def nll(x, log_pi, mu, log_sigma):
@@ -37,7 +67,12 @@ def nll(x, log_pi, mu, log_sigma):
     return -torch.log((log_pi.exp() * density.prod(-1)).sum(1))
 
 
-def assign(p):
+def nll_double(x, log_pi, mu, log_sigma):  # log densities in float64, torch.distributions
+    normal = torch.distributions.Normal(mu.double(), log_sigma.double().exp())
+    return -(log_pi.double() + normal.log_prob(x.double()[:, None]).sum(-1)).logsumexp(1)
+
+
+def assign(p):  # a sorted list of tuples, every permutation tried
     best, best_pairs = -np.inf, None
     for cols in itertools.permutations(range(p.shape[1]), p.shape[0]):
         score = sum(np.log(p[r, c]) for r, c in enumerate(cols))
@@ -46,8 +81,24 @@ def assign(p):
     return best_pairs
 
 
+def assign_array(p):  # an (n, 2) array
+    return np.array(assign(p))
+
+
+def assign_lists(p):  # a list of lists, last row first
+    return [list(pair) for pair in reversed(assign(p))]
+
+
 def threshold(num_targets, num_clique_slots):
     return 1 / (max(num_targets + 1, num_clique_slots) + 0.5)
+
+
+def threshold_numpy(num_targets, num_clique_slots):
+    return np.reciprocal(np.maximum(num_targets + 1.0, num_clique_slots) + 0.5)
+
+
+def threshold_torch(num_targets, num_clique_slots):
+    return 1 / (torch.tensor([num_targets + 1, num_clique_slots]).max() + 0.5)
 
 
 def residual(points, point_part, t, s, match, d_o):
@@ -55,50 +106,159 @@ def residual(points, point_part, t, s, match, d_o):
     return (posed - posed[match]).norm(dim=1) - d_o
 
 
+def residual_double(points, point_part, t, s, match, d_o):
+    posed = torch.addcmul(t.double()[point_part], points.double(), s.double()[point_part])
+    return torch.linalg.vector_norm(posed - posed.index_select(0, match), dim=1) - d_o.double()
+
+
 CORRECT = {
-    "tau-adjacency": adjacent,
-    "message-round": one_round,
-    "where-log-likelihood": log_p,
-    "mixture-nll": nll,
-    "one-to-one": assign,
-    "rule2-threshold": threshold,
-    "assembly-residual": residual,
+    "tau-adjacency": [adjacent, adjacent_torch, lambda a, b, theta: np.bool_(adjacent(a, b, theta))],
+    "message-round": [one_round, one_round_by_node],
+    "where-log-likelihood": [log_p, log_p_torch, lambda c, n: float(log_p(c, n))],
+    "mixture-nll": [nll, nll_double],
+    "one-to-one": [assign, assign_array, assign_lists, lambda p: tuple(assign(p))],
+    "rule2-threshold": [threshold, threshold_numpy, threshold_torch],
+    "assembly-residual": [residual, residual_double],
 }
+
 
 # -- plausible wrong answers ------------------------------------------------------------------------
+def _box_radius(pts):
+    return np.linalg.norm(pts - (pts.min(0) + pts.max(0)) / 2, axis=1).max()
+
+
+def _closest(points_a, points_b):
+    return np.linalg.norm(points_a[:, None] - points_b[None], axis=2).min()
+
+
+def _adjacent_with(radius=_box_radius, pair=lambda ra, rb: (ra + rb) / 2, distance=_closest):
+    """adjacent() with one of its parts written another way."""
+
+    def answer(points_a, points_b, theta):
+        return bool(distance(points_a, points_b) < theta * pair(radius(points_a), radius(points_b)))
+
+    return answer
+
+
+def _one_round(message_order=(0, 1), receivers=0, mean=False, norm=True, h0=True, t_fixed=None):
+    def answer(encoder, t, h, h0_, edges):
+        t = t if t_fixed is None else t_fixed
+        h0_ = h0_ if h0 else h
+        a, b = edges[message_order[0]], edges[message_order[1]]
+        messages = encoder.f_msg[t](torch.cat([h[a], h[b], h0_[a], h0_[b]], 1))
+        at = edges[receivers]
+        summed = torch.zeros_like(h).index_add_(0, at, messages)
+        if mean:
+            summed = summed / torch.bincount(at, minlength=h.shape[0]).clamp_min(1)[:, None]
+        out = encoder.f_update[t](torch.cat([h, summed, h0_], 1))
+        return encoder.norm[t](out) if norm else out
+
+    return answer
+
+
+def _log_n(x, mu, log_sigma, sigma=None):
+    sigma = log_sigma.exp() if sigma is None else sigma
+    z = (x[:, None] - mu) / sigma
+    return -0.5 * (z**2).sum(-1) - sigma.log().sum(-1) - 0.5 * x.shape[-1] * math.log(2 * math.pi)
+
+
+def _lsa(cost, swap=False, **kw):
+    rows, cols = linear_sum_assignment(cost, **kw)
+    return sorted((int(c), int(r)) if swap else (int(r), int(c)) for r, c in zip(rows, cols))
+
+
 WRONG = {
-    "tau-adjacency": lambda a, b, theta: adjacent(a, b, 1.0),  # tau taken as r
-    "message-round": lambda enc, t, h, h0, e: one_round(enc, t, h, h, e),  # h0 dropped for h
-    "where-log-likelihood": lambda c, n: sum(np.log(x * y) for x, y in zip(c, n)),  # the stop factor forgotten
-    "mixture-nll": lambda x, lp, mu, ls: (
-        -(
-            lp.exp()
-            * torch.log(  # no log-sum-exp: E_k[log N]
-                torch.exp(-0.5 * ((x[:, None] - mu) / ls.exp()) ** 2) / (ls.exp() * np.sqrt(2 * np.pi))
-            ).sum(-1)
-        ).sum(1)
-    ),
-    "one-to-one": lambda p: sorted((r, int(np.argmax(p[r]))) for r in range(p.shape[0])),  # greedy, columns may repeat
-    "rule2-threshold": lambda v, c: 1 / (max(v, c) + 0.5),  # the + 1 forgotten
-    "assembly-residual": lambda pts, pp, t, s, m, d: ((pts + t[pp]) - (pts + t[pp])[m]).norm(dim=1) - d,  # no scale
+    "tau-adjacency": {
+        "tau taken as r (theta forgotten)": lambda a, b, theta: adjacent(a, b, 1.0),
+        "radius about the mean of the points": _adjacent_with(lambda p: np.linalg.norm(p - p.mean(0), axis=1).max()),
+        "radius as half the box diagonal": _adjacent_with(lambda p: np.linalg.norm(p.max(0) - p.min(0)) / 2),
+        "the radii summed, not averaged": _adjacent_with(pair=lambda ra, rb: ra + rb),
+        "the larger radius": _adjacent_with(pair=max),
+        "the first part's radius only": _adjacent_with(pair=lambda ra, rb: ra),
+        "distance between the box centres": _adjacent_with(
+            distance=lambda a, b: np.linalg.norm((a.min(0) + a.max(0) - b.min(0) - b.max(0)) / 2)
+        ),
+    },
+    "message-round": {
+        "h0 dropped for h": _one_round(h0=False),
+        "h[v] before h[u] in the message": _one_round(message_order=(1, 0)),
+        "summed at the senders edges[1]": _one_round(receivers=1),
+        "the mean of the messages": _one_round(mean=True),
+        "norm[t] forgotten": _one_round(norm=False),
+        "f_msg[0] in every round": _one_round(t_fixed=0),
+    },
+    "where-log-likelihood": {
+        "the stop factor forgotten": lambda c, n: sum(np.log(x * y) for x, y in zip(c, n)),
+        "log(p_continue[-1]) for the stop": lambda c, n: sum(np.log(x * y) for x, y in zip(c, n)) + np.log(c[-1]),
+        "the probabilities summed, not their logs": lambda c, n: sum(x + y for x, y in zip(c, n)) + (1 - c[-1]),
+        "the probability, not its log": lambda c, n: np.prod([x * y for x, y in zip(c, n)]) * (1 - c[-1]),
+        "log(1 - p) of the first entry": lambda c, n: sum(np.log(x * y) for x, y in zip(c, n)) + np.log(1 - c[0]),
+    },
+    "mixture-nll": {
+        "E_k[log N], no log-sum-exp": lambda x, lp, mu, ls: -(lp.exp() * _log_n(x, mu, ls)).sum(1),
+        "max over k instead of logsumexp": lambda x, lp, mu, ls: -(lp + _log_n(x, mu, ls)).max(1).values,
+        "sum of the per-component NLLs": lambda x, lp, mu, ls: -(lp + _log_n(x, mu, ls)).sum(1),
+        "log pi forgotten": lambda x, lp, mu, ls: -torch.logsumexp(_log_n(x, mu, ls), 1),
+        "log_sigma taken as sigma": lambda x, lp, mu, ls: -torch.logsumexp(lp + _log_n(x, mu, ls, sigma=ls.abs()), 1),
+        "the 2 pi term forgotten": lambda x, lp, mu, ls: (
+            -torch.logsumexp(lp + _log_n(x, mu, ls), 1) - 0.5 * x.shape[-1] * math.log(2 * math.pi)
+        ),
+    },
+    "one-to-one": {
+        "sum of p via linear_sum_assignment(-p)": lambda p: _lsa(-p),
+        "sum of p via maximize=True": lambda p: _lsa(p, maximize=True),
+        "each row's best column (columns repeat)": lambda p: [(r, int(np.argmax(p[r]))) for r in range(p.shape[0])],
+        "rows and columns swapped: (column, row) pairs": lambda p: _lsa(-np.log(p), swap=True),
+        "log p minimised (the minus forgotten)": lambda p: _lsa(np.log(p)),
+        "exp(p) as the score, not log p": lambda p: _lsa(-np.exp(p)),
+    },
+    "rule2-threshold": {
+        "the + 1 forgotten": lambda v, c: 1 / (max(v, c) + 0.5),
+        "the + 1 on the clique": lambda v, c: 1 / (max(v, c + 1) + 0.5),
+        "the + 0.5 forgotten": lambda v, c: 1 / max(v + 1, c),
+        "the clique ignored": lambda v, c: 1 / (v + 1.5),
+        "integer division": lambda v, c: 1 // (max(v + 1, c) + 0.5),
+    },
+    "assembly-residual": {
+        "no scale": lambda pts, pp, t, s, m, d: ((pts + t[pp]) - (pts + t[pp])[m]).norm(dim=1) - d,
+        "translated before scaling": lambda pts, pp, t, s, m, d: (
+            ((pts + t[pp]) * s[pp] - ((pts + t[pp]) * s[pp])[m]).norm(dim=1) - d
+        ),
+        "q posed with p's part": lambda pts, pp, t, s, m, d: (
+            (pts * s[pp] + t[pp] - (pts[m] * s[pp] + t[pp])).norm(dim=1) - d
+        ),
+        "the matched point not posed": lambda pts, pp, t, s, m, d: (pts * s[pp] + t[pp] - pts[m]).norm(dim=1) - d,
+        "d_o forgotten": lambda pts, pp, t, s, m, d: residual(pts, pp, t, s, m, torch.zeros_like(d)),
+        "squared length": lambda pts, pp, t, s, m, d: ((residual(pts, pp, t, s, m, d) + d) ** 2) - d,
+    },
 }
+ALL_CORRECT = [(e, i) for e, answers in CORRECT.items() for i in range(len(answers))]
+ALL_WRONG = [(e, name) for e, slips in WRONG.items() for name in slips]
 
 
-def test_every_exercise_has_a_correct_and_a_wrong_answer_here():
+def test_every_exercise_has_correct_and_wrong_answers_here():
     assert set(CORRECT) == set(EXERCISES) == set(WRONG)
+    assert all(len(CORRECT[e]) >= 2 and len(WRONG[e]) >= 3 for e in EXERCISES)
 
 
-@pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
-def test_a_correct_answer_passes(exercise_id, capsys):
-    assert check(exercise_id, CORRECT[exercise_id]) is True
+@pytest.mark.parametrize("exercise_id, i", ALL_CORRECT)
+def test_a_correct_answer_passes_in_any_container(exercise_id, i, capsys):
+    assert check(exercise_id, CORRECT[exercise_id][i]) is True
     assert "agree with spsm" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
-def test_a_plausible_wrong_answer_is_rejected_with_its_inputs(exercise_id, capsys):
-    assert check(exercise_id, WRONG[exercise_id]) is False
+@pytest.mark.parametrize("exercise_id, slip", ALL_WRONG)
+def test_a_plausible_wrong_answer_is_rejected_with_its_inputs(exercise_id, slip, capsys):
+    assert check(exercise_id, WRONG[exercise_id][slip]) is False
     out = capsys.readouterr().out
-    assert "differs" in out and "inputs:" in out and "Hint:" in out
+    assert "differs" in out.splitlines()[0] and "inputs:" in out and "Hint:" in out
+
+
+def test_the_sum_of_p_fails_on_the_first_case_and_says_so(capsys):
+    assert check("one-to-one", WRONG["one-to-one"]["sum of p via linear_sum_assignment(-p)"]) is False
+    first = capsys.readouterr().out.splitlines()
+    assert first[0].startswith("one-to-one — case 1 of") and "larger sum of p" in first[0]
+    assert first[1] == "inputs: p = [[0.9 , 0.1 ], [0.8 , 0.01]]"  # small inputs in full
 
 
 def test_the_cases_include_both_answers_of_a_yes_no_exercise():
@@ -107,11 +267,65 @@ def test_the_cases_include_both_answers_of_a_yes_no_exercise():
     assert answers == {True, False}
 
 
-def test_unanswered_prints_the_hint_and_an_unknown_id_names_the_known_ones(capsys):
-    assert check("mixture-nll", None) is False
-    assert "Hint:" in capsys.readouterr().out
-    with pytest.raises(ValueError, match="tau-adjacency"):
-        check("no-such-exercise", None)
+def test_ties_and_order_do_not_matter_in_the_assignment():
+    def any_best(p):  # another optimum on a tie, listed in reverse
+        return assign(p)[::-1]
+
+    assert check("one-to-one", any_best, verbose=False) is True
+    flat = np.full((2, 2), 0.5)
+    assert EXERCISES["one-to-one"].judge([(0, 1), (1, 0)], assign(flat), (flat,), 1e-5) is None
+
+
+@pytest.mark.parametrize(
+    "exercise_id, answer, reason",
+    [
+        ("assembly-residual", lambda *a: residual(*a).detach().numpy(), "a numpy residual breaks the optimizer"),
+        ("assembly-residual", lambda *a: residual(*a).detach(), "without autograd"),
+        ("mixture-nll", lambda *a: nll(*a).detach().numpy(), "triplet loss backpropagates"),
+        ("message-round", lambda *a: one_round(*a).detach().numpy(), "training backpropagates through every round"),
+        ("message-round", lambda *a: one_round(*a).tolist(), "not a torch tensor"),
+        ("tau-adjacency", lambda a, b, theta: float(adjacent(a, b, theta)), "not True or False"),
+        ("where-log-likelihood", lambda c, n: [log_p(c, n)] * 2, "not one number"),
+        ("one-to-one", lambda p: linear_sum_assignment(-np.log(p)), "not one (row, column) pair"),
+    ],
+)
+def test_a_right_value_in_a_container_the_package_cannot_use_is_refused_with_the_reason(
+    exercise_id, answer, reason, capsys
+):
+    assert check(exercise_id, answer) is False
+    first = capsys.readouterr().out.splitlines()[0]
+    assert "your function returned" in first and reason in first
+
+
+ODD_RETURNS = {
+    "None": None,
+    "a string": "yes",
+    "an object": object(),
+    "NaN": float("nan"),
+    "a NaN tensor": torch.tensor(float("nan")),
+    "an empty list": [],
+    "a ragged list": [[1, 2], [3]],
+    "a wrong shape": np.zeros((3, 3)),
+    "a complex number": 1j,
+    "a bool tensor of many": torch.ones(5, dtype=torch.bool),
+    "a dict": {"a": 1},
+}
+
+
+@pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
+@pytest.mark.parametrize("odd", sorted(ODD_RETURNS))
+def test_any_returned_value_gets_a_plain_false_and_a_sentence(exercise_id, odd, capsys):
+    result = check(exercise_id, lambda *args: ODD_RETURNS[odd])
+    assert result is False
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith(f"{exercise_id} — case 1 of ") and first.endswith((".", ")"))
+
+
+@pytest.mark.parametrize("answer", [0.2, "adjacent", [adjacent], np.float64(1.0), torch.tensor(True)])
+def test_a_value_instead_of_a_function_gets_one_sentence(answer, capsys):
+    assert check("tau-adjacency", answer) is False
+    out = capsys.readouterr().out.strip()
+    assert len(out.splitlines()) == 1 and "takes your function itself" in out and out.endswith(".")
 
 
 def test_an_answer_that_raises_is_reported_not_raised(capsys):
@@ -119,9 +333,78 @@ def test_an_answer_that_raises_is_reported_not_raised(capsys):
         raise ZeroDivisionError("oops")
 
     assert check("rule2-threshold", broken) is False
-    assert "ZeroDivisionError: oops" in capsys.readouterr().out
-    with pytest.raises(SpsmError):
-        check("rule2-threshold", 0.2)  # a value, not a function
+    out = capsys.readouterr().out
+    assert "ZeroDivisionError: oops" in out.splitlines()[0] and "rebuild it with" in out
+    assert check("rule2-threshold", lambda: 0.2) is False  # the wrong signature
+    assert "TypeError" in capsys.readouterr().out
+
+
+def test_an_answer_that_writes_into_its_inputs_leaves_the_case_alone(capsys):
+    def clipping(p):
+        p[:] = 1.0  # a student's in-place edit
+        return []
+
+    assert check("one-to-one", clipping) is False
+    assert "inputs: p = [[0.9 , 0.1 ], [0.8 , 0.01]]" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
+def test_the_failing_case_is_rebuilt_by_case(exercise_id, capsys):
+    slip = next(iter(WRONG[exercise_id].values()))
+    assert check(exercise_id, slip, seed=3) is False
+    out = capsys.readouterr().out
+    k = int(re.search(r"case (\d+) of", out).group(1))
+    assert f"rebuild it with spsm.course.case('{exercise_id}', {k}, seed=3)" in out
+    args = case(exercise_id, k, seed=3)
+    names = inspect.signature(EXERCISES[exercise_id].reference).parameters
+    shown = ", ".join(f"{n} = {_describe(a)}" for n, a in zip(names, args))
+    assert f"inputs: {shown}\n" in out
+    ex = EXERCISES[exercise_id]
+    assert ex.judge(slip(*args), ex.reference(*args), args, ex.tolerance) is not None
+    assert ex.judge(CORRECT[exercise_id][0](*args), ex.reference(*args), args, ex.tolerance) is None
+
+
+def test_case_numbers_from_one_as_the_messages_do():
+    assert np.array_equal(case("one-to-one", 1)[0], [[0.9, 0.1], [0.8, 0.01]])
+    assert case("rule2-threshold", 30) == EXERCISES["rule2-threshold"].cases(np.random.default_rng(0))[29]
+    for bad in (0, 31, 1.5, "1"):
+        with pytest.raises(SpsmError, match="cases 1 to 30"):
+            case("rule2-threshold", bad)
+    with pytest.raises(ValueError, match="tau-adjacency"):
+        case("no-such-exercise", 1)
+
+
+def test_case_leaves_the_global_torch_seed_alone():
+    torch.manual_seed(7)
+    expected = torch.rand(3)
+    torch.manual_seed(7)
+    case("message-round", 1)
+    assert torch.equal(torch.rand(3), expected)
+
+
+def test_exercises_lists_the_seven_with_their_scopes():
+    listed = exercises()
+    assert [e.id for e in listed] == list(EXERCISES) and len(listed) == 7
+    assert [e.notebook for e in listed] == ["01", "02", "03", "04", "05", "06", "07"]
+    assert {e.scope for e in listed} == {"function"}
+    assert all(e.task == EXERCISES[e.id].task for e in listed)
+
+
+def test_unanswered_prints_exactly_what_the_notebooks_saved(capsys):
+    saved = {}
+    for path in packaged_notebooks().glob("*.ipynb"):
+        for cell in json.loads(path.read_text())["cells"]:
+            found = re.search(r'check\("([\w-]+)", answer\)', "".join(cell["source"]))
+            if cell["cell_type"] == "code" and found:
+                saved[found.group(1)] = cell["outputs"]
+    assert set(saved) == set(EXERCISES)
+    for exercise_id, outputs in saved.items():
+        assert check(exercise_id, None) is False
+        assert capsys.readouterr().out == "".join(outputs[0]["text"])
+        assert outputs[1]["data"]["text/plain"] == ["False"]
+    for unknown in ("no-such-exercise", ["one-to-one"]):
+        with pytest.raises(ValueError, match="tau-adjacency"):
+            check(unknown, None)
 
 
 def test_show_source_lists_the_package_lines_with_their_numbers():
@@ -131,8 +414,6 @@ def test_show_source_lists_the_package_lines_with_their_numbers():
     assert src.file == "spsm/nn/what.py" and src.lines[0].startswith("def mixture_nll")
     text = repr(src)
     assert f"{src.first_line}  def mixture_nll" in text and "logsumexp" in text
-    import inspect
-
     assert src.first_line == inspect.getsourcelines(mixture_nll)[1]
     part = show_source(mixture_nll, start="z =", stop="return")
     assert part.lines[0].strip().startswith("z =") and part.lines[-1].strip().startswith("return")

@@ -1,8 +1,9 @@
 """The course around the notebooks: ``show_source`` (the package's own lines beside an equation), ``check``
-(build-it-yourself exercises), ``train_live`` (a module trained from scratch in a lesson) and
-``install_course`` (the notebooks copied out of the installed package)."""
+(build-it-yourself exercises, with ``case`` to rebuild a case and ``exercises`` to list them), ``train_live``
+(a module trained from scratch in a lesson) and ``install_course`` (the notebooks copied out of the installed
+package)."""
 
-from .exercises import EXERCISES, check
+from .exercises import EXERCISES, case, check, exercises
 from .install import install_course
 from .live_training import LIVE_STEPS, LiveRun, shipped_curves, train_live
 from .source import show_source
@@ -11,7 +12,9 @@ __all__ = [
     "EXERCISES",
     "LIVE_STEPS",
     "LiveRun",
+    "case",
     "check",
+    "exercises",
     "install_course",
     "shipped_curves",
     "show_source",

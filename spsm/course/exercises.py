@@ -1,21 +1,33 @@
 """The course's build-it-yourself exercises: each compares a student's function with spsm's own.
 
 ``check(exercise_id, answer)`` runs the student's function and the package's on the same seeded
-random cases and says what differs: the inputs of the first case where they disagree, both answers,
-or the exception the student's function raised.  ``answer=None`` prints the hint and returns False,
-so an unanswered exercise never stops a notebook.  Every reference below is the package's own code,
-so an exercise and the lesson's ``show_source`` listing are the same lines.
+cases and says what differs: the inputs of the first case where they disagree, both answers, or the
+exception the student's function raised.  It always returns True or False with one sentence first,
+whatever the answer is, so a notebook never stops on it; ``answer=None`` prints the task and hint.
+``case(exercise_id, k)`` rebuilds the k-th case, and ``exercises()`` lists the course's exercises.
+
+Each exercise's cases start with a few small hand-made ones that separate its usual slips, then
+seeded random ones.  Every reference below is the package's own code, so an exercise and the
+lesson's ``show_source`` listing are the same lines.
 """
 
 from __future__ import annotations
 
+import copy
+import inspect
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import torch
 
 from ..errors import SpsmError
+
+
+class _Refused(Exception):
+    """An answer of the wrong form; its text completes "your function returned ..."."""
 
 
 @dataclass(frozen=True)
@@ -26,7 +38,134 @@ class Exercise:
     hint: str
     reference: Callable  # spsm's own answer, same signature as the student's
     cases: Callable[[np.random.Generator], list]  # seeded argument tuples
+    judge: Callable  # (yours, spsm's, args, tolerance) -> None if they agree, else why not; raises _Refused
     tolerance: float = 1e-5
+    scope: str = "function"  # what the student writes: one function, compared with spsm's case by case
+
+
+class ExerciseInfo(NamedTuple):
+    id: str
+    notebook: str
+    scope: str
+    task: str
+
+
+# ------------------------------------------------------------------------------ answers in other containers
+def _kind(value) -> str:
+    """A few words naming a value's type, to complete a sentence."""
+    if value is None:
+        return "None"
+    if isinstance(value, torch.Tensor):
+        return f"a torch tensor of shape {tuple(value.shape)}"
+    if isinstance(value, np.ndarray):
+        return f"a numpy array of shape {value.shape}"
+    return f"a {type(value).__name__}"
+
+
+def _one_value(value):
+    """The single element of a size-1 tensor or array (any container of one value), else the value itself."""
+    if isinstance(value, torch.Tensor) and value.numel() == 1:
+        return value.item()  # a Python bool, int or float
+    if isinstance(value, np.ndarray) and value.size == 1:
+        return value.item()
+    return value
+
+
+def _as_bool(value) -> bool:
+    one = _one_value(value)
+    if isinstance(one, (bool, np.bool_)):
+        return bool(one)
+    raise _Refused(f"{_kind(value)}, not True or False: return the comparison itself (distance < tau)")
+
+
+def _as_number(value) -> float:
+    one = _one_value(value)
+    if isinstance(one, numbers.Real) and not isinstance(one, (bool, np.bool_)):
+        return float(one)
+    raise _Refused(f"{_kind(value)}, not one number")
+
+
+def _as_pairs(value, rows: int) -> list[tuple[int, int]]:
+    """(row, column) pairs from a list of tuples or lists, an (n, 2) array or tensor, or any iterable of pairs."""
+    if isinstance(value, torch.Tensor):
+        value = value.detach().cpu().numpy()
+    if not isinstance(value, np.ndarray):
+        try:
+            value = list(value)
+        except TypeError:
+            raise _Refused(f"{_kind(value)}, not a list of (row, column) pairs") from None
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise _Refused("something that is not a list of (row, column) pairs of integers") from None
+    if a.ndim != 2 or a.shape[1] != 2:
+        got = f"{len(a)} items" if a.ndim == 1 else f"shape {a.shape}"
+        raise _Refused(f"{got}, not one (row, column) pair for each of the {rows} rows")
+    if not np.all(np.isfinite(a) & (a == np.round(a))):
+        raise _Refused("pairs that are not whole numbers: a pair is a (row, column) index")
+    return [(int(r), int(c)) for r, c in a]
+
+
+# ------------------------------------------------------------------------------ judges: None when yours agrees
+def _same_bool(got, want, args, tolerance) -> str | None:
+    got, want = _as_bool(got), bool(want)
+    return None if got == want else f"yours says {got}, spsm's says {want}"
+
+
+def _same_number(got, want, args, tolerance) -> str | None:
+    got = _as_number(got)
+    if not np.isfinite(got):
+        return f"yours is {got}"
+    off = abs(got - want)
+    return None if off <= tolerance * (1 + abs(want)) else f"off by {off:.3g}"
+
+
+def _same_tensor(why_torch: str) -> Callable:
+    """A judge for answers the package differentiates: a torch tensor carrying autograd, else refused."""
+
+    def judge(got, want, args, tolerance) -> str | None:
+        if not isinstance(got, torch.Tensor):
+            raise _Refused(f"{_kind(got)}, not a torch tensor: {why_torch}")
+        if want.requires_grad and not got.requires_grad:
+            raise _Refused(f"a torch tensor without autograd (detached, or built under torch.no_grad): {why_torch}")
+        if got.is_complex() or got.dtype == torch.bool:
+            raise _Refused(f"a {got.dtype} tensor, not real numbers")
+        got_a, want_a = got.detach().cpu().double().numpy(), want.detach().cpu().double().numpy()
+        if got_a.shape != want_a.shape:
+            return f"shape {got_a.shape}, expected {want_a.shape}"
+        if not np.all(np.isfinite(got_a)):
+            return f"yours has {np.count_nonzero(~np.isfinite(got_a))} NaN or infinite values"
+        worst = float(np.max(np.abs(got_a - want_a), initial=0.0))
+        scale = 1 + float(np.max(np.abs(want_a), initial=0.0))
+        return None if worst <= tolerance * scale else f"off by up to {worst:.3g}"
+
+    return judge
+
+
+def _same_assignment(got, want, args, tolerance) -> str | None:
+    """Any one-to-one choice with the best sum of log p agrees (ties may pick another), in any order."""
+    p = np.asarray(args[0], float)
+    rows, cols = p.shape
+    pairs = _as_pairs(got, rows)
+    if len(pairs) != rows:
+        return f"{len(pairs)} pairs for {rows} rows"
+    column_of, row_of = {}, {}
+    for r, c in sorted(pairs):
+        if not (0 <= r < rows and 0 <= c < cols):
+            return f"pair ({r}, {c}) is outside the {rows} x {cols} matrix"
+        if r in column_of:
+            return f"row {r} appears twice"
+        if c in row_of:
+            return f"rows {row_of[c]} and {r} share column {c}"
+        column_of[r], row_of[c] = c, r
+    log_p = np.log(np.clip(p, 1e-9, 1))
+    yours, best = sum(log_p[r, c] for r, c in pairs), sum(log_p[r, c] for r, c in want)
+    if yours >= best - tolerance * (1 + abs(best)):
+        return None
+    why = f"your pairs' sum of log p is {yours:.4g}, the best is {best:.4g}"
+    if sum(p[r, c] for r, c in pairs) > sum(p[r, c] for r, c in want):
+        why += "; yours has the larger sum of p, which is not what MAP maximises"
+    return why
 
 
 # ------------------------------------------------------------------------------ 01: tau = theta * r
@@ -44,11 +183,23 @@ def _adjacent_reference(points_a, points_b, theta):
         clouds.append(PartCloud(pts, cKDTree(pts), centre, box[1] - box[0], bounding_sphere_radius(pts, centre), pts))
         bounds.append(box)
     d = smallest_distances(clouds, bounds, theta).get((0, 1))
-    return d is not None and d < theta * pair_radius(clouds[0], clouds[1])
+    return bool(d is not None and d < theta * pair_radius(clouds[0], clouds[1]))
 
 
 def _adjacent_cases(rng):
-    cases = []
+    shift = np.array([1.0, 0.0, 0.0])
+    corners = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)  # r = 0.866
+    # r 0.505 about the box centre, 0.676 about the mean of the points
+    skewed = np.array([[0, 0, 0], [0.1, 0.1, 0], [0.2, 0, 0.1], [1, 0, 0]])
+    diamond = np.array([[0, 0.5, 0], [1, 0.5, 0], [0.5, 0, 0], [0.5, 1, 0]])  # r 0.5, half its box diagonal 0.707
+    short, long = np.array([[-1.0, 0, 0], [0, 0, 0]]), np.array([[0.0, 0, 0], [2, 0, 0]])  # r 0.5 and 1, mean 0.75
+    cases = [
+        (corners, corners + 1.2 * shift, 0.1),  # d 0.2: below r, above tau
+        (skewed, skewed + 1.06 * shift, 0.1),  # d 0.06: tau 0.0505 (box centre), 0.0676 (mean of the points)
+        (diamond, diamond + 1.06 * shift, 0.1),  # d 0.06: tau 0.05, 0.0707 with the half diagonal
+        (short, long + 0.06 * shift, 0.1),  # d 0.06 < tau 0.075, above A's own 0.05
+        (short, long + 0.09 * shift, 0.1),  # d 0.09 > tau 0.075, below B's own 0.1 and the sum's 0.15
+    ]
     for _ in range(40):
         a = rng.uniform(-0.5, 0.5, (60, 3)) * rng.uniform(0.2, 1.0, 3)
         gap = rng.choice([rng.uniform(0.0, 0.15), rng.uniform(0.15, 0.6)])
@@ -66,15 +217,16 @@ def _round_reference(encoder, t, h, h0, edges):
 def _round_cases(rng):
     from ..nn.encoder import SlotGraphEncoder
 
-    torch.manual_seed(int(rng.integers(1 << 30)))
     cases = []
-    for _ in range(5):
-        encoder = SlotGraphEncoder(rounds=2, node_dim=8, graph_dim=8).eval()
-        n = int(rng.integers(3, 9))
-        pairs = rng.integers(0, n, (2, int(rng.integers(2, 12))))
-        edges = torch.as_tensor(np.concatenate([pairs, pairs[::-1]], 1), dtype=torch.long)  # both directions
-        h0, h = torch.randn(n, 8), torch.randn(n, 8)
-        cases.append((encoder, int(rng.integers(0, 2)), h, h0, edges))
+    with torch.random.fork_rng(devices=[]):  # the encoders' seeded weights leave the student's RNG alone
+        torch.manual_seed(int(rng.integers(1 << 30)))
+        for k in range(6):
+            encoder = SlotGraphEncoder(rounds=2, node_dim=8, graph_dim=8).eval()
+            n = int(rng.integers(3, 9))
+            pairs = rng.integers(0, n, (2, int(rng.integers(2, 12))))
+            edges = torch.as_tensor(np.concatenate([pairs, pairs[::-1]], 1), dtype=torch.long)  # both directions
+            h0, h = torch.randn(n, 8), torch.randn(n, 8)
+            cases.append((encoder, k % 2, h, h0, edges))  # both rounds t, so f_msg[0] for f_msg[t] shows
     return cases
 
 
@@ -86,7 +238,7 @@ def _where_reference(p_continue, p_next):
 
 
 def _where_cases(rng):
-    cases = []
+    cases = [([0.3], []), ([0.8, 0.2], [0.5])]  # no pick at all; one pick
     for _ in range(20):
         k = int(rng.integers(1, 5))
         cases.append(
@@ -111,14 +263,13 @@ def _nll_cases(rng):
         b, k, d = int(rng.integers(1, 5)), int(rng.integers(1, 6)), int(rng.integers(1, 9))
         g = torch.Generator().manual_seed(int(rng.integers(1 << 30)))
         log_pi = torch.log_softmax(torch.randn(b, k, generator=g), 1)
-        cases.append(
-            (
-                torch.randn(b, d, generator=g) * 2,
-                log_pi,
-                torch.randn(b, k, d, generator=g),
-                torch.randn(b, k, d, generator=g).clamp(-2, 2),
-            )
+        args = (
+            torch.randn(b, d, generator=g) * 2,
+            log_pi,
+            torch.randn(b, k, d, generator=g),
+            torch.randn(b, k, d, generator=g).clamp(-2, 2),
         )
+        cases.append(tuple(a.requires_grad_() for a in args))  # as in training, where l(X) is differentiated
     return cases
 
 
@@ -130,7 +281,11 @@ def _assign_reference(p):
 
 
 def _assign_cases(rng):
-    cases = []
+    cases = [
+        (np.array([[0.9, 0.1], [0.8, 0.01]]),),  # the sum of p picks the diagonal, the sum of log p the other one
+        (np.array([[0.1, 0.9, 0.1], [0.1, 0.1, 0.9], [0.9, 0.1, 0.1]]),),  # a cycle: (column, row) pairs differ
+        (np.array([[0.9, 0.8, 0.1], [0.9, 0.1, 0.2]]),),  # both rows' best column is 0
+    ]
     for _ in range(20):
         rows = int(rng.integers(1, 5))
         cases.append((rng.uniform(0.01, 1.0, (rows, rows + int(rng.integers(0, 3)))).round(3),))
@@ -167,8 +322,8 @@ def _residual_cases(rng):
             (
                 torch.randn(n, 3, generator=g),
                 point_part,
-                torch.randn(parts, 3, generator=g),
-                torch.rand(parts, 3, generator=g) + 0.5,
+                torch.randn(parts, 3, generator=g).requires_grad_(),  # the optimizer's variables
+                (torch.rand(parts, 3, generator=g) + 0.5).requires_grad_(),
                 torch.as_tensor(rng.integers(0, n, n), dtype=torch.long),
                 torch.rand(n, generator=g) * 0.1,
             )
@@ -187,6 +342,7 @@ EXERCISES = {
             "average of the two parts' bounding-sphere radii (each about its own box centre), not r alone.",
             _adjacent_reference,
             _adjacent_cases,
+            _same_bool,
         ),
         Exercise(
             "message-round",
@@ -197,6 +353,10 @@ EXERCISES = {
             "encoder.f_update[t], then encoder.norm[t].",
             _round_reference,
             _round_cases,
+            _same_tensor(
+                "training backpropagates through every round into f_msg and f_update, so a round must return "
+                "a torch tensor carrying autograd"
+            ),
         ),
         Exercise(
             "where-log-likelihood",
@@ -206,6 +366,7 @@ EXERCISES = {
             "log(1 - p_continue[-1]). p_continue has one more entry than p_next.",
             _where_reference,
             _where_cases,
+            _same_number,
         ),
         Exercise(
             "mixture-nll",
@@ -216,6 +377,10 @@ EXERCISES = {
             "(not a sum or a max of per-component NLLs).",
             _nll_reference,
             _nll_cases,
+            _same_tensor(
+                "the what module's triplet loss backpropagates through l(X) into the mixture and the embedding, "
+                "so nll must return a torch tensor carrying autograd"
+            ),
         ),
         Exercise(
             "one-to-one",
@@ -225,6 +390,7 @@ EXERCISES = {
             "maximise the sum of log p; scipy.optimize.linear_sum_assignment minimises a cost.",
             _assign_reference,
             _assign_cases,
+            _same_assignment,
         ),
         Exercise(
             "rule2-threshold",
@@ -233,6 +399,7 @@ EXERCISES = {
             "1 / (max(|V_target| + 1, |C_target|) + 0.5): mind the + 1 on |V_target|.",
             _threshold_reference,
             _threshold_cases,
+            _same_number,
         ),
         Exercise(
             "assembly-residual",
@@ -243,81 +410,103 @@ EXERCISES = {
             "the length and subtract d_o.",
             _residual_reference,
             _residual_cases,
+            _same_tensor(
+                "the assembly residual must be a torch tensor carrying autograd (a numpy residual breaks the "
+                "optimizer's backward pass)"
+            ),
         ),
     ]
 }
 
 
-def _describe(value) -> str:
-    if isinstance(value, torch.nn.Module):
-        return f"<{type(value).__name__}>"
-    if isinstance(value, torch.Tensor):
-        value = value.detach().numpy()
-    if isinstance(value, np.ndarray):
-        if value.size > 12:  # big inputs by shape and first row: the case is seeded anyway
-            return f"array{value.shape} starting {np.array2string(value.reshape(-1)[:4], precision=3)}"
-        return np.array2string(value, precision=4, suppress_small=True)
-    return repr(value)
-
-
-def _difference(got, want, tolerance: float) -> str | None:
-    """None when the answers agree, else why not."""
-    if isinstance(want, (torch.Tensor, np.ndarray)):
-        got_a = got.detach().numpy() if isinstance(got, torch.Tensor) else np.asarray(got, dtype=float)
-        want_a = want.detach().numpy() if isinstance(want, torch.Tensor) else np.asarray(want)
-        if got_a.shape != want_a.shape:
-            return f"shape {got_a.shape}, expected {want_a.shape}"
-        worst = float(np.max(np.abs(got_a - want_a))) if want_a.size else 0.0
-        return (
-            None if worst <= tolerance * (1 + float(np.max(np.abs(want_a), initial=0))) else f"off by up to {worst:.3g}"
-        )
-    if isinstance(want, (bool, np.bool_)):
-        return None if bool(got) == bool(want) and isinstance(got, (bool, np.bool_)) else "a different yes / no"
-    if isinstance(want, float):
-        try:
-            return (
-                None
-                if abs(float(got) - want) <= tolerance * (1 + abs(want))
-                else f"off by {abs(float(got) - want):.3g}"
-            )
-        except (TypeError, ValueError):
-            return f"not a number: {type(got).__name__}"
-    return None if got == want else "a different answer"
+# ------------------------------------------------------------------------------ check, case, exercises
+def _describe(value, depth: int = 0) -> str:
+    """A value as the messages print it: small inputs in full, big arrays by shape and first values."""
+    try:
+        if isinstance(value, torch.nn.Module):
+            return f"<{type(value).__name__}>"
+        if isinstance(value, torch.Tensor):
+            value = value.detach().cpu().numpy()
+        if isinstance(value, np.ndarray):
+            if value.size > 12:  # big inputs by shape and first values: spsm.course.case rebuilds them
+                return (
+                    f"array{value.shape} starting {np.array2string(value.reshape(-1)[:4], precision=3, separator=', ')}"
+                )
+            return np.array2string(value, precision=4, suppress_small=True, separator=", ").replace("\n", "")
+        if isinstance(value, np.generic):
+            return repr(value.item())
+        if isinstance(value, (list, tuple)) and depth < 2 and len(value) <= 12:
+            inner = ", ".join(_describe(v, depth + 1) for v in value)
+            return f"({inner}{',' if len(value) == 1 else ''})" if isinstance(value, tuple) else f"[{inner}]"
+        text = repr(value)
+    except Exception:  # a student's object whose repr fails still gets a name
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= 300 else text[:300] + " ..."
 
 
 def exercise(exercise_id: str) -> Exercise:
-    if exercise_id not in EXERCISES:
+    if not isinstance(exercise_id, str) or exercise_id not in EXERCISES:
         raise SpsmError(f"unknown exercise {exercise_id!r}; the exercises are: {', '.join(EXERCISES)}.")
     return EXERCISES[exercise_id]
 
 
+def exercises() -> list[ExerciseInfo]:
+    """Every exercise of the course in notebook order: its id, notebook, scope and task."""
+    return [ExerciseInfo(e.id, e.notebook, e.scope, e.task) for e in EXERCISES.values()]
+
+
+def case(exercise_id: str, k: int, seed: int = 0) -> tuple:
+    """The argument tuple of case ``k`` (1-based, as ``check`` numbers them) for the same ``seed``."""
+    cases = exercise(exercise_id).cases(np.random.default_rng(seed))
+    if isinstance(k, bool) or not isinstance(k, numbers.Integral) or not 1 <= k <= len(cases):
+        raise SpsmError(f"{exercise_id} has cases 1 to {len(cases)}, got {k!r}.")
+    return tuple(cases[int(k) - 1])
+
+
+def _verdict(ex: Exercise, got, want, args) -> str | None:
+    """None when ``got`` agrees with spsm's answer, else the end of the message's first sentence."""
+    if got is None:
+        return ": your function returned None (is its return line missing?)."
+    try:
+        why = ex.judge(got, want, args, ex.tolerance)
+    except _Refused as refused:
+        return f": your function returned {refused}."
+    except Exception as exc:  # an answer no judge foresaw still gets a sentence, never a traceback
+        return f": your function returned {_kind(got)}, which cannot be compared ({type(exc).__name__}: {exc})."
+    return None if why is None else f" differs ({why})."
+
+
 def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool:
-    """Compare ``answer`` (the student's function) with spsm's on seeded random cases; True if all agree."""
+    """Compare ``answer`` (the student's function) with spsm's on seeded cases; True if all agree.
+
+    Any answer gets True or False and a message whose first line says why; only an unknown
+    ``exercise_id`` raises (``SpsmError``, a ``ValueError``)."""
     ex = exercise(exercise_id)
     say = print if verbose else (lambda *a: None)
     if answer is None:
         say(f"{exercise_id} — not answered yet. Task: {ex.task}\nHint: {ex.hint}")
         return False
     if not callable(answer):
-        raise SpsmError(f"check({exercise_id!r}, ...) takes your function, got a {type(answer).__name__}.")
+        say(
+            f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name, without calling it."
+        )
+        return False
     cases = ex.cases(np.random.default_rng(seed))
-    for k, args in enumerate(cases):
+    names = list(inspect.signature(ex.reference).parameters)
+    rebuild = f"spsm.course.case({exercise_id!r}, {{k}}{'' if seed == 0 else f', seed={seed}'})"
+    for k, args in enumerate(cases, 1):
         want = ex.reference(*args)
+        shown = [f"inputs: {', '.join(f'{n} = {_describe(a)}' for n, a in zip(names, args))}"]
         try:
-            got = answer(*args)
+            got = answer(*copy.deepcopy(args))  # a copy: the student's code may write into its inputs
         except Exception as exc:  # the student's code: report it, never raise
-            say(
-                f"{exercise_id} — case {k + 1} of {len(cases)}: your function raised "
-                f"{type(exc).__name__}: {exc}\ninputs: {', '.join(_describe(a) for a in args)}\nHint: {ex.hint}"
-            )
-            return False
-        why = _difference(got, want, ex.tolerance)
+            why = f": your function raised {type(exc).__name__}: {exc}"
+        else:
+            why = _verdict(ex, got, want, args)
+            shown += [f"yours:  {_describe(got)}", f"spsm's: {_describe(want)}"]
         if why is not None:
-            say(
-                f"{exercise_id} — case {k + 1} of {len(cases)} differs ({why}).\n"
-                f"inputs: {', '.join(_describe(a) for a in args)}\nyours:  {_describe(got)}\nspsm's: {_describe(want)}"
-                f"\nHint: {ex.hint}"
-            )
+            shown.append(f"rebuild it with {rebuild.format(k=k)}")
+            say(f"{exercise_id} — case {k} of {len(cases)}{why}\n" + "\n".join(shown) + f"\nHint: {ex.hint}")
             return False
     say(f"{exercise_id} — all {len(cases)} cases agree with spsm.")
     return True
