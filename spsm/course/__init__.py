@@ -6,12 +6,16 @@ package)."""
 from .exercises import EXERCISES, case, check, exercises
 from .install import install_course
 from .live_training import LIVE_STEPS, LiveRun, shipped_curves, train_live
+from .scaffolds import HowScaffold, WhatScaffold, WhereScaffold
 from .source import show_source
 
 __all__ = [
     "EXERCISES",
+    "HowScaffold",
     "LIVE_STEPS",
     "LiveRun",
+    "WhatScaffold",
+    "WhereScaffold",
     "case",
     "check",
     "exercises",

@@ -444,20 +444,32 @@ def _describe(value, depth: int = 0) -> str:
     return text if len(text) <= 300 else text[:300] + " ..."
 
 
-def exercise(exercise_id: str) -> Exercise:
-    if not isinstance(exercise_id, str) or exercise_id not in EXERCISES:
-        raise SpsmError(f"unknown exercise {exercise_id!r}; the exercises are: {', '.join(EXERCISES)}.")
-    return EXERCISES[exercise_id]
+def _all_exercises() -> dict:
+    """Function exercises (this file) and module and step exercises (their own files), in notebook order."""
+    from .module_exercises import MODULE_EXERCISES
+
+    both = {**EXERCISES, **MODULE_EXERCISES}
+    return dict(sorted(both.items(), key=lambda kv: kv[1].notebook))  # stable: a notebook's own order kept
+
+
+def exercise(exercise_id: str):
+    known = _all_exercises()
+    if not isinstance(exercise_id, str) or exercise_id not in known:
+        raise SpsmError(f"unknown exercise {exercise_id!r}; the exercises are: {', '.join(known)}.")
+    return known[exercise_id]
 
 
 def exercises() -> list[ExerciseInfo]:
     """Every exercise of the course in notebook order: its id, notebook, scope and task."""
-    return [ExerciseInfo(e.id, e.notebook, e.scope, e.task) for e in EXERCISES.values()]
+    return [ExerciseInfo(e.id, e.notebook, e.scope, e.task) for e in _all_exercises().values()]
 
 
 def case(exercise_id: str, k: int, seed: int = 0) -> tuple:
     """The argument tuple of case ``k`` (1-based, as ``check`` numbers them) for the same ``seed``."""
-    cases = exercise(exercise_id).cases(np.random.default_rng(seed))
+    ex = exercise(exercise_id)
+    if ex.scope != "function":
+        raise SpsmError(f"{exercise_id} is a {ex.scope} exercise: its check loads the shipped weights, no cases.")
+    cases = ex.cases(np.random.default_rng(seed))
     if isinstance(k, bool) or not isinstance(k, numbers.Integral) or not 1 <= k <= len(cases):
         raise SpsmError(f"{exercise_id} has cases 1 to {len(cases)}, got {k!r}.")
     return tuple(cases[int(k) - 1])
@@ -486,6 +498,10 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
     if answer is None:
         say(f"{exercise_id} — not answered yet. Task: {ex.task}\nHint: {ex.hint}")
         return False
+    if ex.scope == "module":
+        from .module_exercises import check_module
+
+        return bool(check_module(ex, answer, seed, say))
     if not callable(answer):
         say(
             f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name, without calling it."

@@ -48,7 +48,7 @@ LIVE_WHERE_PREFIXES = "one"
 """Not in the paper: the lesson's where run scores one random prefix of V_target per step, weighted by
 |V_target| + 1 (an unbiased estimate of the factorised loss at a third of the cost; ``WhereModule.loss``)."""
 
-LIVE_EPOCHS = 3  # validation points on the curve; the best of them is kept, as ``spsm train`` does
+LIVE_EPOCHS = 3  # validation points on the curve; the last epoch's weights are kept (``TrainConfig.keep``)
 LIVE_VAL_STEPS = 30  # validation steps per epoch: few, so scoring costs seconds, not the run
 
 
@@ -63,7 +63,7 @@ class LiveRun:
     losses: list  # one per optimisation step
     val: list  # validation metric after each epoch
     before: float  # the freshly initialised module, the weights training starts from
-    after: float  # the trained module (its best epoch)
+    after: float  # the trained module (its last epoch)
     shipped: float  # the shipped checkpoint's module
     test_loss: tuple  # the training loss on the test steps: (before, after, shipped)
     seconds: float  # training time (scoring not counted)
@@ -98,6 +98,16 @@ class LiveRun:
         """The claims, one per line: what a lesson's checked cell prints."""
         return "\n".join(f"{text}: {holds}" for text, holds in self.claims())
 
+    def beside(self, other: LiveRun, names=("spsm's", "yours")) -> str:
+        """Two runs of the same module, same seed and steps (e.g. the package's and a student's), side by side."""
+        lines = [
+            f"{self.name} module, {len(self.losses)} steps from the same seed",
+            f"{'':12s}{names[0]:>8s} {names[1]:>8s}",
+        ]
+        lines.append(f"{self.metric:12s}{self.after:8.1f} {other.after:8.1f}")
+        lines.append(f"{'test loss':12s}{self.test_loss[1]:8.2f} {other.test_loss[1]:8.2f}")
+        return "\n".join(lines)
+
     def summary(self) -> str:
         rows = [(self.metric, (self.before, self.after, self.shipped), "6.1f"), ("test loss", self.test_loss, "6.2f")]
         lines = [f"{self.name} module, {len(self.losses)} steps from scratch", f"{'':12s}before   after  shipped"]
@@ -114,11 +124,13 @@ def train_live(
     eval_steps=None,
     shipped: torch.nn.Module | None = None,
     progress: bool = True,
+    module_class: type | None = None,
 ) -> LiveRun:
     """Train module ``name`` of ``category`` from scratch for ``steps`` steps (default ``LIVE_STEPS``).
 
     ``eval_steps``: the test steps that score the three modules (default: the protocol's 200 test steps,
-    the ones the checkpoint's stored metrics use); ``shipped``: the shipped module if already loaded.
+    the ones the checkpoint's stored metrics use); ``shipped``: the shipped module if already loaded;
+    ``module_class``: a student's module class to train instead of the package's (same seed, same start).
     """
     if name not in MODULES:
         raise ValueError(f"unknown module {name!r}; choose one of {', '.join(MODULES)}.")
@@ -134,7 +146,7 @@ def train_live(
         shipped = load_modules(checkpoint_path(category))[0][name]
 
     torch.manual_seed(seed)  # train_module seeds the same way, so this is the module it starts from
-    untrained = build_module(name, mc).eval()
+    untrained = build_module(name, mc, module_class).eval()
     tc = TrainConfig(
         epochs=LIVE_EPOCHS,
         steps_per_epoch=max(1, steps // LIVE_EPOCHS),
@@ -142,12 +154,13 @@ def train_live(
         lr=lr,
         seed=seed,
         where_prefixes=LIVE_WHERE_PREFIXES,
+        keep="last",
     )
     threads = torch.get_num_threads()
     torch.set_num_threads(LIVE_THREADS)
     try:
         start = time.perf_counter()
-        module, hist = train_module(name, train, val, mc, tc, progress=progress)
+        module, hist = train_module(name, train, val, mc, tc, progress=progress, module_class=module_class)
         seconds = time.perf_counter() - start
         trio = (untrained, module, shipped.eval())
         with torch.no_grad():

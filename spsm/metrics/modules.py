@@ -12,7 +12,6 @@ import numpy as np
 import torch
 
 from ..nn.how_decoys import decoys
-from ..nn.what import mixture_nll
 
 
 @torch.no_grad()
@@ -37,7 +36,7 @@ def average_rank(what, steps, bank, chunk: int = 64) -> float:
         mix = what.mixture(part)
         for b, s in enumerate(part):
             one = tuple(t[b : b + 1].expand(len(bank), *t.shape[1:]) for t in mix)
-            nll = mixture_nll(x, *one)
+            nll = what.nll(one, x)
             true = nll[names[f"{s.graph.name}[{s.target_part}]"]]
             ranks.append(float((nll > true).float().mean()))
     return 100.0 * float(np.mean(ranks))

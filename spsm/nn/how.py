@@ -58,8 +58,24 @@ class HowModule(nn.Module):
             case.append(np.full(len(local) * len(q), k))
             sizes.append((len(local), len(q)))
         rows, cols = (torch.from_numpy(np.concatenate(a).astype(np.int64)).to(dev) for a in (rows, cols))
-        logits = self.f_edge(torch.cat([h[rows], hc[cols]], 1)).squeeze(1)
+        logits = self.edge_logits(h[rows], hc[cols])
         return logits, torch.from_numpy(np.concatenate(case).astype(np.int64)).to(dev), sizes
+
+    def edge_logits(self, h_target, h_clique):
+        """f_edge (Sec. 5): one logit of p(e_ij) per row, from a G' slot's and a clique slot's node features."""
+        return self.f_edge(torch.cat([h_target, h_clique], 1)).squeeze(1)
+
+    def edge_loss(self, logits, labels, case, num_cases: int):
+        """Binary cross-entropy of every pair against E_target (Sec. 5): the mean per case, then over cases.
+
+        ``logits``, ``labels`` (P,) for the pairs of all cases, ``case`` (P,) the case of each pair."""
+        per_pair = F.binary_cross_entropy_with_logits(logits, labels, reduction="none")
+        count = torch.bincount(case, minlength=num_cases).to(logits.dtype)
+        return (logits.new_zeros(num_cases).index_add(0, case, per_pair) / count).mean()
+
+    def assign(self, p: np.ndarray) -> list[tuple[int, int]]:
+        """MAP edges from the pair probabilities (``one_to_one``)."""
+        return one_to_one(p)
 
     def pair_logits(self, graphs, partial_slots, v_slots, cliques, decoys=None):
         """Per case, a (|V|, |C|) logit matrix for the slots ``v_slots`` of G' and the clique's slots."""
@@ -84,12 +100,8 @@ class HowModule(nn.Module):
             vs.append(v)
             cliques.append(s.graph.clique(s.target_part))
             labels.append(y.ravel())
-        logits, case, sizes = self._flat_logits(graphs, partial, vs, cliques)
-        y = torch.from_numpy(np.concatenate(labels)).to(logits.device)
-        per_pair = F.binary_cross_entropy_with_logits(logits, y, reduction="none")
-        count = torch.tensor([r * c for r, c in sizes], dtype=logits.dtype, device=logits.device)
-        per_case = logits.new_zeros(len(steps)).index_add(0, case, per_pair) / count
-        return per_case.mean()
+        logits, case, _ = self._flat_logits(graphs, partial, vs, cliques)
+        return self.edge_loss(logits, torch.from_numpy(np.concatenate(labels)).to(logits.device), case, len(steps))
 
     @torch.no_grad()
     def attach(self, graph, partial_slots, v_target, clique, decoys=()):
@@ -102,5 +114,5 @@ class HowModule(nn.Module):
         if len(v_target) == 1 and clique.num_slots == 1:
             return [(int(v_target[0]), 0)], [1.0], np.ones((1, 1))
         p = torch.sigmoid(self.pair_logits([graph], [partial_slots], [v_target], [clique], [decoys])[0]).cpu().numpy()
-        pairs = one_to_one(p)
+        pairs = self.assign(p)
         return [(int(v_target[r]), c) for r, c in pairs], [float(p[r, c]) for r, c in pairs], p

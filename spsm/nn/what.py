@@ -80,6 +80,13 @@ class WhatModule(nn.Module):
             hl.append(np.isin(s.partial_slots, s.target_slots).astype(np.float32)[:, None])
         b = batch_graphs(graphs, highlights=hl, nodes=nodes).to(self.device)
         _, g, g_target = self.encoder(b, subset=torch.from_numpy(np.concatenate(hl)[:, 0] > 0).to(self.device))
+        return self.mixture_head(g, g_target)
+
+    def mixture_head(self, g, g_target):
+        """The MDN (supp. B): (log pi (B, K), mu (B, K, D), log sigma (B, K, D)) from h_G' and h_G'_target.
+
+        One MLP output per step, split into K mixture logits, K means and K log standard deviations;
+        log sigma is clamped to [-3, 3] (ours: it keeps a sharp component from dominating every NLL)."""
         out = self.mdn(torch.cat([g, g_target], 1))
         log_pi = torch.log_softmax(out[:, : self.k], 1)
         mu = out[:, self.k : self.k * (1 + self.d)].reshape(-1, self.k, self.d)
@@ -87,7 +94,29 @@ class WhatModule(nn.Module):
         return log_pi, mu, log_sigma
 
     def nll(self, mixture, x: torch.Tensor) -> torch.Tensor:
+        """l(X) of each row of ``x`` (B, D) under the mixture of the same row (supp. B); the bank's NLLs
+        under one step's mixture are the same call with that mixture repeated for every clique."""
         return mixture_nll(x, *mixture)
+
+    def negatives_loss(self, nll_pos, nll_neg, same, rng: np.random.Generator, use: str = "one"):
+        """The triplet loss over semi-hard negatives (supp. B): ``nll_pos`` (B,), ``nll_neg`` (B, n), ``same``
+        (B, n) bool, True where a negative is the step's own target clique (never counted).
+
+        ``use="one"``: one random negative with a non-zero loss per step, mean over steps (supp. B); ``"all"``
+        (ours): the mean over every such negative of the batch; ``"mean"`` (ours, for scoring): the mean over
+        every negative, zero losses included."""
+        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
+        own = torch.as_tensor(same, device=losses.device)
+        if use == "mean":
+            return losses[~own].mean()
+        usable = (losses.detach() > 0) & ~own
+        if use == "all":
+            w = usable.float()
+            return (losses * w).sum() / w.sum().clamp_min(1.0)
+        # semi-hard: a random negative with non-zero loss when there is one (supp. B)
+        noise = torch.from_numpy(rng.random(losses.shape)).float().to(losses.device)
+        choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)
+        return losses.gather(1, choice[:, None]).mean()
 
     def _graph_groups(self, bank) -> list[np.ndarray]:
         """Bank indices grouped by the slot graph each clique comes from (clique names are ``graph[part]``)."""
@@ -166,29 +195,19 @@ class WhatModule(nn.Module):
             neg, names = x, [c.name for c in targets] + names
         n = len(names)
         nll_pos = self.nll(mix, pos)  # (B,)
-        nll_neg = mixture_nll(
+        nll_neg = self.nll(
+            tuple(t.repeat_interleave(n, 0) for t in mix),
             neg.unsqueeze(0).expand(len(steps), -1, -1).reshape(-1, self.d),
-            *(t.repeat_interleave(n, 0) for t in mix),
         ).reshape(len(steps), n)
         same = np.array([[name == t.name for name in names] for t in targets])
         if same_label > 0:
             own, own_names = self._same_label_negatives(targets, bank, rng, same_label)
             own_x = self.embed(own)
-            nll_own = mixture_nll(own_x, *(t.repeat_interleave(same_label, 0) for t in mix)).reshape(
+            nll_own = self.nll(tuple(t.repeat_interleave(same_label, 0) for t in mix), own_x).reshape(
                 len(steps), same_label
             )
             nll_neg = torch.cat([nll_neg, nll_own], 1)
             same = np.concatenate(
                 [same, np.array([[o == t.name for o in row] for t, row in zip(targets, own_names)])], 1
             )
-        losses = triplet_loss(nll_pos.unsqueeze(1), nll_neg, self.margin)  # (B, negatives)
-        if use == "mean":
-            return losses[~torch.from_numpy(same).to(losses.device)].mean()
-        usable = (losses.detach() > 0) & ~torch.from_numpy(same).to(losses.device)
-        if use == "all":
-            w = usable.float()
-            return (losses * w).sum() / w.sum().clamp_min(1.0)
-        # semi-hard: a random negative with non-zero loss when there is one (supp. B)
-        noise = torch.from_numpy(rng.random(losses.shape)).float().to(losses.device)
-        choice = torch.where(usable, noise + 1.0, noise * 0).argmax(1)
-        return losses.gather(1, choice[:, None]).mean()
+        return self.negatives_loss(nll_pos, nll_neg, same, rng, use)

@@ -48,6 +48,33 @@ def sequence_log_prob(p_continue, p_next) -> float:
     return float(picks + np.log1p(-p_continue[-1]))
 
 
+def prefix_rows(steps, rng: np.random.Generator, prefixes: str = "all"):
+    """The factors of each step's likelihood as rows: (graphs, kept slots, chosen, candidates, next, owner, weight).
+
+    V_target in a random order (``rng.permutation``, one draw per step, in step order); row i of a step has
+    the first i slots of that order chosen, the unattached slots not yet chosen as candidates, and the next
+    slot of the order (local index; -1 for the stop).  ``prefixes="one"`` keeps one row per step, drawn
+    uniformly, weighted by |V_target| + 1 (``WhereModule.loss``)."""
+    if prefixes not in ("all", "one"):
+        raise ValueError(f"prefixes must be 'all' or 'one', got {prefixes!r}.")
+    graphs, nodes, chosen, cands, nexts = [], [], [], [], []
+    owner, weight = [], []
+    for k, s in enumerate(steps):
+        local = {int(v): i for i, v in enumerate(s.partial_slots)}
+        order = [local[int(v)] for v in rng.permutation(s.target_slots)]
+        free = [local[int(v)] for v in s.unattached()]
+        picks = range(len(order) + 1) if prefixes == "all" else [int(rng.integers(len(order) + 1))]
+        for i in picks:
+            graphs.append(s.graph)
+            nodes.append(s.partial_slots)
+            chosen.append(order[:i])
+            cands.append([f for f in free if f not in order[:i]])
+            nexts.append(order[i] if i < len(order) else -1)
+            owner.append(k)
+            weight.append(1.0 if prefixes == "all" else float(len(order) + 1))
+    return graphs, nodes, chosen, cands, nexts, owner, weight
+
+
 class WhereModule(nn.Module):
     def __init__(self, rounds: int = 10, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
@@ -69,10 +96,28 @@ class WhereModule(nn.Module):
         node_feat, graph_feat, chosen_feat = self.encoder(b, subset=chosen_mask)
         empty = torch.bincount(b.graph[chosen_mask], minlength=b.num_graphs) == 0
         chosen_feat = torch.where(empty[:, None], torch.zeros_like(chosen_feat), chosen_feat)
-        cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
-        # index_select: the rows chosen_feat[b.graph], with less indexing overhead on a generation hot path
-        nxt = self.f_next(torch.cat([node_feat, chosen_feat.index_select(0, b.graph)], 1)).squeeze(1)
+        cont, nxt = self.heads(node_feat, graph_feat, chosen_feat, b.graph)
         return cont, nxt, b.offsets()
+
+    def heads(self, node_feat, graph_feat, chosen_feat, node_graph):
+        """f_continue and f_next (Eq. where-to-attach, Sec. 5): (continue logit per graph, next logit per slot).
+
+        ``node_feat`` (N, node_dim) for every slot of the batch, ``graph_feat`` and ``chosen_feat`` (G, graph_dim)
+        per graph (h_G' and the readout over the chosen slots), ``node_graph`` (N,) the graph of each slot."""
+        cont = self.f_continue(torch.cat([graph_feat, chosen_feat], 1)).squeeze(1)
+        # index_select: the rows chosen_feat[node_graph], with less indexing overhead on a generation hot path
+        nxt = self.f_next(torch.cat([node_feat, chosen_feat.index_select(0, node_graph)], 1)).squeeze(1)
+        return cont, nxt
+
+    def factor_nll(self, cont, next_logits, target):
+        """-log of one factor of p(V_target | G') (Eq. where-to-attach, Sec. 5), from logits.
+
+        ``target`` None: the stop, -log(1 - p_continue).  Else -log p_continue - log p_next[target], with
+        p_next the softmax of ``next_logits`` over the candidate slots.  ``loss`` computes the same for
+        every factor of a batch at once."""
+        if target is None:
+            return F.softplus(cont)
+        return F.softplus(-cont) + torch.logsumexp(next_logits, 0) - next_logits[target]
 
     def loss(self, steps, rng: np.random.Generator, prefixes: str = "all") -> torch.Tensor:
         """Negative log of the factorised likelihood, V_target in a random order, mean over steps.
@@ -84,23 +129,7 @@ class WhereModule(nn.Module):
         pass per step instead of |V_target| + 1, so a step costs less (fewer FLOPs per step, the where
         step is compute-bound) at the price of a noisier gradient.
         """
-        if prefixes not in ("all", "one"):
-            raise ValueError(f"prefixes must be 'all' or 'one', got {prefixes!r}.")
-        graphs, nodes, chosen, cands, nexts = [], [], [], [], []
-        owner, weight = [], []
-        for k, s in enumerate(steps):
-            local = {int(v): i for i, v in enumerate(s.partial_slots)}
-            order = [local[int(v)] for v in rng.permutation(s.target_slots)]
-            free = [local[int(v)] for v in s.unattached()]
-            picks = range(len(order) + 1) if prefixes == "all" else [int(rng.integers(len(order) + 1))]
-            for i in picks:
-                graphs.append(s.graph)
-                nodes.append(s.partial_slots)
-                chosen.append(order[:i])
-                cands.append([f for f in free if f not in order[:i]])
-                nexts.append(order[i] if i < len(order) else -1)
-                owner.append(k)
-                weight.append(1.0 if prefixes == "all" else float(len(order) + 1))
+        graphs, nodes, chosen, cands, nexts, owner, weight = prefix_rows(steps, rng, prefixes)
         cont, nxt, off = self.score(graphs, nodes, chosen)
         dev, off = cont.device, off.tolist()
         is_last = torch.tensor([n < 0 for n in nexts], device=dev)

@@ -33,11 +33,16 @@ class TrainConfig:
     what_same_label: int = 0
     # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
     val_from: int = 0
+    # ours: the weights a run returns, its "best" validated epoch's (spsm train) or its "last" (a lesson's short
+    # run: 30 validation steps barely move in a few dozen steps, so choosing by them picks an epoch by chance)
+    keep: str = "best"
     seed: int = 0
 
     def __post_init__(self):
         if self.negatives_from not in ("cliques", "graphs"):
             raise ValueError(f"negatives_from must be 'cliques' or 'graphs', got {self.negatives_from!r}.")
+        if self.keep not in ("best", "last"):
+            raise ValueError(f"keep must be 'best' or 'last', got {self.keep!r}.")
 
     def to_dict(self) -> dict:
         return asdict(self)

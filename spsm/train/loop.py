@@ -104,9 +104,12 @@ def train_module(
     device: str = "cpu",
     start_from: torch.nn.Module | None = None,
     on_validation=None,
+    module_class: type | None = None,
 ):
     """(trained module with its best epoch's weights, History).
 
+    ``module_class``: train this class instead of the package's (same constructor; ``build_module``), e.g.
+    a student's module in a lesson.
     ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
     its own validation score is the one to beat, so a resumed module never comes back worse on validation.
     At a given number of threads the run is reproducible bit for bit (``deterministic_algorithms``).
@@ -114,7 +117,9 @@ def train_module(
     time-to-accuracy curve; its time counts neither as training nor as validation.
     """
     with deterministic_algorithms():
-        return _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation)
+        return _train_module(
+            name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class
+        )
 
 
 @contextlib.contextmanager
@@ -136,10 +141,10 @@ def deterministic_algorithms():
         torch.use_deterministic_algorithms(before, warn_only=warn_only)
 
 
-def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation):
+def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class):
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
-    module = build_module(name, mc).to(device)
+    module = build_module(name, mc, module_class).to(device)
     if start_from is not None:
         module.load_state_dict(start_from.state_dict())
     opt = adam(module, tc.lr)
@@ -181,6 +186,8 @@ def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, star
         if score > best:
             best, best_state, hist.best_epoch = score, copy.deepcopy(module.state_dict()), epoch
     bar.close()
+    if tc.keep == "last":
+        best_state, hist.best_epoch = copy.deepcopy(module.state_dict()), tc.epochs - 1
     module.load_state_dict(best_state)
     module.eval()
     hist.seconds = time.perf_counter() - start
