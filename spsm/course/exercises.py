@@ -447,8 +447,9 @@ def _describe(value, depth: int = 0) -> str:
 def _all_exercises() -> dict:
     """Function exercises (this file) and module and step exercises (their own files), in notebook order."""
     from .module_exercises import MODULE_EXERCISES
+    from .step_exercises import STEP_EXERCISES
 
-    both = {**EXERCISES, **MODULE_EXERCISES}
+    both = {**EXERCISES, **MODULE_EXERCISES, **STEP_EXERCISES}
     return dict(sorted(both.items(), key=lambda kv: kv[1].notebook))  # stable: a notebook's own order kept
 
 
@@ -502,6 +503,11 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
         from .module_exercises import check_module
 
         return bool(check_module(ex, answer, seed, say))
+    if ex.scope == "step":
+        if not callable(answer):
+            say(f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name.")
+            return False
+        return bool(ex.replay(answer, seed, say))
     if not callable(answer):
         say(
             f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name, without calling it."
