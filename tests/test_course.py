@@ -17,7 +17,7 @@ def test_course_copies_the_notebooks_with_their_outputs_and_refuses_to_overwrite
     assert out.returncode == 0, out.stderr
     assert f"jupyter lab {target / '00_tour.ipynb'}" in out.stdout
     packaged = sorted(p.name for p in packaged_notebooks().glob("*.ipynb"))
-    assert sorted(p.name for p in target.glob("*.ipynb")) == packaged and len(packaged) == 9
+    assert sorted(p.name for p in target.glob("*.ipynb")) == packaged and len(packaged) == 10
     for name in packaged + ["glossary.md", "sanitize.cfg"]:
         assert (target / name).read_bytes() == (packaged_notebooks() / name).read_bytes()
 

@@ -31,11 +31,12 @@ included, takes about 25 s on one CPU core."""
 
 LIVE_CLAIMS = {"where": (-10, 0.4), "what": (20, 0.3), "how": (15, 0.25)}
 """Per module: (metric points the run gains at least, share of the test loss it removes at least) in the
-statements a lesson checks (``LiveRun.claims``).  The chair runs measured under four math-library code paths
-(MKL's COMPATIBLE, SSE4_2 and default paths, ATen's scalar, AVX2 and AVX-512 kernels) gain 23-32 points of
-Avg Rank and 26-33 of Edge Acc, and remove 44-52 % of the what loss, 37-43 % of the how loss and 47 % of
-the where loss; each threshold leaves several points of room below that.  The where run's metric may move
-either way (the lesson says why): its entry is the width of the band it stays in, as a negative gain."""
+statements a lesson checks (``LiveRun.claims``).  The chair runs, the package's modules and the course's answer
+key, measured under three math-library code paths (the native one, MKL's COMPATIBLE with ATen's scalar kernels,
+MKL's SSE4_2 with ATen's AVX2 kernels) gain 28-31 points of Avg Rank and 26-33 of Edge Acc, and remove
+44-52 % of the what loss, 37-43 % of the how loss and 44-48 % of the where loss; each threshold leaves several
+points of room below that.  The where run's metric may move either way (the lesson says why): its entry is the
+width of the band it stays in, as a negative gain."""
 
 METRIC_LABEL = {"attach_acc": "Attach Acc", "avg_rank": "Avg Rank", "edge_acc": "Edge Acc"}
 
