@@ -1,6 +1,7 @@
 """Every exercise accepts correct answers written independently of spsm, in the containers a student may use,
 and rejects the usual slips; ``check`` answers any answer with True or False and one sentence, never a traceback."""
 
+import copy
 import inspect
 import itertools
 import json
@@ -10,7 +11,10 @@ import re
 import numpy as np
 import pytest
 import torch
+from scipy import linalg
 from scipy.optimize import linear_sum_assignment
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import breadth_first_order
 
 from spsm.course import EXERCISES, case, check, exercises, show_source
 from spsm.course.exercises import _describe
@@ -19,6 +23,67 @@ from spsm.errors import SpsmError
 
 
 # -- correct answers, written from the paper's text, not from the package --------------------------
+def rooted(num_parts, contacts, grounded):  # a Python bool, breadth-first from every grounded part
+    touching = {i: set() for i in range(num_parts)}
+    for i, j in contacts:
+        touching[i].add(j)
+        touching[j].add(i)
+    reached, todo = set(grounded), list(grounded)
+    while todo:
+        for k in touching[todo.pop(0)] - reached:
+            reached.add(k)
+            todo.append(k)
+    return len(reached) == num_parts
+
+
+def rooted_scipy(num_parts, contacts, grounded):  # a numpy bool: one ground node joined to the grounded parts
+    ground = num_parts
+    edges = list(contacts) + [(g, ground) for g in grounded]
+    rows = [i for i, _ in edges] + [j for _, j in edges]
+    cols = [j for _, j in edges] + [i for i, _ in edges]
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(num_parts + 1, num_parts + 1)).tocsr()
+    return np.bool_(len(breadth_first_order(graph, ground, directed=False, return_predecessors=False)) == ground + 1)
+
+
+def rooted_union_find(num_parts, contacts, grounded):  # a 0-d torch bool: union-find with the ground as a part
+    parent = list(range(num_parts + 1))
+
+    def top(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for i, j in list(contacts) + [(g, num_parts) for g in grounded]:
+        parent[top(i)] = top(j)
+    return torch.tensor([top(i) == top(num_parts) for i in range(num_parts)]).all()
+
+
+def fd(features_a, features_b):  # a Python float, scipy's matrix square root
+    mu_a, mu_b = features_a.mean(0), features_b.mean(0)
+    s_a, s_b = np.cov(features_a.T), np.cov(features_b.T)
+    return float(((mu_a - mu_b) ** 2).sum() + np.trace(s_a + s_b - 2 * np.real(linalg.sqrtm(s_a @ s_b))))
+
+
+def fd_torch(features_a, features_b):  # a 0-d tensor: Tr (S_a S_b)^(1/2) = Tr (S_a^(1/2) S_b S_a^(1/2))^(1/2)
+    a, b = torch.as_tensor(features_a, dtype=torch.float64), torch.as_tensor(features_b, dtype=torch.float64)
+    s_a, s_b = torch.cov(a.T), torch.cov(b.T)
+    w, v = torch.linalg.eigh(s_a)
+    root_a = v @ torch.diag(w.clamp_min(0).sqrt()) @ v.T
+    middle = torch.linalg.eigvalsh(root_a @ s_b @ root_a).clamp_min(0).sqrt().sum()
+    return (a.mean(0) - b.mean(0)).square().sum() + s_a.trace() + s_b.trace() - 2 * middle
+
+
+def fd_numpy(features_a, features_b):  # a numpy float: the eigenvalues of S_a S_b, covariances by hand
+    def stats(x):
+        centred = x - x.mean(0)
+        return x.mean(0), centred.T @ centred / (len(x) - 1)
+
+    (mu_a, s_a), (mu_b, s_b) = stats(features_a), stats(features_b)
+    root_trace = np.sqrt(np.clip(np.linalg.eigvals(s_a @ s_b).real, 0, None)).sum()
+    return np.float64(np.dot(mu_a - mu_b, mu_a - mu_b) + np.trace(s_a) + np.trace(s_b) - 2 * root_trace)
+
+
 def adjacent(points_a, points_b, theta):
     radius = []
     for pts in (points_a, points_b):
@@ -112,6 +177,7 @@ def residual_double(points, point_part, t, s, match, d_o):
 
 
 CORRECT = {
+    "root-reachability": [rooted, rooted_scipy, rooted_union_find],
     "tau-adjacency": [adjacent, adjacent_torch, lambda a, b, theta: np.bool_(adjacent(a, b, theta))],
     "message-round": [one_round, one_round_by_node],
     "where-log-likelihood": [log_p, log_p_torch, lambda c, n: float(log_p(c, n))],
@@ -119,6 +185,7 @@ CORRECT = {
     "one-to-one": [assign, assign_array, assign_lists, lambda p: tuple(assign(p))],
     "rule2-threshold": [threshold, threshold_numpy, threshold_torch],
     "assembly-residual": [residual, residual_double],
+    "frechet-distance": [fd, fd_torch, fd_numpy],
 }
 
 
@@ -167,7 +234,50 @@ def _lsa(cost, swap=False, **kw):
     return sorted((int(c), int(r)) if swap else (int(r), int(c)) for r, c in zip(rows, cols))
 
 
+def _reached_by(num_parts, contacts, grounded, both_ways=True, rounds=None, start_from_neighbours=False):
+    """The parts a search from the ground reaches, with one of its steps written another way."""
+    reached = set() if start_from_neighbours else set(grounded)
+    frontier, k = set(grounded), 0
+    while frontier and (rounds is None or k < rounds):
+        new = {j for i, j in contacts if i in frontier}
+        if both_ways:
+            new |= {i for i, j in contacts if j in frontier}
+        frontier, k = new - reached, k + 1
+        reached |= new
+    return reached
+
+
+def _rooted_with(**slip):
+    return lambda n, contacts, grounded: len(_reached_by(n, contacts, grounded, **slip)) == n
+
+
+def _fd_with(root=lambda s_a, s_b: np.real(linalg.sqrtm(s_a @ s_b)), ddof=1, means_only=False, then=lambda v: v):
+    """fd() with one of its parts written another way."""
+
+    def answer(features_a, features_b):
+        mu_a, mu_b = features_a.mean(0), features_b.mean(0)
+        s_a, s_b = np.cov(features_a, rowvar=False, ddof=ddof), np.cov(features_b, rowvar=False, ddof=ddof)
+        value = (mu_a - mu_b) @ (mu_a - mu_b)
+        if not means_only:
+            value += np.trace(s_a) + np.trace(s_b) - 2 * np.trace(root(s_a, s_b))
+        return then(float(value))
+
+    return answer
+
+
 WRONG = {
+    "root-reachability": {
+        "some part on the ground is enough": lambda n, contacts, grounded: len(grounded) > 0,
+        "direct contacts with a grounded part only": _rooted_with(rounds=1),
+        "contacts followed one way, from i to j": _rooted_with(both_ways=False),
+        "every part touches something or the ground": lambda n, contacts, grounded: (
+            {i for pair in contacts for i in pair} | set(grounded) == set(range(n))
+        ),
+        "the grounded parts themselves not counted": _rooted_with(start_from_neighbours=True),
+        "one connected contact graph, ground ignored": lambda n, contacts, grounded: (
+            len(_reached_by(n, contacts, [0])) == n
+        ),
+    },
     "tau-adjacency": {
         "tau taken as r (theta forgotten)": lambda a, b, theta: adjacent(a, b, 1.0),
         "radius about the mean of the points": _adjacent_with(lambda p: np.linalg.norm(p - p.mean(0), axis=1).max()),
@@ -231,6 +341,15 @@ WRONG = {
         "d_o forgotten": lambda pts, pp, t, s, m, d: residual(pts, pp, t, s, m, torch.zeros_like(d)),
         "squared length": lambda pts, pp, t, s, m, d: ((residual(pts, pp, t, s, m, d) + d) ** 2) - d,
     },
+    "frechet-distance": {
+        "no square root: Tr(S_a + S_b - 2 S_a S_b)": _fd_with(root=lambda s_a, s_b: s_a @ s_b),
+        "np.sqrt of S_a * S_b, element by element": _fd_with(root=lambda s_a, s_b: np.sqrt(np.abs(s_a * s_b))),
+        "np.sqrt of S_a @ S_b, element by element": _fd_with(root=lambda s_a, s_b: np.sqrt(np.abs(s_a @ s_b))),
+        "sqrtm(S_a) sqrtm(S_b)": _fd_with(root=lambda s_a, s_b: np.real(linalg.sqrtm(s_a) @ linalg.sqrtm(s_b))),
+        "the means only": _fd_with(means_only=True),
+        "covariances over N, not N - 1": _fd_with(ddof=0),
+        "the square root of FD": _fd_with(then=math.sqrt),
+    },
 }
 ALL_CORRECT = [(e, i) for e, answers in CORRECT.items() for i in range(len(answers))]
 ALL_WRONG = [(e, name) for e, slips in WRONG.items() for name in slips]
@@ -287,6 +406,9 @@ def test_ties_and_order_do_not_matter_in_the_assignment():
         ("tau-adjacency", lambda a, b, theta: float(adjacent(a, b, theta)), "not True or False"),
         ("where-log-likelihood", lambda c, n: [log_p(c, n)] * 2, "not one number"),
         ("one-to-one", lambda p: linear_sum_assignment(-np.log(p)), "not one (row, column) pair"),
+        ("root-reachability", lambda n, c, g: len(_reached_by(n, c, g)), "whether every part is reached"),
+        ("frechet-distance", lambda a, b: complex(fd(a, b)), "keep the real part"),
+        ("frechet-distance", lambda a, b: np.array([fd(a, b)] * 2), "not one number"),
     ],
 )
 def test_a_right_value_in_a_container_the_package_cannot_use_is_refused_with_the_reason(
@@ -382,12 +504,15 @@ def test_case_leaves_the_global_torch_seed_alone():
     assert torch.equal(torch.rand(3), expected)
 
 
-def test_exercises_lists_the_seven_with_their_scopes():
+def test_exercises_lists_the_function_exercises_in_notebook_order():
     listed = exercises()
-    assert [e.id for e in listed] == list(EXERCISES) and len(listed) == 7
-    assert [e.notebook for e in listed] == ["01", "02", "03", "04", "05", "06", "07"]
-    assert {e.scope for e in listed} == {"function"}
-    assert all(e.task == EXERCISES[e.id].task for e in listed)
+    functions = [e for e in listed if e.scope == "function"]
+    assert [e.id for e in functions] == list(EXERCISES) and len(functions) == 9
+    assert [e.notebook for e in functions] == ["00", "01", "02", "03", "04", "05", "06", "07", "08"]
+    assert [e.notebook for e in listed] == sorted(e.notebook for e in listed)
+    assert ("root-reachability", "00", "function") in {(e.id, e.notebook, e.scope) for e in listed}
+    assert ("frechet-distance", "08", "function") in {(e.id, e.notebook, e.scope) for e in listed}
+    assert all(e.task == EXERCISES[e.id].task for e in functions)
 
 
 def test_unanswered_prints_exactly_what_the_notebooks_saved(capsys):
@@ -396,15 +521,49 @@ def test_unanswered_prints_exactly_what_the_notebooks_saved(capsys):
         for cell in json.loads(path.read_text())["cells"]:
             found = re.search(r'check\("([\w-]+)", answer\)', "".join(cell["source"]))
             if cell["cell_type"] == "code" and found:
-                saved[found.group(1)] = cell["outputs"]
-    assert set(saved) == set(EXERCISES)
-    for exercise_id, outputs in saved.items():
+                saved[found.group(1)] = (path.name[:2], cell["outputs"])
+    assert set(EXERCISES) <= set(saved) <= {e.id for e in exercises()}
+    for exercise_id in EXERCISES:
+        notebook, outputs = saved[exercise_id]
+        assert notebook == EXERCISES[exercise_id].notebook
         assert check(exercise_id, None) is False
         assert capsys.readouterr().out == "".join(outputs[0]["text"])
         assert outputs[1]["data"]["text/plain"] == ["False"]
     for unknown in ("no-such-exercise", ["one-to-one"]):
         with pytest.raises(ValueError, match="tau-adjacency"):
             check(unknown, None)
+
+
+def test_the_root_cases_separate_the_slips_before_the_random_ones():
+    hand_made = 8
+    for slip in WRONG["root-reachability"].values():
+        assert check("root-reachability", slip, verbose=False) is False
+        cases = EXERCISES["root-reachability"].cases(np.random.default_rng(0))[:hand_made]
+        assert any(bool(slip(*c)) != rooted(*c) for c in cases)
+
+
+def test_the_root_reference_is_root_check_on_a_real_shape():
+    from spsm import load_toy
+    from spsm.evaluation import root_check
+
+    chair = load_toy("chair", "test")[0]
+    meshes = [m.copy() for m in chair.meshes]
+    meshes[-1].apply_translation([0.0, 0.5, 0.0])  # the last part lifted clear of the others
+    for shape in (chair.meshes, meshes):
+        found = root_check(shape)
+        assert EXERCISES["root-reachability"].reference(len(shape), found.contacts, found.grounded) is found.rooted
+        assert rooted(len(shape), found.contacts, found.grounded) is found.rooted
+
+
+def test_the_hand_made_fd_cases_separate_every_slip_clearly():
+    hand_made = [case("frechet-distance", k) for k in (1, 2, 3)]
+    for name, slip in WRONG["frechet-distance"].items():
+        offs = []
+        for args in hand_made:
+            want = EXERCISES["frechet-distance"].reference(*args)
+            assert abs(fd(*args) - want) < 1e-9
+            offs.append(abs(slip(*copy.deepcopy(args)) - want) / (1 + want))
+        assert max(offs) > 0.01, name  # a thousand times the tolerance
 
 
 def test_show_source_lists_the_package_lines_with_their_numbers():

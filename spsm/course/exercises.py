@@ -71,11 +71,11 @@ def _one_value(value):
     return value
 
 
-def _as_bool(value) -> bool:
+def _as_bool(value, how: str = "return the comparison itself (distance < tau)") -> bool:
     one = _one_value(value)
     if isinstance(one, (bool, np.bool_)):
         return bool(one)
-    raise _Refused(f"{_kind(value)}, not True or False: return the comparison itself (distance < tau)")
+    raise _Refused(f"{_kind(value)}, not True or False: {how}")
 
 
 def _as_number(value) -> float:
@@ -110,6 +110,22 @@ def _as_pairs(value, rows: int) -> list[tuple[int, int]]:
 def _same_bool(got, want, args, tolerance) -> str | None:
     got, want = _as_bool(got), bool(want)
     return None if got == want else f"yours says {got}, spsm's says {want}"
+
+
+def _same_rooted(got, want, args, tolerance) -> str | None:
+    got, want = _as_bool(got, "return whether every part is reached (len(reached) == num_parts)"), bool(want)
+    return None if got == want else f"yours says {got}, spsm's says {want}"
+
+
+def _same_distance(got, want, args, tolerance) -> str | None:
+    """A distance as one real number; a complex one is refused with the reason (sqrtm's rounding noise)."""
+    one = _one_value(got)
+    if isinstance(one, numbers.Complex) and not isinstance(one, numbers.Real):
+        raise _Refused(
+            f"{_kind(got)}, not a real distance: scipy.linalg.sqrtm can return complex values whose imaginary "
+            "parts are rounding noise; keep the real part (np.real)"
+        )
+    return _same_number(got, want, args, tolerance)
 
 
 def _same_number(got, want, args, tolerance) -> str | None:
@@ -166,6 +182,79 @@ def _same_assignment(got, want, args, tolerance) -> str | None:
     if sum(p[r, c] for r, c in pairs) > sum(p[r, c] for r, c in want):
         why += "; yours has the larger sum of p, which is not what MAP maximises"
     return why
+
+
+# ------------------------------------------------------------------------------ 00: Root from contacts
+def _rooted_reference(num_parts, contacts, grounded):
+    """``root_check``'s own lines (spsm/evaluation/root.py) on a shape whose contacts and grounded parts are given.
+
+    Each part stands in as a unit box, the grounded ones on the floor y = 0 and the others far above it,
+    so that exactly ``grounded`` lie within the contact tolerance of the floor; ``contact_pairs`` (the
+    geometry) is replaced by the given pairs, and root_check's search from the ground decides."""
+    from types import SimpleNamespace
+    from unittest import mock
+
+    from ..evaluation import root
+
+    on_floor = {int(i) for i in grounded}
+    boxes = []
+    for i in range(num_parts):
+        low = 0.0 if i in on_floor else 100.0  # the tolerance is 2 % of a diagonal of about 100
+        corners = np.array([[i, low, 0.0], [i + 1.0, low + 1.0, 1.0]])
+        boxes.append(SimpleNamespace(vertices=corners, bounds=corners))
+    pairs = [(int(i), int(j)) for i, j in contacts]
+    with mock.patch.object(root, "contact_pairs", lambda meshes, config, tol: pairs):
+        return root.root_check(boxes, ground=0.0).rooted
+
+
+def _rooted_cases(rng):
+    cases = [
+        (1, [], [0]),  # one part on the ground
+        (2, [], [0]),  # part 1 floats: some part on the ground is not enough
+        (2, [], [0, 1]),  # two parts side by side on the ground, no contact between them
+        (3, [(0, 1), (1, 2)], [0]),  # a chain: part 2 touches the ground through part 1
+        (3, [(0, 2), (1, 2)], [2]),  # contacts work both ways: i < j in a pair, the ground is at j
+        (4, [(0, 1), (2, 3)], [0]),  # parts 2 and 3 touch each other, not the ground
+        (5, [(0, 1), (1, 2), (2, 3), (3, 4)], [4]),  # a chain read from its far end
+        (5, [(0, 3), (1, 3), (1, 4), (2, 4)], [0, 2]),  # every part reached, some only two contacts away
+    ]
+    for _ in range(30):
+        n = int(rng.integers(2, 10))
+        pairs = [(i, j) for i in range(n) for j in range(i + 1, n) if rng.random() < rng.choice([0.15, 0.3, 0.5])]
+        grounded = sorted({int(g) for g in rng.integers(0, n, int(rng.integers(1, 4)))})
+        cases.append((n, pairs, grounded))
+    return cases
+
+
+# ------------------------------------------------------------------------------ 08: FD from two feature sets
+def _fd_reference(features_a, features_b):
+    from ..evaluation.frechet import frechet_distance
+
+    return frechet_distance(features_a, features_b)
+
+
+def _fd_cases(rng):
+    cases = [
+        (  # two small 2-d sets, shown in full: each slip of the formula gives another number
+            np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 1.0], [3.0, 4.0], [4.0, 3.0]]),
+            np.array([[0.0, 1.0], [1.0, 0.0], [2.0, 3.0], [3.0, 1.0]]),
+        ),
+        (  # the same mean, covariances of opposite correlation: the means alone give 0
+            np.array([[-1.0, -1.0], [1.0, 1.0], [-2.0, -2.5], [2.0, 2.5], [0.0, 0.5], [0.0, -0.5]]),
+            np.array([[-1.0, 1.0], [1.0, -1.0], [-2.0, 2.5], [2.0, -2.5], [0.0, 0.5], [0.0, -0.5]]),
+        ),
+        (  # a shifted copy: the covariances cancel and FD is the squared shift, 0.5^2 + 2^2
+            np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 1.0], [3.0, 4.0], [4.0, 3.0]]),
+            np.array([[0.5, 2.0], [1.5, 4.0], [2.5, 3.0], [3.5, 6.0], [4.5, 5.0]]),
+        ),
+    ]
+    for _ in range(20):
+        d = int(rng.integers(2, 7))
+        n, m = (int(k) for k in rng.integers(d + 3, 40, 2))
+        a = rng.normal(size=(n, d)) @ rng.normal(size=(d, d)) + rng.normal(size=d)
+        b = rng.normal(size=(m, d)) @ rng.normal(size=(d, d)) + rng.normal(size=d)
+        cases.append((a.round(3), b.round(3)))
+    return cases
 
 
 # ------------------------------------------------------------------------------ 01: tau = theta * r
@@ -335,6 +424,19 @@ EXERCISES = {
     e.id: e
     for e in [
         Exercise(
+            "root-reachability",
+            "00",
+            "rooted(num_parts, contacts, grounded) -> bool: is every part reached from the ground through "
+            "touching parts (Table 1's Root)?",
+            "The grounded parts are reached; so is every part that touches a reached part, in either order of a "
+            "pair (i, j), again and again (a breadth- or depth-first search from all grounded parts at once). The "
+            "shape is rooted when all parts 0 .. num_parts - 1 are reached: touching a grounded part directly is "
+            "not required.",
+            _rooted_reference,
+            _rooted_cases,
+            _same_rooted,
+        ),
+        Exercise(
             "tau-adjacency",
             "01",
             "adjacent(points_a, points_b, theta) -> bool: are two parts adjacent (supp. A)?",
@@ -414,6 +516,19 @@ EXERCISES = {
                 "the assembly residual must be a torch tensor carrying autograd (a numpy residual breaks the "
                 "optimizer's backward pass)"
             ),
+        ),
+        Exercise(
+            "frechet-distance",
+            "08",
+            "fd(features_a, features_b) -> the Fréchet distance between Gaussians fitted to two (N, D) feature sets "
+            "(Table 1's FD)",
+            "Per set, the mean over rows and the covariance np.cov(x, rowvar=False) (rows are shapes, N - 1 in the "
+            "denominator); then |mu_a - mu_b|^2 + Tr(S_a) + Tr(S_b) - 2 Tr((S_a S_b)^(1/2)), where the square root is "
+            "the matrix one, scipy.linalg.sqrtm of the product (np.sqrt works element by element), real part kept. "
+            "The result is FD itself, not its square root.",
+            _fd_reference,
+            _fd_cases,
+            _same_distance,
         ),
     ]
 }
