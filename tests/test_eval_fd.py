@@ -66,3 +66,11 @@ def test_a_tiny_training_run_round_trips_through_a_checkpoint(tmp_path):
     assert np.allclose(again.features(shapes[:3]), model.features(shapes[:3]), atol=1e-5)
     with pytest.raises(CheckpointError):
         Classifier.load(path, "pointnet-realism")
+
+
+def test_one_feature_dimension_is_the_gaussians_closed_form():
+    # d = 1: FD = (mu_a - mu_b)^2 + (sigma_a - sigma_b)^2 with the sample variances (n - 1)
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(0.0, 1.0, (40, 1)), rng.normal(1.5, 2.0, (50, 1))
+    want = (a.mean() - b.mean()) ** 2 + (a.std(ddof=1) - b.std(ddof=1)) ** 2
+    assert frechet_distance(a, b) == pytest.approx(want, rel=1e-9)

@@ -22,7 +22,7 @@ def frechet_distance(a: np.ndarray, b: np.ndarray, eps: float = 1e-6) -> float:
     if a.ndim != 2 or b.ndim != 2 or a.shape[1] != b.shape[1] or len(a) < 2 or len(b) < 2:
         raise SpsmError(f"FD needs two (n, d) feature sets with the same d and n >= 2; got {a.shape} and {b.shape}.")
     mu_a, mu_b = a.mean(0), b.mean(0)
-    s_a, s_b = np.cov(a, rowvar=False), np.cov(b, rowvar=False)
+    s_a, s_b = np.atleast_2d(np.cov(a, rowvar=False)), np.atleast_2d(np.cov(b, rowvar=False))  # (D, D), also D = 1
     with warnings.catch_warnings():  # fewer shapes than feature dimensions: singular, as expected
         warnings.simplefilter("ignore", linalg.LinAlgWarning)
         root = linalg.sqrtm(s_a @ s_b)
