@@ -8,12 +8,12 @@ from .common import add_device, categories, check_positive, common, per_category
 
 
 def cmd_demo(args) -> dict:
-    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``generate/demo.py``)."""
+    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``)."""
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..generate.demo import run_demo
     from ..viz.still import gallery
+    from ..workflows.demo import run_demo
 
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")

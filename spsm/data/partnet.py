@@ -34,7 +34,7 @@ import trimesh
 
 from ..config import ExtractionConfig
 from ..errors import MeshError, PartNetError, ShapeRejected, UnknownNameError
-from ..slots.filters import check_part_count
+from .part_count import check_part_count
 from .shape import Shape
 from .toy import SPLITS
 from .toy_io import hierarchy_tree

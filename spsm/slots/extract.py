@@ -6,10 +6,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..config import ExtractionConfig
+from ..data.part_count import check_part_count
 from ..data.shape import Shape
 from ..geometry import bounding_sphere_radius
 from .adjacency import detect_adjacency, pair_radius
-from .filters import check_connected, check_floating, check_part_count
+from .filters import check_connected, check_floating
 from .graph import SlotGraph, part_edges_for
 from .pruning import PartFacts, prune_adjacency
 from .symmetry import PartCloud, detect_symmetry_groups, prune_symmetry_groups

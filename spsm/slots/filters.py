@@ -1,6 +1,7 @@
 """The data filters of supp. A ("Obtaining Part Level Geometry"), each a ``ShapeRejected`` reason.
 
-- "too-few-parts" / "too-many-parts": shapes with only 1 part or more than 30 parts;
+- "too-few-parts" / "too-many-parts": shapes with only 1 part or more than 30 parts
+  (``spsm/data/part_count.py``: loading applies it too);
 - "floating-geometry": a part whose point cloud has a DBSCAN cluster much smaller than another
   (a stray bit of geometry; parts made of several equal pieces, like a pair of runners, pass);
 - "disconnected": the adjacency graph does not join every part.
@@ -14,20 +15,6 @@ from sklearn.cluster import DBSCAN
 from ..config import ExtractionConfig
 from ..errors import ShapeRejected
 from .pruning import is_connected
-
-
-def check_part_count(name: str, n: int, config: ExtractionConfig) -> None:
-    if n < config.min_parts:
-        raise ShapeRejected(
-            "too-few-parts",
-            f"shape {name!r} has {n} part{'s' * (n != 1)}; "
-            f"slot graphs need at least {config.min_parts} parts (supp. A).",
-        )
-    if n > config.max_parts:
-        raise ShapeRejected(
-            "too-many-parts",
-            f"shape {name!r} has {n} parts; the paper keeps shapes with at most {config.max_parts} (supp. A).",
-        )
 
 
 def cluster_sizes(points: np.ndarray, area: float, config: ExtractionConfig) -> list[int]:

@@ -11,8 +11,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import SpsmError
-from .model import load_pretrained
-from .output import write_generated
+from ..evaluation.root import is_rooted
+from ..evaluation.shapes import as_eval_shapes
+from ..evaluation.stability import stability_checks
+from ..generate.model import load_pretrained
+from ..generate.output import write_generated
 
 VERDICTS = {"stable": "stands", "tipped": "tips", "drifted": "drifts", "not-rooted": "not rooted"}
 """What the gallery says of a shape, from ``spsm.evaluation.stability``'s reason."""
@@ -20,10 +23,6 @@ VERDICTS = {"stable": "stands", "tipped": "tips", "drifted": "drifts", "not-root
 
 def shape_verdicts(shapes) -> list[dict]:
     """Root and Stab (Sec. 7, Table 1's tests) of assembled ``(category, shape)`` pairs, one dict each."""
-    from ..evaluation.root import is_rooted
-    from ..evaluation.shapes import as_eval_shapes
-    from ..evaluation.stability import stability_checks
-
     evals = as_eval_shapes([s for _, s in shapes])
     rooted = [is_rooted(e.meshes) for e in evals]
     checks = stability_checks(evals, rooted=rooted)
