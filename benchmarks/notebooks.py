@@ -5,7 +5,7 @@
 Each notebook runs in its own kernel with one torch thread (as under nbval and notebooks/execute.py); the
 kernel's start is not counted, each cell's time is.  Nothing is written into the notebooks.  Prints one JSON
 object: per notebook its seconds, its slowest cell (index and seconds) and whether it fits the course's budget of
-60 s; run it on a quiet machine, the figures double beside another CPU job.
+60 s (180 s for notebook 09); run it on a quiet machine, the figures double beside another CPU job.
 """
 
 from __future__ import annotations
@@ -21,9 +21,10 @@ from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGET_S = 60
+BUDGETS_S = {"09_build_it_yourself": 180}  # the closing notebook trains three modules: three minutes
 
 
-def time_notebook(path: Path) -> dict:
+def time_notebook(path: Path, budget_s: float = BUDGET_S) -> dict:
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(nb, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}})
     cells = []
@@ -39,7 +40,8 @@ def time_notebook(path: Path) -> dict:
     return {
         "seconds": round(total, 1),
         "slowest_cell": {"index": slowest[0], "seconds": round(slowest[1], 1)},
-        "within_budget": total <= BUDGET_S,
+        "budget_s": budget_s,
+        "within_budget": total <= budget_s,
     }
 
 
@@ -52,7 +54,7 @@ def main() -> None:
     paths = args.notebooks or sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
     result = {"budget_s": BUDGET_S, "cpus": os.cpu_count(), "notebooks": {}}
     for path in paths:
-        result["notebooks"][path.stem] = time_notebook(path)
+        result["notebooks"][path.stem] = time_notebook(path, BUDGETS_S.get(path.stem, BUDGET_S))
         print(f"{path.stem}: {result['notebooks'][path.stem]['seconds']} s", flush=True)
     result["total_s"] = round(sum(n["seconds"] for n in result["notebooks"].values()), 1)
     text = json.dumps(result, indent=1)
