@@ -213,7 +213,8 @@ def test_a_right_generation_step_passes(capsys, right):
 def test_a_generation_slip_fails_with_a_sentence(capsys, slip):
     assert check("generation-step", generation_slip(**slip)) is False
     out = capsys.readouterr().out
-    assert out.startswith("generation-step — ") and "step" in out and out.count("\n") == 1, out
+    sentence, hint = out.rstrip("\n").split("\n")  # one sentence, then the exercise's hint
+    assert sentence.startswith("generation-step — ") and "step" in sentence and hint.startswith("Hint: "), out
 
 
 def test_wrong_generation_forms_get_a_sentence(capsys):

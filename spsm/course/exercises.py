@@ -622,7 +622,10 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
         if not callable(answer):
             say(f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name.")
             return False
-        return bool(ex.replay(answer, seed, say))
+        ok = bool(ex.replay(answer, seed, say))
+        if not ok:
+            say(f"Hint: {ex.hint}")
+        return ok
     if not callable(answer):
         say(
             f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name, without calling it."

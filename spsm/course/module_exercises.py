@@ -69,7 +69,33 @@ class _NoGradient(Exception):
 
 
 # ------------------------------------------------------------------------------ probes: (name, thunk) in order
+def _factor_inputs(seed: int):
+    """Seeded logits for ``factor_nll`` alone, far from a trained module's (p_continue near 1 would hide a
+    forgotten -log p_continue): (continue logit, candidates' logits, target) per case."""
+    g = torch.Generator().manual_seed(seed)
+    cases = []
+    for n in (1, 3, 5):
+        cont, logits = torch.randn((), generator=g) * 2, torch.randn(n, generator=g) * 2
+        cases += [(cont, logits, None), (cont, logits, n - 1)]
+    return cases
+
+
 def _where_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
+    for j, (cont, logits, target) in enumerate(_factor_inputs(seed)):
+        kind = "the stop, -log(1 - p_continue)" if target is None else f"a pick (target {target} of {len(logits)})"
+        yield (
+            f"factor_nll for {kind} on seeded logits (case {j + 1}: cont = {float(cont):.2f})",
+            lambda c=cont, x=logits, t=target: m.factor_nll(c.clone(), x.clone(), t),
+        )
+    everyone = (
+        [s.graph for s in steps],
+        [s.partial_slots for s in steps],
+        [[{int(v): i for i, v in enumerate(s.partial_slots)}[int(s.target_slots[0])]] for s in steps],
+    )
+    batch = lambda: m.score(*everyone)  # noqa: E731  (every graph in one batch: per-graph indexing shows)
+    together = f"of all {len(steps)} test steps in one batch, one slot chosen"
+    yield f"the continue logits (heads) {together}", lambda: batch()[0]
+    yield f"the next logits (heads) {together}", lambda: batch()[1]
     for k, s in enumerate(steps):
         local = {int(v): i for i, v in enumerate(s.partial_slots)}
         for i in range(len(s.target_slots) + 1):
@@ -147,6 +173,9 @@ PROBES = {"where": _where_probes, "what": _what_probes, "how": _how_probes}
 def _tensor_difference(got, want, rtol: float = 1e-4) -> str | None:
     if not isinstance(got, torch.Tensor):
         return f"yours is {type(got).__name__}, not a torch tensor"
+    if not want.is_floating_point():  # choices (slot ids, edge pairs): show both
+        same = got.shape == want.shape and bool((got.cpu() == want.cpu()).all())
+        return None if same else f"yours {got.tolist()}, spsm's {want.tolist()}"
     got, want = got.detach().double().cpu(), want.detach().double().cpu()
     if got.shape != want.shape:
         return f"shape {tuple(got.shape)}, spsm's {tuple(want.shape)}"
@@ -223,9 +252,9 @@ MODULE_EXERCISES = {
             "03",
             "where",
             "class MyWhere(WhereScaffold) with heads(...) (f_continue, f_next) and factor_nll(...) (Sec. 5)",
-            "heads: f_continue reads [graph_feat, chosen_feat], f_next reads [node_feat, chosen_feat of the "
-            "slot's graph] (chosen_feat[node_graph]); squeeze the last dimension. factor_nll: the stop is "
-            "-log(1 - sigmoid(cont)) = softplus(cont); a pick is softplus(-cont) plus "
+            "heads: f_continue reads [graph_feat, chosen_feat] (in that order), f_next reads [node_feat, "
+            "chosen_feat of the slot's graph] (chosen_feat[node_graph]); squeeze the last dimension. factor_nll: "
+            "the stop is -log(1 - sigmoid(cont)) = softplus(cont); a pick is softplus(-cont) plus "
             "-log_softmax(next_logits)[target].",
         ),
         ModuleExercise(
@@ -235,8 +264,9 @@ MODULE_EXERCISES = {
             "class MyWhat(WhatScaffold) with mixture_head(...) (the MDN), nll(...) and negatives_loss(...) (supp. B)",
             "mixture_head: out = self.mdn(cat([g, g_target], 1)); the first self.k columns are the mixture "
             "logits (log_softmax), the next self.k * self.d the means, the rest the log sigmas, clamped to [-3, 3]. "
-            "negatives_loss(use='all'): the mean of max(m + l_pos - l_neg, 0) over the negatives whose loss is "
-            "above zero and that are not the step's own clique (same); use='mean': over every negative not same.",
+            "negatives_loss(use='all'): one mean of max(m + l_pos - l_neg, 0) over every (step, negative) pair of "
+            "the batch whose loss is above zero and whose negative is not the step's own clique (same), pooled, "
+            "not per step; use='mean': the same over every pair that is not same.",
         ),
         ModuleExercise(
             "how-module",

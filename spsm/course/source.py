@@ -25,6 +25,7 @@ class Source:
     file: str
     first_line: int
     lines: tuple[str, ...]
+    folded: str | None = None  # in JupyterLab, a closed block with this title (the code an exercise asks for)
 
     @property
     def last_line(self) -> int:
@@ -48,9 +49,13 @@ class Source:
             from pygments.formatters import HtmlFormatter
             from pygments.lexers import PythonLexer
         except ImportError:  # plain listing without pygments
-            return f"<pre>{html.escape(repr(self))}</pre>"
+            body = f"<pre>{html.escape(repr(self))}</pre>"
+            return f"<details><summary>{html.escape(self.folded)}</summary>{body}</details>" if self.folded else body
         formatter = HtmlFormatter(linenos="inline", linenostart=self.first_line, noclasses=True, nobackground=True)
-        return f"<p><code>{html.escape(self.header())}</code></p>" + highlight(self.text, PythonLexer(), formatter)
+        body = f"<p><code>{html.escape(self.header())}</code></p>" + highlight(self.text, PythonLexer(), formatter)
+        if self.folded:
+            return f"<details><summary>{html.escape(self.folded)}</summary>{body}</details>"
+        return body
 
 
 def _unwrap(obj):
@@ -62,12 +67,13 @@ def _unwrap(obj):
     return inspect.unwrap(obj)
 
 
-def show_source(obj, start: str | None = None, stop: str | None = None) -> Source:
+def show_source(obj, start: str | None = None, stop: str | None = None, folded: str | None = None) -> Source:
     """The source of a function, method or class of spsm, with its file and line numbers.
 
     ``start`` / ``stop``: keep the lines from the first one containing ``start`` up to the first later one
     containing ``stop`` (both included), to show a few lines of a longer function.  Display the result
-    (the last expression of a cell) or ``print`` it.
+    (the last expression of a cell) or ``print`` it.  ``folded``: in JupyterLab the listing is a closed block
+    with this title, for code an exercise below asks the student to write (plain text shows it whole).
     """
     obj = _unwrap(obj)
     try:
@@ -94,4 +100,4 @@ def show_source(obj, start: str | None = None, stop: str | None = None) -> Sourc
             raise SpsmError(f"show_source: no line of {obj.__qualname__} after {start!r} contains {stop!r}.")
         end = found + 1
     file = path.relative_to(_PACKAGE.parent).as_posix()
-    return Source(f"{obj.__module__}.{obj.__qualname__}", file, first + begin, tuple(lines[begin:end]))
+    return Source(f"{obj.__module__}.{obj.__qualname__}", file, first + begin, tuple(lines[begin:end]), folded)

@@ -389,10 +389,11 @@ STEP_EXERCISES = {
             "where-training-step",
             "03",
             "train_step(module, opt, batch, rng) -> the loss: one teacher-forcing step of the where module (Sec. 5)",
-            "The loss is module.loss(batch, rng) (every factor of each step, V_target in the rng's order); then "
-            "opt.zero_grad(), loss.backward(), torch.nn.utils.clip_grad_norm_(module.parameters(), 5.0) (the "
-            "package's clipping), opt.step(), and return float(loss). Zeroing after backward, or not at all, "
-            "adds old gradients in.",
+            "The loss is module.loss(batch, rng): every factor of each step, V_target in the rng's order, as spsm "
+            "train uses it (not the lessons' one-prefix estimate); then opt.zero_grad(), loss.backward(), "
+            "torch.nn.utils.clip_grad_norm_(module.parameters(), 5.0) (the package's clipping, before the step), "
+            "opt.step(), and return loss.item(). Without zero_grad the last step's gradient is added in; zeroing "
+            "between backward and step leaves nothing to step with.",
             _replay_training_step,
         ),
         StepExercise(
