@@ -21,7 +21,7 @@ from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parents[1]
 BUDGET_S = 60
-BUDGETS_S = {"09_build_it_yourself": 180}  # the closing notebook trains three modules: three minutes
+BUDGETS_S = {"09_build_it_yourself": 180}  # notebook 09 trains three modules: three minutes
 
 
 def time_notebook(path: Path, budget_s: float = BUDGET_S) -> dict:
