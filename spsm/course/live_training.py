@@ -29,14 +29,22 @@ LIVE_STEPS = {"where": 75, "what": 81, "how": 120}
 """Optimisation steps of a lesson's run (not in the paper, which trains to convergence): each run, scoring
 included, takes about 25 s on one CPU core."""
 
-LIVE_CLAIMS = {"where": (-10, 0.4), "what": (20, 0.3), "how": (15, 0.25)}
-"""Per module: (metric points the run gains at least, share of the test loss it removes at least) in the
-statements a lesson checks (``LiveRun.claims``).  The chair runs, the package's modules and the course's answer
-key, measured under three math-library code paths (the native one, MKL's COMPATIBLE with ATen's scalar kernels,
-MKL's SSE4_2 with ATen's AVX2 kernels) gain 28-31 points of Avg Rank and 26-33 of Edge Acc, and remove
-44-52 % of the what loss, 37-43 % of the how loss and 44-48 % of the where loss; each threshold leaves several
-points of room below that.  The where run's metric may move either way (the lesson says why): its entry is the
-width of the band it stays in, as a negative gain."""
+
+@dataclass(frozen=True)
+class LiveClaim:
+    """What a lesson's short run of one module must show, with room for any CPU (``LiveRun.claims``)."""
+
+    loss_drop: float  # share of the test loss the run removes at least
+    rise: float | None = None  # metric points it gains at least, or ...
+    band: float | None = None  # ... metric points it stays within (a metric that need not move yet)
+
+
+LIVE_CLAIMS = {"where": LiveClaim(0.4, band=10), "what": LiveClaim(0.3, rise=20), "how": LiveClaim(0.25, rise=15)}
+"""The chair runs, the package's modules and the course's answer key, measured under three math-library code paths
+(the native one, MKL's COMPATIBLE with ATen's scalar kernels, MKL's SSE4_2 with ATen's AVX2 kernels;
+``experiments/live_run_spread.py``) gain 28-31 points of Avg Rank and 26-33 of Edge Acc, and remove 44-52 % of the
+what loss, 37-43 % of the how loss and 44-48 % of the where loss; each threshold leaves several points of room
+below that.  The where run's Attach Acc may move either way (the lesson says why): it gets a band, not a rise."""
 
 METRIC_LABEL = {"attach_acc": "Attach Acc", "avg_rank": "Avg Rank", "edge_acc": "Edge Acc"}
 
@@ -80,20 +88,20 @@ class LiveRun:
         shipped module is better still.
         """
         before, after, shipped = self.test_loss
-        rise, loss_drop = LIVE_CLAIMS[self.name]
-        label = METRIC_LABEL[self.metric]
-        found = [
-            (f"the test loss fell by more than {loss_drop:.0%}", after < (1 - loss_drop) * before),
-            (f"{label} rose by more than {rise} points", self.after - self.before > rise),
+        claim, label = LIVE_CLAIMS[self.name], METRIC_LABEL[self.metric]
+        if claim.band is not None:
+            moved = (
+                f"{label} stays within {claim.band} points of where it started",
+                abs(self.after - self.before) <= claim.band,
+            )
+        else:
+            moved = (f"{label} rose by more than {claim.rise} points", self.after - self.before > claim.rise)
+        return [
+            (f"the test loss fell by more than {claim.loss_drop:.0%}", after < (1 - claim.loss_drop) * before),
+            moved,
             (f"the shipped module scores higher still on {label}", self.shipped > self.after),
             ("the shipped module's test loss is lower still", shipped < after),
         ]
-        if rise <= 0:  # the where run: its metric need not rise yet (the lesson says why)
-            found[1] = (
-                f"{label} stays within {-rise} points of where it started",
-                abs(self.after - self.before) <= -rise,
-            )
-        return found
 
     def report(self) -> str:
         """The claims, one per line: what a lesson's checked cell prints."""
