@@ -170,7 +170,8 @@ def _how_assign_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
 PROBES = {"where": _where_probes, "what": _what_probes, "how": _how_probes}
 
 
-def _tensor_difference(got, want, rtol: float = 1e-4) -> str | None:
+def tensor_difference(got, want, rtol: float = 1e-4) -> str | None:
+    """None when the student's tensor ``got`` agrees with spsm's ``want``, else why not (shared by the step checks)."""
     if not isinstance(got, torch.Tensor):
         return f"yours is {type(got).__name__}, not a torch tensor"
     if not want.is_floating_point():  # choices (slot ids, edge pairs): show both
@@ -232,7 +233,7 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
         except Exception as exc:  # the student's code: report it, never raise
             say(f"{ex.id} — your module raised {type(exc).__name__} on {name}: {exc}\nHint: {ex.hint}")
             return False
-        why = _tensor_difference(got, want)
+        why = tensor_difference(got, want)
         if why is not None:
             say(f"{ex.id} — {name} differs: {why}.\nHint: {ex.hint}")
             return False

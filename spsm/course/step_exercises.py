@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
-from .module_exercises import _tensor_difference
+from .module_exercises import tensor_difference
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,7 @@ def _replay_training_step(answer, seed: int, say) -> bool:
                 say(f"where-training-step — the loss of step {k + 1} is {got:.5f}, spsm's {want:.5f}.")
                 return False
             for (name, a), (_, b) in zip(mine.named_parameters(), ref.named_parameters()):
-                why = _tensor_difference(a, b, rtol=WEIGHT_RTOL)
+                why = tensor_difference(a, b, rtol=WEIGHT_RTOL)
                 if why is not None:
                     say(f"where-training-step — after step {k + 1}, the weights {name} differ: {why}.")
                     return False
@@ -369,7 +369,7 @@ def _replay_assembly_loop(answer, seed: int, say) -> bool:
             say(f"{ex_id} — on {case} your loop returned {refused}.")
             return False
         for name, mine, theirs in (("translations t", t, want_t), ("scales s", s, want_s)):
-            why = _tensor_difference(mine, theirs, rtol=ASSEMBLY_RTOL)
+            why = tensor_difference(mine, theirs, rtol=ASSEMBLY_RTOL)
             if why is not None:
                 still = " (yours never moved from 1)" if name[0] == "s" and bool((mine == 1).all()) else ""
                 say(f"{ex_id} — on {case} your final {name} differ from spsm's: {why}{still}.")
