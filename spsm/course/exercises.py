@@ -27,7 +27,7 @@ from ..errors import SpsmError
 
 
 class _Refused(Exception):
-    """An answer of the wrong form; its text completes "your function returned ..."."""
+    """An answer of the wrong form; its text completes "your function returned ..." (or "your step returned ...")."""
 
 
 @dataclass(frozen=True)
@@ -59,6 +59,8 @@ def _kind(value) -> str:
         return f"a torch tensor of shape {tuple(value.shape)}"
     if isinstance(value, np.ndarray):
         return f"a numpy array of shape {value.shape}"
+    if isinstance(value, (tuple, list)):
+        return f"a {type(value).__name__} of {len(value)} items"
     return f"a {type(value).__name__}"
 
 

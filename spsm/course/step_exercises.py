@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
+from .exercises import _kind, _Refused
 from .module_exercises import tensor_difference
 
 
@@ -91,19 +92,6 @@ weaker edge lies between 1 / (2 + 1.5) and 1 / (2 + 0.5) (attempt 0 of seed 71).
 GENERATION_OPTIONS = {"symmetry": False}
 """The check's ``GenerationOptions``: no symmetry re-ranking (Sec. 5), so rule 3's window is the plain margin of 60
 and one ranked list (no tiers); ``how_decoys`` keeps its default (the tools highlight the same decoys)."""
-
-
-class _Refused(Exception):
-    """An answer of the wrong form; its text completes "your step returned ..."."""
-
-
-def _words(value) -> str:
-    """A few words naming a value's type, to complete a sentence."""
-    if value is None:
-        return "None"
-    if isinstance(value, (tuple, list)):
-        return f"a {type(value).__name__} of {len(value)} items"
-    return f"a {type(value).__name__}"
 
 
 def _graph_key(graph) -> tuple:
@@ -219,7 +207,7 @@ def _as_step(got):
         edges = sorted((int(a), int(b)) for a, b in (np.asarray(edges).reshape(-1, 2) if len(edges) else []))
     except (TypeError, ValueError) as exc:
         raise _Refused(
-            f"{_words(got)}: return (V_target, chosen bank entry, [(target slot, clique slot), ...]) or the reason "
+            f"{_kind(got)}: return (V_target, chosen bank entry, [(target slot, clique slot), ...]) or the reason "
             f"string ({type(exc).__name__}: {exc})"
         ) from None
     return v, entry, edges
@@ -344,7 +332,7 @@ def _as_pose(value, name: str):
     try:
         return torch.as_tensor(np.asarray(value, dtype=np.float64))
     except (TypeError, ValueError):
-        raise _Refused(f"{_words(value)} as the {name}, not an (N, 3) tensor or array") from None
+        raise _Refused(f"{_kind(value)} as the {name}, not an (N, 3) tensor or array") from None
 
 
 def _replay_assembly_loop(answer, seed: int, say) -> bool:
@@ -363,7 +351,7 @@ def _replay_assembly_loop(answer, seed: int, say) -> bool:
             return False
         try:
             if not isinstance(got, (tuple, list)) or len(got) != 2:
-                raise _Refused(f"{_words(got)}, not (t, s): return the final translations and scales")
+                raise _Refused(f"{_kind(got)}, not (t, s): return the final translations and scales")
             t, s = _as_pose(got[0], "translations"), _as_pose(got[1], "scales")
         except _Refused as refused:
             say(f"{ex_id} — on {case} your loop returned {refused}.")
