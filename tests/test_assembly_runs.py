@@ -86,15 +86,25 @@ def test_the_lowest_loss_pose_is_kept(graphs):
     assert best.objective + 100 * ((1 - best.scales) ** 4).sum() <= 1.01 * best.curve.min() + 1e-12
 
 
-def test_tree_and_block_searches_agree(graphs):
+@pytest.mark.parametrize("scaled", [False, True])
+def test_tree_and_block_searches_agree(graphs, scaled):
     p = pack(list(graphs.values()), torch.float64)
+    rng = np.random.default_rng(0)
     t = torch.as_tensor(np.concatenate([g.part_centres for g in graphs.values()]))
-    t = t + torch.as_tensor(np.random.default_rng(0).normal(0, 0.01, t.shape))
-    world = pose_points(p, t, torch.ones_like(t))
-    a, b = NearestMatcher(p)(world), TreeMatcher(p)(world)
+    t = t + torch.as_tensor(rng.normal(0, 0.01, t.shape))
+    s = torch.as_tensor(rng.uniform(0.8, 1.25, t.shape)) if scaled else torch.ones_like(t)
+    world = pose_points(p, t, s)
+    tree = TreeMatcher(p)
+    a, b = NearestMatcher(p).at(t, s), tree.at(t, s)
     da = (world - world[a]).norm(dim=1)
     db = (world - world[b]).norm(dim=1)
     np.testing.assert_allclose(da.numpy(), db.numpy(), atol=1e-6)  # ties may pick different points
+    # the cached trees serve a new pose: moved parts (same scales) and, once rebuilt, new scales
+    t2, s2 = t + 0.02, s * torch.as_tensor(rng.uniform(0.9, 1.1, t.shape))
+    world2 = pose_points(p, t2, s2)
+    c, d = NearestMatcher(p).at(t2, s2), tree.at(t2, s2)
+    dc, dd = ((world2 - world2[m]).norm(dim=1).numpy() for m in (c, d))
+    np.testing.assert_allclose(dc, dd, atol=1e-6)
 
 
 def test_batch_and_seed_determinism(graphs):

@@ -60,3 +60,30 @@ def test_demo_generates_assembles_and_writes(tmp_path):
 def test_demo_refuses_a_zero_count():
     run = subprocess.run([sys.executable, "-m", "spsm", "demo", "--per-category", "0"], capture_output=True, text=True)
     assert run.returncode == 2 and "--per-category must be a positive" in run.stderr
+
+
+def _demo_json(out, *args):
+    run = subprocess.run(
+        [sys.executable, "-m", "spsm", "demo", *args, "--out", str(out), "--json", "--quiet"],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def test_demo_in_worker_processes_makes_what_one_process_makes(tmp_path):
+    alone = _demo_json(tmp_path / "t", "--category", "table", "--per-category", "1", "--workers", "2")
+    assert alone["workers"] == 1  # one category needs no second process
+    serial = _demo_json(tmp_path / "w1", "--per-category", "1", "--workers", "1")
+    parallel = _demo_json(tmp_path / "w2", "--per-category", "1", "--workers", "2")
+    assert parallel["workers"] == 2 and serial["workers"] == 1
+    assert parallel["shapes_detail"] == serial["shapes_detail"] and parallel["categories"] == serial["categories"]
+    assert len(serial["meshes"]) == 4
+    for a, b in zip(serial["meshes"], parallel["meshes"]):
+        assert Path(a).name == Path(b).name and Path(a).read_bytes() == Path(b).read_bytes()
+
+
+def test_demo_refuses_no_workers():
+    run = subprocess.run([sys.executable, "-m", "spsm", "demo", "--workers", "0"], capture_output=True, text=True)
+    assert run.returncode == 2 and "--workers must be a positive" in run.stderr

@@ -72,32 +72,53 @@ class NearestMatcher:
             match[rows_b[mask_b]] = rows_a.gather(1, near_a)[mask_b]
         return match
 
+    def at(self, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
+        """The same for parts posed by translations ``t`` and scales ``s`` (P, 3)."""
+        return self(self.problem.points * s[self.problem.point_part] + t[self.problem.point_part])
+
 
 class TreeMatcher:
-    """The same search with one k-d tree per slot and contact (scipy), exact in float64.
+    """The same search with k-d trees (scipy), exact in float64, each slot's tree built once.
 
-    It visits contacts in a Python loop, but a tree query costs O(k log k) instead of the k_a * k_b
-    of a dense block, which on this CPU makes it the faster search for slots of hundreds of points.
+    Slot b's tree holds its points in its part's frame times the part's scale, ``s_b * q``; a point
+    p of slot a queries it at ``T_a p - t_b``, which finds the nearest point of the posed slot
+    ``T_b q`` (the distances are the same).  So translations never rebuild a tree, and a slot's
+    tree is rebuilt only when its part's scale has changed (the schedule's scale phases).  A tree
+    query costs O(log k) per point instead of the k_a * k_b of a dense block: on a CPU it is the
+    faster search.
     """
 
     def __init__(self, problem: Problem):
         self.problem = problem
-        self.pairs = [
-            (problem.slot_rows(a), problem.slot_rows(int(problem.slot_partner[a])))
-            for a in np.flatnonzero(np.arange(len(problem.slot_partner)) < problem.slot_partner)
-        ]
+        self.local = problem.points.detach().cpu().numpy().astype(np.float64)
+        self.part_of = problem.point_part.cpu().numpy()
+        self.rows = [problem.slot_rows(s) for s in range(len(problem.slot_partner))]
+        self.slot_part = self.part_of[problem.slot_start] if len(self.rows) else np.zeros(0, np.int64)
+        self.partner = [int(b) for b in problem.slot_partner]
+        slot_of = np.repeat(np.arange(len(self.rows)), problem.slot_count)
+        self.partner_part = self.slot_part[problem.slot_partner[slot_of]]  # per point: the part it is matched into
+        self.trees: list = [None] * len(self.rows)  # per slot: its tree at its part's current scale
+        self.scales = None  # the part scales the trees were built at
 
     @torch.no_grad()
-    def __call__(self, world: torch.Tensor) -> torch.Tensor:
+    def at(self, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
+        """(N,) row of the nearest partner point of every slot point, for parts posed by (t, s)."""
         from scipy.spatial import cKDTree
 
-        posed = world.detach().cpu().numpy().astype(np.float64)
-        match = np.empty(len(posed), np.int64)
-        for ra, rb in self.pairs:
-            a, b = posed[ra], posed[rb]
-            match[ra] = cKDTree(b).query(a)[1] + rb.start
-            match[rb] = cKDTree(a).query(b)[1] + ra.start
-        return torch.as_tensor(match, device=world.device)
+        t = t.detach().cpu().numpy().astype(np.float64)
+        s = s.detach().cpu().numpy().astype(np.float64)
+        if self.scales is not None:  # drop the trees of parts whose scale changed
+            for b in np.flatnonzero(np.isin(self.slot_part, np.flatnonzero((s != self.scales).any(1)))):
+                self.trees[b] = None
+        self.scales = s
+        query = self.local * s[self.part_of] + (t[self.part_of] - t[self.partner_part])
+        match = np.empty(len(self.local), np.int64)
+        for a, rows in enumerate(self.rows):
+            b = self.partner[a]
+            if self.trees[b] is None:
+                self.trees[b] = cKDTree(self.local[self.rows[b]] * s[self.slot_part[b]])
+            match[rows] = self.trees[b].query(query[rows])[1] + self.rows[b].start
+        return torch.as_tensor(match, device=self.problem.points.device)
 
 
 def make_matcher(problem: Problem, kind: str = "tree"):

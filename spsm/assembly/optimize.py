@@ -15,7 +15,7 @@ import torch
 
 from .adam import MaskedAdam
 from .matching import make_matcher
-from .objective import loss_and_grad, objective, pose_points
+from .objective import loss_and_grad, objective
 from .problem import pack
 from .schedule import total_iterations, translating
 
@@ -56,7 +56,7 @@ class _Batch:
 
     def rematch(self) -> None:
         """Search the nearest partner point of every slot point again (the min of Sec. 6)."""
-        self.match = self.matcher(pose_points(self.problem, self.t, self.s))
+        self.match = self.matcher.at(self.t, self.s)
         self.matched = self.problem.points.index_select(0, self.match)
         self.matched_at = (self.t.clone(), self.s.clone())
         self.since_search = 0

@@ -29,6 +29,7 @@ def cmd_demo(args) -> dict:
         consistent_edges=args.consistent_edges,
         sibling_copies=args.sibling_copies,
         device=args.device,
+        workers=args.workers,
     )
     for line in result["summary"]:
         print(line)
@@ -104,6 +105,12 @@ def add_demo(sub) -> None:
     )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes the categories run in (default: one per CPU core, up to the categories; 1: this process)",
+    )
     sp.add_argument(
         "--consistent-edges",
         action="store_true",

@@ -171,42 +171,74 @@ def read_category(path) -> dict[str, np.ndarray]:
     return arrays
 
 
+def shape_names(arrays: dict) -> list[str]:
+    """The name of every shape of a category file, in file order."""
+    meta = arrays["meta"]
+    if "names" in meta:
+        return list(meta["names"])
+    counters, names = {}, []
+    for sp in arrays["split"]:
+        counters[int(sp)] = counters.get(int(sp), -1) + 1
+        names.append(f"{meta['category']}-{meta['splits'][int(sp)]}-{counters[int(sp)]:04d}")
+    return names
+
+
 def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
     """Rebuild the shapes (meshes, labels, hierarchy, ground truth) of one split, or of all.
 
     Mesh parts (``part_kind == MESH``) come back from the mesh block; files of real data carry
     shape names and no ground truth (``truth=None``).
     """
-    meta = arrays["meta"]
-    category = meta["category"]
-    labels, nodes, families = meta["labels"], meta["nodes"], meta["families"]
-    hierarchy = meta["hierarchy"]
-    ps, cs, gs, ms = (arrays[k] for k in ("part_start", "contact_start", "group_start", "group_member_start"))
-    wanted = None if split is None else meta["splits"].index(check_split(split))
+    wanted = None if split is None else arrays["meta"]["splits"].index(check_split(split))
+    _check_mesh_block(arrays)
+    names = shape_names(arrays)
+    keep = [s for s in range(len(names)) if wanted is None or arrays["split"][s] == wanted]
+    return [shape_at(arrays, s, names[s]) for s in keep]
+
+
+def _check_mesh_block(arrays: dict) -> None:
     if (arrays["part_kind"] == MESH).any() and "mesh_vertices" not in arrays:
+        category = arrays["meta"]["category"]
         raise DataFormatError(f"{category} data: parts are stored as meshes but the file has no mesh block.")
-    with_truth = meta.get("ground_truth", True)
-    counters = {}
-    shapes = []
-    for s in range(len(arrays["split"])):
-        sp = int(arrays["split"][s])
-        counters[sp] = counters.get(sp, -1) + 1
-        if wanted is not None and sp != wanted:
-            continue
-        parts = [
-            Part(_part_mesh(arrays, p), labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
-            for p in range(ps[s], ps[s + 1])
-        ]
-        contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s] : cs[s + 1]]]
-        groups = [
-            (SYMMETRY_KINDS[arrays["group_kind"][g]], tuple(int(v) for v in arrays["group_members"][ms[g] : ms[g + 1]]))
-            for g in range(gs[s], gs[s + 1])
-        ]
-        tree = hierarchy_tree(sorted({p.parent for p in parts}), hierarchy)
-        name = meta["names"][s] if "names" in meta else f"{category}-{meta['splits'][sp]}-{counters[sp]:04d}"
-        truth = GroundTruth(families[arrays["family"][s]], groups, contacts) if with_truth else None
-        shapes.append(Shape(parts, name=name, category=category, hierarchy=tree, truth=truth))
-    return shapes
+
+
+def shape_at(arrays: dict, s: int, name: str) -> Shape:
+    """Shape ``s`` of a category file (``shapes_from_arrays`` for one shape)."""
+    meta = arrays["meta"]
+    labels, nodes, families = meta["labels"], meta["nodes"], meta["families"]
+    ps, cs, gs, ms = (arrays[k] for k in ("part_start", "contact_start", "group_start", "group_member_start"))
+    parts = [
+        Part(_part_mesh(arrays, p), labels[arrays["part_label"][p]], nodes[arrays["part_parent"][p]])
+        for p in range(ps[s], ps[s + 1])
+    ]
+    contacts = [tuple(int(v) for v in c) for c in arrays["contacts"][cs[s] : cs[s + 1]]]
+    groups = [
+        (SYMMETRY_KINDS[arrays["group_kind"][g]], tuple(int(v) for v in arrays["group_members"][ms[g] : ms[g + 1]]))
+        for g in range(gs[s], gs[s + 1])
+    ]
+    tree = hierarchy_tree(sorted({p.parent for p in parts}), meta["hierarchy"])
+    truth = GroundTruth(families[arrays["family"][s]], groups, contacts) if meta.get("ground_truth", True) else None
+    return Shape(parts, name=name, category=meta["category"], hierarchy=tree, truth=truth)
+
+
+class ShapesByName:
+    """The shapes of one category file and split, each rebuilt (meshes and all) only when asked for."""
+
+    def __init__(self, category: str, split: str = "train", root=None):
+        self.arrays = read_category(_category_file(category, root))
+        _check_mesh_block(self.arrays)
+        wanted = self.arrays["meta"]["splits"].index(check_split(split))
+        names = shape_names(self.arrays)
+        self.index = {names[s]: s for s in range(len(names)) if self.arrays["split"][s] == wanted}
+        self._shapes: dict[str, Shape] = {}
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.index
+
+    def __getitem__(self, name: str) -> Shape:
+        if name not in self._shapes:
+            self._shapes[name] = shape_at(self.arrays, self.index[name], name)
+        return self._shapes[name]
 
 
 def _part_mesh(arrays: dict, p: int) -> trimesh.Trimesh:
@@ -236,7 +268,10 @@ def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:
     ``root`` is a folder of category files in the toy_data format; by default the folder ``SPSM_DATA``
     names, else the packaged data (``spsm.data.locate``).
     """
-    check_category(category)
     check_split(split)
-    path = find(f"{category}.npz", root, "toy data file", "write it with `spsm toy-data --write` or `spsm partnet`")
-    return shapes_from_arrays(read_category(path), split)
+    return shapes_from_arrays(read_category(_category_file(category, root)), split)
+
+
+def _category_file(category: str, root=None) -> Path:
+    check_category(category)
+    return find(f"{category}.npz", root, "toy data file", "write it with `spsm toy-data --write` or `spsm partnet`")

@@ -122,5 +122,5 @@ def candidate_meshes(frames, sources, top: int = 3) -> dict:
     out = {}
     for e in candidate_entries(frames, top):
         name, part = sources.bank.source(e)
-        out[e] = sources.full_graph(name).part_meshes[part]
+        out[e] = sources.part_mesh(name, part)
     return out

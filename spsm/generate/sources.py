@@ -8,19 +8,21 @@ where / what / how modules read.  Two later stages need geometry:
 - assembly (Sec. 6) needs each slot's points and d_o, and pictures and export need meshes
   (``hydrate``).
 
-Both re-read the training shapes (``load_toy``) once and re-extract a source shape's slot graph the
-first time one of its parts is needed (extraction is deterministic; a check confirms that the
-re-extracted slots are the ones the graph file holds).
+A source shape is rebuilt from the training data the first time one of its parts is needed, and
+only its used slots are rebuilt from their parts' samples and the graph file's cut radii
+(``slots/rehydrate.py``, which checks them against the file).  A graph file without cut radii
+(written by an older spsm) falls back to extracting the whole shape again.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..data.toy_io import load_toy
+from ..data.toy_io import ShapesByName
 from ..errors import DataFormatError
 from ..slots.extract import extract_slot_graph
 from ..slots.graph import SlotGraph
+from ..slots.rehydrate import SlotPoints
 
 CHAMFER_POINTS = 64
 """Not in the paper: surface samples per part for the approximate-symmetry chamfer of Sec. 5."""
@@ -30,24 +32,39 @@ class SourceStore:
     def __init__(self, bank, category: str, split: str = "train", root=None):
         self.bank, self.category, self.split, self.root = bank, category, split, root
         self._shapes = None
+        self._stored = {g.name: g for g in bank.graphs}  # the graph file's graphs (no points)
+        self._slot_points: dict[str, SlotPoints] = {}
         self._graphs: dict[str, SlotGraph] = {}
         self._points: dict[int, np.ndarray] = {}
 
     def shape(self, name: str):
         if self._shapes is None:
-            self._shapes = {s.name: s for s in load_toy(self.category, self.split, root=self.root)}
-        try:
-            return self._shapes[name]
-        except KeyError:
+            self._shapes = ShapesByName(self.category, self.split, root=self.root)
+        if name not in self._shapes:
             raise DataFormatError(
                 f"source shape {name!r} is not in the {self.category}/{self.split} data the generator was loaded with."
-            ) from None
+            )
+        return self._shapes[name]
 
     def full_graph(self, name: str) -> SlotGraph:
-        """The source shape's slot graph with points, distances and meshes (extracted once)."""
+        """The source shape's slot graph with points, distances and meshes, extracted again (once)."""
         if name not in self._graphs:
             self._graphs[name] = extract_slot_graph(self.shape(name))
         return self._graphs[name]
+
+    def part_mesh(self, name: str, part: int):
+        """Part ``part`` of source shape ``name``, source pose."""
+        return self.shape(name).parts[part].mesh
+
+    def slot_geometry(self, name: str, slot: int) -> tuple[np.ndarray, np.ndarray]:
+        """(points in the part frame, d_o) of slot ``slot`` of source shape ``name``."""
+        stored = self._stored[name]
+        if not stored.taus:  # a graph file without cut radii
+            full = self.full_graph(name)
+            return full.slot_points[slot], full.slot_dists[slot]
+        if name not in self._slot_points:
+            self._slot_points[name] = SlotPoints(self.shape(name), stored)
+        return self._slot_points[name].slot(slot)
 
     def points_of(self, entry: int) -> np.ndarray:
         """A fixed surface sample of a bank entry's part (source pose), for chamfer comparisons."""
@@ -62,23 +79,20 @@ class SourceStore:
         meshes, centres, extents, points, dists = [], [], [], [], []
         for part, entry in enumerate(builder.part_bank):
             name, p = self.bank.source(entry)
-            full = self.full_graph(name)
-            slots = full.slots_of(p)
-            mine = builder.slots_of(part)
-            if len(slots) != len(mine) or not np.array_equal(full.features[slots], graph.features[mine]):
+            stored = self._stored[name]
+            slots, mine = stored.slots_of(p), builder.slots_of(part)
+            if len(slots) != len(mine) or not np.array_equal(stored.features[slots], graph.features[mine]):
                 raise DataFormatError(
-                    f"the slots of part {p} of {name!r} re-extracted from the shape differ from "
-                    f"the slot-graph file; rewrite it with `spsm graphs`."
+                    f"the slots of part {p} of {name!r} differ from the slot-graph file the bank was built from."
                 )
-            meshes.append(full.part_meshes[p])
-            centres.append(full.part_centres[p])
-            extents.append(full.part_extents[p])
+            meshes.append(self.part_mesh(name, p))
+            centres.append(stored.part_centres[p])
+            extents.append(stored.part_extents[p])
         for s in range(graph.num_slots):
             name, p = self.bank.source(builder.slot_bank[s])
-            full = self.full_graph(name)
-            src = full.slots_of(p)[builder.slot_local[s]]
-            points.append(full.slot_points[src])
-            dists.append(full.slot_dists[src])
+            pts, d_o = self.slot_geometry(name, int(self._stored[name].slots_of(p)[builder.slot_local[s]]))
+            points.append(pts)
+            dists.append(d_o)
         return SlotGraph(
             part_centres=np.asarray(centres, float).reshape(-1, 3),
             part_extents=np.asarray(extents, float).reshape(-1, 3),

@@ -2,8 +2,9 @@
 
 Extraction takes ~0.1 s per shape; training and evaluation read the same graphs many times, so
 ``toy_data/graphs/<category>.npz`` ships them: features, edges, labels, symmetry groups, part boxes.
-A graph loaded from here has empty ``slot_points`` / ``slot_dists`` and no meshes; re-extract the
-shape (``graph.name``) when the assembly stage needs them.
+A graph loaded from here has empty ``slot_points`` / ``slot_dists`` and no meshes.  The file keeps
+each contact's cut radius tau, so the assembly stage rebuilds a slot's points from its two parts'
+surface samples alone (``rehydrate.py``) instead of extracting the shape again.
 """
 
 from __future__ import annotations
@@ -55,8 +56,28 @@ def save_graphs(graphs: list[SlotGraph], splits: list[str], path) -> Path:
         "group_kind": np.array([kinds.index(k) for k, _ in groups], np.int8),
         "group_member_start": offsets([len(m) for _, m in groups]),
         "group_members": np.array([p for _, m in groups for p in m], np.int16),
+        "contact_tau": np.array([_tau(g, c) for g in graphs for c in range(len(g.contact_edges))], np.float64),
     }
     return write_npz(arrays, path)
+
+
+def _tau(graph: SlotGraph, contact: int) -> float:
+    """The radius contact ``contact``'s slots were cut at (NaN when the graph does not know it)."""
+    a = int(graph.contact_edges[contact][0])
+    i, j = int(graph.slot_part[a]), int(graph.slot_other[a])
+    return float(graph.taus.get((min(i, j), max(i, j)), np.nan))
+
+
+def _taus_of(arrays, c0, c1, slot_part, slot_other, edges) -> dict:
+    """(i, j) -> tau of a loaded graph's contacts; empty for files written without them."""
+    if "contact_tau" not in arrays:
+        return {}
+    out = {}
+    for (a, _), tau in zip(edges, arrays["contact_tau"][c0:c1]):
+        if np.isfinite(tau):
+            i, j = int(slot_part[a]), int(slot_other[a])
+            out[(min(i, j), max(i, j))] = float(tau)
+    return out
 
 
 def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
@@ -81,6 +102,8 @@ def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
             for g in range(g0, g1)
         ]
         n = int(p1 - p0)
+        slot_other = a["slot_other"][s0:s1].astype(np.int64)
+        edges = a["contact_edges"][c0:c1].astype(np.int64)
         out.append(
             SlotGraph(
                 part_centres=a["part_centres"][p0:p1],
@@ -89,13 +112,14 @@ def load_graphs(path, split: str | None = None) -> list[SlotGraph]:
                 part_meshes=[None] * n,
                 part_sources=[(name, i) for i in range(n)],
                 slot_part=slot_part,
-                slot_other=a["slot_other"][s0:s1].astype(np.int64),
+                slot_other=slot_other,
                 features=a["features"][s0:s1],
                 slot_points=[],
                 slot_dists=[],
-                contact_edges=a["contact_edges"][c0:c1].astype(np.int64),
+                contact_edges=edges,
                 part_edges=part_edges_for(slot_part),
                 symmetry_groups=groups,
+                taus=_taus_of(a, c0, c1, slot_part, slot_other, edges),
                 name=name,
             )
         )

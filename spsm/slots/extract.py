@@ -18,11 +18,16 @@ from .symmetry import PartCloud, detect_symmetry_groups, prune_symmetry_groups
 PROBE_POINTS = 400  # query side of the symmetry chamfer tests (the other side uses every point)
 
 
+def part_samples(shape: Shape, i: int, config: ExtractionConfig) -> np.ndarray:
+    """Part i's surface samples (supp. A: uniform, ``points_per_part``), seeded per part."""
+    return shape.parts[i].sample_points(config.points_per_part, seed=config.seed * 100_003 + i)
+
+
 def part_clouds(shape: Shape, config: ExtractionConfig) -> list[PartCloud]:
-    """Surface samples of every part (supp. A: uniform, ``points_per_part`` each), seeded per part."""
+    """Surface samples of every part (``part_samples``) with their trees and summaries."""
     clouds = []
     for i, part in enumerate(shape.parts):
-        pts = part.sample_points(config.points_per_part, seed=config.seed * 100_003 + i)
+        pts = part_samples(shape, i, config)
         centre = part.centre
         step = max(1, len(pts) // PROBE_POINTS)
         clouds.append(
@@ -31,6 +36,23 @@ def part_clouds(shape: Shape, config: ExtractionConfig) -> list[PartCloud]:
             )
         )
     return clouds
+
+
+def within(points: np.ndarray, tree: cKDTree, tau: float) -> np.ndarray:
+    """Which of ``points`` lie within tau of the tree's points (supp. A: a slot is such a region)."""
+    d, _ = tree.query(points, k=1, distance_upper_bound=tau)
+    return d < tau
+
+
+def slot_arrays(world: np.ndarray, partner: np.ndarray, centre: np.ndarray, extent: np.ndarray):
+    """One slot's 12 features (its box in the part frame, absolute and relative to the part's extent),
+    its points in the part frame and each point's distance d_o to the partner slot (Sec. 6)."""
+    d_o, _ = cKDTree(partner).query(world, k=1)
+    local = world - centre
+    lo, hi = local.min(0), local.max(0)
+    ext = np.maximum(extent, 1e-9)
+    feature = np.concatenate([lo, hi, lo / ext, hi / ext]).astype(np.float32)
+    return feature, local.astype(np.float32), d_o.astype(np.float32)
 
 
 class _SlotMasks:
@@ -45,8 +67,7 @@ class _SlotMasks:
     def mask(self, a: int, b: int) -> np.ndarray:
         if (a, b) not in self._masks:
             tau = self.taus[(min(a, b), max(a, b))]
-            d, _ = self.clouds[b].tree.query(self.clouds[a].points, k=1, distance_upper_bound=tau)
-            self._masks[(a, b)] = d < tau
+            self._masks[(a, b)] = within(self.clouds[a].points, self.clouds[b].tree, tau)
         return self._masks[(a, b)]
 
     def overlap(self, a: int, b: int, c: int) -> bool:
@@ -128,13 +149,10 @@ def _build_graph(shape, clouds, contacts, taus, masks, groups) -> SlotGraph:
     for s, (a, b) in enumerate(zip(slot_part, slot_other)):
         world = clouds[a].points[idx[s]]
         partner = clouds[b].points[idx[s ^ 1]]  # slots come in pairs (2k, 2k+1)
-        d_o, _ = cKDTree(partner).query(world, k=1)  # Sec. 6: distance to the connected slot
-        local = world - centres[a]
-        lo, hi = local.min(0), local.max(0)
-        ext = np.maximum(extents[a], 1e-9)
-        feats.append(np.concatenate([lo, hi, lo / ext, hi / ext]))
-        pts.append(local.astype(np.float32))
-        dists.append(d_o.astype(np.float32))
+        feature, local, d_o = slot_arrays(world, partner, centres[a], extents[a])
+        feats.append(feature)
+        pts.append(local)
+        dists.append(d_o)
     return SlotGraph(
         part_centres=centres,
         part_extents=extents,
