@@ -117,6 +117,27 @@ def test_batch_and_seed_determinism(graphs):
     np.testing.assert_allclose(alone.translations, together.translations, atol=1e-5)
 
 
+@pytest.mark.parametrize("early_stop", [None, 0.01])
+def test_a_shapes_run_does_not_depend_on_its_batch(graphs, early_stop):
+    """Each shape searches again by its own parts' motion, and a re-pack (shapes finishing early) keeps the
+    matches: batched, a run is the run it makes alone, up to rounding (vectorised kernels treat an array's
+    tail apart, and 500 iterations grow a last bit to ~1e-7; a batch-wide search rule moved poses by 1e-3)."""
+    config = spsm.AssemblyConfig(
+        translation_iterations=300, alternating_iterations=200, alternate_every=10, early_stop_tol=early_stop
+    )
+    names = ["lamp-0", "chair-0", "table-1", "storage-0"]
+    gs = [graphs[n] for n in names]
+    starts = [start(g, "random", 0, seed=0, config=config) for g in gs]
+    together = optimize(gs, starts, config, dtype=torch.float64)
+    for g, t0, run in zip(gs, starts, together):
+        alone = optimize([g], [t0], config, dtype=torch.float64)[0]
+        np.testing.assert_allclose(run.translations, alone.translations, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(run.scales, alone.scales, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(run.curve, alone.curve, rtol=1e-5, atol=1e-12)
+    if early_stop:  # the shapes finished at different iterations, so the batch was re-packed on the way
+        assert len({len(r.curve) for r in together}) > 1
+
+
 def test_slot_start_is_close_without_the_world_pose(graphs):
     for name, g in graphs.items():
         t = slot_centroid_start(g)

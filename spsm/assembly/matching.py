@@ -72,9 +72,15 @@ class NearestMatcher:
             match[rows_b[mask_b]] = rows_a.gather(1, near_a)[mask_b]
         return match
 
-    def at(self, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
-        """The same for parts posed by translations ``t`` and scales ``s`` (P, 3)."""
-        return self(self.problem.points * s[self.problem.point_part] + t[self.problem.point_part])
+    def at(self, t: torch.Tensor, s: torch.Tensor, shapes=None, previous=None) -> torch.Tensor:
+        """The same for parts posed by translations ``t`` and scales ``s`` (P, 3); with ``shapes`` (graph
+        indices), only their points are searched and the others keep their row of ``previous``."""
+        p = self.problem
+        match = self(p.points * s[p.point_part] + t[p.point_part])
+        if shapes is None:
+            return match
+        searched = torch.isin(p.point_shape, torch.as_tensor(shapes, device=match.device))
+        return torch.where(searched, match, previous)
 
 
 class TreeMatcher:
@@ -94,15 +100,15 @@ class TreeMatcher:
         self.part_of = problem.point_part.cpu().numpy()
         self.rows = [problem.slot_rows(s) for s in range(len(problem.slot_partner))]
         self.slot_part = self.part_of[problem.slot_start] if len(self.rows) else np.zeros(0, np.int64)
+        self.slot_shape = problem.slot_shape.cpu().numpy()
         self.partner = [int(b) for b in problem.slot_partner]
-        slot_of = np.repeat(np.arange(len(self.rows)), problem.slot_count)
-        self.partner_part = self.slot_part[problem.slot_partner[slot_of]]  # per point: the part it is matched into
         self.trees: list = [None] * len(self.rows)  # per slot: its tree at its part's current scale
         self.scales = None  # the part scales the trees were built at
 
     @torch.no_grad()
-    def at(self, t: torch.Tensor, s: torch.Tensor) -> torch.Tensor:
-        """(N,) row of the nearest partner point of every slot point, for parts posed by (t, s)."""
+    def at(self, t: torch.Tensor, s: torch.Tensor, shapes=None, previous=None) -> torch.Tensor:
+        """(N,) row of the nearest partner point of every slot point, for parts posed by (t, s); with
+        ``shapes`` (graph indices), only their points are searched and the others keep ``previous``."""
         from scipy.spatial import cKDTree
 
         t = t.detach().cpu().numpy().astype(np.float64)
@@ -111,13 +117,19 @@ class TreeMatcher:
             for b in np.flatnonzero(np.isin(self.slot_part, np.flatnonzero((s != self.scales).any(1)))):
                 self.trees[b] = None
         self.scales = s
-        query = self.local * s[self.part_of] + (t[self.part_of] - t[self.partner_part])
-        match = np.empty(len(self.local), np.int64)
-        for a, rows in enumerate(self.rows):
-            b = self.partner[a]
+        if shapes is None:
+            slots = range(len(self.rows))
+            match = np.empty(len(self.local), np.int64)
+        else:
+            slots = np.flatnonzero(np.isin(self.slot_shape, shapes))
+            match = previous.cpu().numpy().copy()
+        for a in slots:
+            rows, b = self.rows[a], self.partner[a]
+            pa, pb = self.slot_part[a], self.slot_part[b]
             if self.trees[b] is None:
-                self.trees[b] = cKDTree(self.local[self.rows[b]] * s[self.slot_part[b]])
-            match[rows] = self.trees[b].query(query[rows])[1] + self.rows[b].start
+                self.trees[b] = cKDTree(self.local[self.rows[b]] * s[pb])
+            query = self.local[rows] * s[pa] + (t[pa] - t[pb])
+            match[rows] = self.trees[b].query(query)[1] + self.rows[b].start
         return torch.as_tensor(match, device=self.problem.points.device)
 
 

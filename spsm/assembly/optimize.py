@@ -2,7 +2,9 @@
 
 Every shape of the batch runs the paper's schedule (``schedule.py``) on its own iteration count,
 so that with early stopping a converged shape can skip ahead or finish while the others go on;
-finished shapes leave the batch once they are a third of it (the tensors are re-packed).
+finished shapes leave the batch once they are a third of it (the tensors are re-packed).  Each
+shape also searches nearest neighbours again on its own (``_search_due``), and a re-pack keeps the
+matches, so a shape's run is the same whatever shapes share its batch.
 """
 
 from __future__ import annotations
@@ -54,20 +56,30 @@ class _Batch:
         rows = self.problem.point_part[:, None].expand(-1, 3)
         self.reach = torch.zeros_like(t).scatter_reduce(0, rows, self.problem.points.abs().to(t.dtype), "amax")
 
-    def rematch(self) -> None:
-        """Search the nearest partner point of every slot point again (the min of Sec. 6)."""
-        self.match = self.matcher.at(self.t, self.s)
+    def rematch(self, due: np.ndarray | None = None) -> None:
+        """Search the nearest partner point of every slot point of the shapes in ``due`` (a (B,) mask;
+        all shapes if None) again (the min of Sec. 6); the other shapes keep their matches."""
+        if self.match is None or due is None or due.all():
+            self.match = self.matcher.at(self.t, self.s)
+            self.matched_at = (self.t.clone(), self.s.clone())
+            self.since_search = np.zeros(len(self.ids), np.int64)
+        else:
+            shapes = np.flatnonzero(due)
+            self.match = self.matcher.at(self.t, self.s, shapes=shapes, previous=self.match)
+            parts = torch.as_tensor(due, device=self.t.device)[self.problem.part_shape][:, None]
+            t0, s0 = self.matched_at
+            self.matched_at = (torch.where(parts, self.t, t0), torch.where(parts, self.s, s0))
+            self.since_search[shapes] = 0
         self.matched = self.problem.points.index_select(0, self.match)
-        self.matched_at = (self.t.clone(), self.s.clone())
-        self.since_search = 0
 
-    def moved(self) -> float:
-        """The largest displacement of any part's slot points since the last search (a bound)."""
+    def moved(self) -> np.ndarray:
+        """(B,) the largest displacement of any of a shape's slot points since its last search (a bound)."""
         t0, s0 = self.matched_at
         shift = torch.linalg.vector_norm(self.t - t0, dim=1) + torch.linalg.vector_norm(
             (self.s - s0) * self.reach, dim=1
         )
-        return float(shift.max()) if shift.shape[0] else 0.0
+        per_shape = shift.new_zeros(len(self.ids)).scatter_reduce(0, self.problem.part_shape, shift, "amax")
+        return per_shape.cpu().numpy()
 
     def remember(self, loss: np.ndarray) -> None:
         """Keep the current pose of every shape whose loss is its lowest so far."""
@@ -91,6 +103,15 @@ class _Batch:
         )
         out.best_loss = self.best_loss[local]
         out.best_t, out.best_s = self.best_t[parts], self.best_s[parts]
+        if self.match is not None:  # the kept shapes' matches, renumbered to the new rows
+            point_shape = self.problem.point_shape.cpu().numpy()
+            rows = np.flatnonzero(np.isin(point_shape, local))  # kept rows, in the order pack() lays them out
+            renumber = np.full(len(point_shape), -1, np.int64)
+            renumber[rows] = np.arange(len(rows))
+            out.match = torch.as_tensor(renumber[self.match.cpu().numpy()[rows]], device=self.match.device)
+            out.matched = out.problem.points.index_select(0, out.match)
+            out.matched_at = (self.matched_at[0][parts], self.matched_at[1][parts])
+            out.since_search = self.since_search[local]
         return out
 
 
@@ -126,8 +147,12 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
         p = batch.problem
         ids = np.array(batch.ids)
         alive = np.array([i not in results for i in ids])
-        if batch.match is None or _search_due(batch, config):
+        if batch.match is None:
             batch.rematch()
+        else:
+            due = _search_due(batch, config)
+            if due.any():
+                batch.rematch(due)
         loss, g_t, g_s = loss_and_grad(p, batch.t, batch.s, batch.match, config.scale_prior_weight, batch.matched)
         loss = loss.detach().cpu().numpy()
         if config.keep_best:
@@ -170,11 +195,17 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
     return out
 
 
-def _search_due(batch, config) -> bool:
-    """Search nearest neighbours again every ``rematch_every`` steps, or sooner once parts have moved."""
-    if config.rematch_every <= 1 or batch.since_search >= config.rematch_every:
-        return True
-    return batch.since_search >= config.rematch_gap and batch.moved() > config.rematch_shift
+def _search_due(batch, config) -> np.ndarray:
+    """(B,) which shapes search nearest neighbours again: every ``rematch_every`` steps, or sooner once
+    their parts have moved (each shape by its own parts, as if it ran alone)."""
+    since = batch.since_search
+    if config.rematch_every <= 1:
+        return np.ones(len(since), bool)
+    due = since >= config.rematch_every
+    maybe = ~due & (since >= config.rematch_gap)
+    if maybe.any():
+        due |= maybe & (batch.moved() > config.rematch_shift)
+    return due
 
 
 def _finished(i, its, curves, config, total) -> bool:
