@@ -22,6 +22,8 @@ _LAZY = {  # public name -> the module that defines it
     "Shape": "spsm.data",
     "load_toy": "spsm.data",
     "GeneratedShape": "spsm.generate",
+    "GenerationOptions": "spsm.generate",
+    "score_report": "spsm.evaluation.rows",
     "GenerationModel": "spsm.generate",
     "PretrainedMissing": "spsm.generate",
     "load_pretrained": "spsm.generate",
@@ -60,6 +62,7 @@ __all__ = [
     "FAST_ASSEMBLY",
     "GeneratedShape",
     "GenerationModel",
+    "GenerationOptions",
     "GraphError",
     "MeshError",
     "Part",
@@ -75,5 +78,6 @@ __all__ = [
     "extract_slot_graph",
     "load_pretrained",
     "load_toy",
+    "score_report",
     "__version__",
 ]

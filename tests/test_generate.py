@@ -5,6 +5,8 @@ modules' own calls, ``load_pretrained``, the files and the ``spsm generate`` com
 """
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -15,6 +17,7 @@ from spsm.cli import main
 from spsm.generate import GenerationOptions, rules
 from spsm.generate.model import GenerationModel, PretrainedMissing, load_pretrained
 from spsm.generate.output import read_generated
+from spsm.generate.provenance import generation_options
 from spsm.generate.scoring import View, bank_nll
 from spsm.nn.config import ModelConfig
 from spsm.nn.modules_io import save_modules
@@ -339,24 +342,50 @@ def test_generate_command(trained, tmp_path, capsys):
     assert code == 0 and json.loads(capsys.readouterr().out.strip().splitlines()[-1])["shapes"] == 1
 
 
-def test_sibling_copies_reaches_generation_from_generate_and_demo(monkeypatch, tmp_path):
-    """``--sibling-copies`` (not in the paper) is passed to ``GenerationModel.run`` by both commands."""
+def test_generation_options_reach_generation_from_generate_evaluate_and_demo(monkeypatch, tmp_path):
+    """One parser for all three commands: every flag set reaches ``GenerationModel.run``; no flag, no field."""
     seen = []
 
     class Stop(Exception):
         pass
 
     def run(self, n, seed, **options):
-        seen.append(options.get("sibling_copies"))
+        seen.append({k: v for k, v in options.items() if k not in ("progress", "max_attempts", "assemble")})
         raise Stop
 
     monkeypatch.setattr(GenerationModel, "run", run)
+    flags = ["--sibling-copies", "--nll-margin", "30", "--max-parts", "12", "--no-duplicate-anywhere"]
     for argv in (
-        ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "g"), "--sibling-copies", "--quiet"],
-        ["demo", "--category", "lamp", "--per-category", "1", "--out", str(tmp_path / "d"), "--sibling-copies"],
+        ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "g"), "--quiet", *flags],
+        ["demo", "--category", "lamp", "--per-category", "1", "--out", str(tmp_path / "d"), "--quiet", *flags],
+        ["evaluate", "--category", "lamp", "-n", "2", "--quiet", *flags],
         ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "p"), "--quiet"],
     ):
         with pytest.raises(Stop):
             main(argv)
-    assert seen == [True, True, False]
-    assert GenerationOptions().sibling_copies is False  # the paper's rule 3 by default
+    chosen = {"sibling_copies": True, "nll_margin": 30.0, "max_parts": 12, "duplicates": False}
+    chosen["duplicate_scope"] = "anywhere"
+    assert seen == [chosen, chosen, chosen, {}]
+    assert GenerationOptions().sibling_copies is False and GenerationOptions().nll_margin == 60  # the paper's
+
+
+@pytest.mark.parametrize(
+    "flags, text",
+    [
+        (["--nll-margin", "-5"], "nll_margin must be a number >= 0"),
+        (["--max-parts", "0"], "max_parts must be a whole number >= 1"),
+    ],
+)
+def test_a_bad_generation_option_is_one_sentence_before_loading(flags, text):
+    out = subprocess.run(
+        [sys.executable, "-m", "spsm", "generate", "--category", "lamp", "-n", "1", *flags],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2 and text in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_an_unknown_option_field_names_the_known_ones():
+    model_run_fields = {"nll_margn": 3}
+    with pytest.raises(spsm.SpsmError, match="unknown generation option 'nll_margn'; the options are sample, "):
+        generation_options(**model_run_fields)

@@ -20,7 +20,9 @@ def solve(graphs, starts, config: AssemblyConfig, **options):
         return optimize(graphs, starts, config, **options)
     if config.solver == "gauss-newton":
         with one_thread():
-            return gauss_newton(graphs, starts, config, record_every=options.get("record_every"))
+            return gauss_newton(
+                graphs, starts, config, record_every=options.get("record_every"), bar=options.get("bar")
+            )
     raise ValueError(f"unknown assembly solver {config.solver!r}; use 'adam' or 'gauss-newton'.")
 
 
@@ -34,6 +36,8 @@ def assemble_many(
     record_every: int = 10,
     dtype=torch.float32,
     device="cpu",
+    progress: bool = False,
+    label: str = "",
 ) -> list[AssembledShape]:
     """Assemble several slot graphs in one vectorised batch; results do not depend on the batch.
 
@@ -42,14 +46,18 @@ def assemble_many(
     stays above ``config.restart_rms`` gets up to ``config.restarts`` more attempts (jittered or new
     random starts, seeded by ``(seed, attempt)``); the attempt with the lowest objective is kept.
     ``config.solver`` picks the optimizer (``solve``); with "gauss-newton" every step is a
-    trajectory frame and ``dtype`` / ``device`` do not apply (float64 numpy).
+    trajectory frame and ``dtype`` / ``device`` do not apply (float64 numpy).  ``progress``: a bar
+    (``assemble <label>``) over the schedule's iterations (Adam) or the graphs (Gauss-Newton).
     """
+    from tqdm.auto import tqdm
+
     config = config or AssemblyConfig()
     init = init or config.init
     graphs = list(graphs)
     for g in graphs:
         check_graph(g)  # refuse bad graphs before any work, with the graph's name
     record = record_every if trajectory else None
+    bar = tqdm(desc=f"assemble {label}".strip(), disable=not progress or not graphs, unit="it")
     best = solve(
         graphs,
         [start(g, init, 0, seed, config) for g in graphs],
@@ -57,6 +65,7 @@ def assemble_many(
         dtype=dtype,
         device=device,
         record_every=record,
+        bar=bar,
     )
     attempts = [1] * len(graphs)
     for attempt in range(1, config.restarts + 1):
@@ -70,11 +79,13 @@ def assemble_many(
             dtype=dtype,
             device=device,
             record_every=record,
+            bar=bar,
         )
         for i, run in zip(stuck, runs):
             attempts[i] += 1
             if run.objective < best[i].objective:
                 best[i] = run
+    bar.close()
     out = []
     for g, run, n in zip(graphs, best, attempts):
         shift = placement_shift(g, run.translations, run.scales)

@@ -215,6 +215,13 @@ def gauss_newton_run(graph, t0, config, record_every: int | None = None) -> Run:
     return Run(t, s, st.objective, len(prob.points), np.array(curve), frames)
 
 
-def gauss_newton(graphs, starts, config, record_every: int | None = None) -> list[Run]:
-    """``optimize`` for ``config.solver == "gauss-newton"``: one attempt per graph."""
-    return [gauss_newton_run(g, t0, config, record_every) for g, t0 in zip(graphs, starts)]
+def gauss_newton(graphs, starts, config, record_every: int | None = None, bar=None) -> list[Run]:
+    """``optimize`` for ``config.solver == "gauss-newton"``: one attempt per graph (``bar`` counts graphs)."""
+    if bar is not None:
+        bar.reset(total=len(graphs))
+    runs = []
+    for g, t0 in zip(graphs, starts):
+        runs.append(gauss_newton_run(g, t0, config, record_every))
+        if bar is not None:
+            bar.update(1)
+    return runs

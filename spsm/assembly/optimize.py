@@ -133,8 +133,11 @@ def optimize(graphs, starts, config, **options):
         return _optimize(graphs, starts, config, **options)
 
 
-def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", record_every: int | None = None):
+def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", record_every: int | None = None, bar=None):
+    """``bar``: a tqdm bar that follows the furthest shape's iteration (a new total per attempt)."""
     total = total_iterations(config)
+    if bar is not None:
+        bar.reset(total=total)
     t = torch.as_tensor(np.concatenate(starts), dtype=dtype, device=device).reshape(-1, 3).clone()
     s = torch.ones_like(t)
     adam_t, adam_s = MaskedAdam(t, config.learning_rate), MaskedAdam(s, config.learning_rate)
@@ -172,6 +175,8 @@ def _optimize(graphs, starts, config, *, dtype=torch.float64, device="cpu", reco
         batch.s.clamp_(min=config.min_scale)
         its[running] += 1
         batch.since_search += 1
+        if bar is not None and int(its.max()) > bar.n:
+            bar.update(int(its.max()) - bar.n)
         for b in np.flatnonzero(alive):
             if _finished(ids[b], its, curves, config, total):
                 results[int(ids[b])] = _final(batch, b)

@@ -3,20 +3,24 @@
 from __future__ import annotations
 
 from ..data.toy import CATEGORIES
-from ..errors import SpsmError, UnknownNameError
+from ..errors import SpsmError
 
 
-def categories(name: str) -> list[str]:
+def categories(name: str, data=None) -> list[str]:
+    """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
+    from ..data.toy_io import check_category, data_categories
+
     if name == "all":
-        return list(CATEGORIES)
-    if name not in CATEGORIES:
-        raise UnknownNameError(f"unknown category {name!r}; choose one of {', '.join(CATEGORIES)} or all.")
-    return [name]
+        found = list(CATEGORIES) if data is None else data_categories(data)
+        if not found:
+            raise SpsmError(f"--category all: the data folder {data} holds no <category>.npz file.")
+        return found
+    return [check_category(name)]
 
 
-def per_category(name: str, run) -> dict:
+def per_category(name: str, run, data=None) -> dict:
     """``run(category)`` for one category, or a map category -> result for ``all``."""
-    cats = categories(name)
+    cats = categories(name, data)
     results = {c: run(c) for c in cats}
     return results if name == "all" else results[cats[0]]
 

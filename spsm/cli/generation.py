@@ -1,10 +1,14 @@
-"""``spsm demo``, ``generate`` and ``evaluate``: new shapes from trained modules, and Table 1 rows."""
+"""``spsm demo``, ``generate`` and ``evaluate``: new shapes from trained modules, and Table 1 rows.
+
+All three take the same generation options (``generation_options.py``: every rule and number of
+test-time generation), and every JSON they print records the options, checkpoint and data used.
+"""
 
 from __future__ import annotations
 
 from ..errors import SpsmError
-from ..nn.how_decoys import TEST_DECOYS
 from .common import add_device, categories, check_positive, common, per_category
+from .generation_options import add_generation_options, chosen
 
 
 def cmd_demo(args) -> dict:
@@ -26,14 +30,31 @@ def cmd_demo(args) -> dict:
         gallery,
         max_attempts=args.max_attempts,
         progress=not args.quiet,
-        consistent_edges=args.consistent_edges,
-        sibling_copies=args.sibling_copies,
         device=args.device,
         workers=args.workers,
+        **_options(args),
     )
     for line in result["summary"]:
         print(line)
     return result
+
+
+def _options(args) -> dict:
+    """The generation options the command line set, checked before anything loads."""
+    from ..generate.provenance import generation_options
+
+    fields = chosen(args)
+    generation_options(**fields)  # one sentence for a bad value, now
+    return fields
+
+
+def _checkpoint(category: str, checkpoints):
+    """What ``load_pretrained`` loads: the shipped category, or its file under ``--checkpoints``."""
+    if checkpoints is None:
+        return category
+    from ..nn.checkpoint_path import checkpoint_path
+
+    return checkpoint_path(category, checkpoints)
 
 
 def cmd_generate(args) -> dict:
@@ -47,9 +68,19 @@ def cmd_generate(args) -> dict:
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
-    return per_category(
-        args.category,
-        lambda category: generate_to_folder(
+    if args.score and args.no_assemble:
+        raise SpsmError("--score needs assembled shapes (Root and Stab test their meshes); drop --no-assemble.")
+    options = _options(args)
+    score = None
+    if args.score:
+        from ..evaluation.rows import score_report
+        from ..evaluation.table import rounded
+
+        full = args.score == "full"
+        score = lambda report: rounded(score_report(report, fd=full, fool=full, progress=not args.quiet), 2)  # noqa: E731
+
+    def run(category):
+        result = generate_to_folder(
             category,
             args.n,
             args.seed,
@@ -58,19 +89,15 @@ def cmd_generate(args) -> dict:
             args.data,
             gallery,
             progress=not args.quiet,
-            sample=args.sample,
-            symmetry=not args.no_symmetry,
-            duplicates=not (args.no_duplicate or args.no_duplicate_anywhere),
-            duplicate_scope="anywhere" if args.no_duplicate_anywhere else "attached",
-            wide_window=args.wide_window,
-            how_decoys=args.how_decoys,
             assemble=not args.no_assemble,
-            consistent_edges=args.consistent_edges,
-            sibling_copies=args.sibling_copies,
             max_attempts=args.max_attempts,
             device=args.device,
-        ),
-    )
+            score=score,
+            **options,
+        )
+        return result
+
+    return per_category(args.category, run, data=args.data)
 
 
 def cmd_evaluate(args) -> dict:
@@ -82,15 +109,25 @@ def cmd_evaluate(args) -> dict:
     if args.n <= 1:
         raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
     method_options(args.method)  # an unknown method fails before anything loads
+    options = _options(args)
 
     def run(category):
-        model = load_pretrained(category, data=args.data, device=args.device)
+        model = load_pretrained(
+            _checkpoint(category, args.checkpoints), category=category, data=args.data, device=args.device
+        )
         row = evaluate_method(
-            category, args.method, args.n, args.seed, model=model, fool=not args.no_fool, progress=not args.quiet
+            category,
+            args.method,
+            args.n,
+            args.seed,
+            model=model,
+            fool=not args.no_fool,
+            progress=not args.quiet,
+            options=options,
         )
         return rounded(row, 2)
 
-    return per_category(args.category, run)
+    return per_category(args.category, run, data=args.data)
 
 
 def add_demo(sub) -> None:
@@ -111,24 +148,21 @@ def add_demo(sub) -> None:
         default=None,
         help="processes the categories run in (default: one per CPU core, up to the categories; 1: this process)",
     )
-    sp.add_argument(
-        "--consistent-edges",
-        action="store_true",
-        help="not in the paper: a part joining at two or more slots takes the admissible edges that "
-        "lay out best (spsm/generate/consistency.py)",
-    )
-    add_sibling_copies(sp)
+    add_generation_options(sp)
     add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_demo)
 
 
-def add_sibling_copies(sp) -> None:
+def _add_run_source(sp) -> None:
     sp.add_argument(
-        "--sibling-copies",
-        action="store_true",
-        help="not in the paper: a symmetry group goes on with the copies of the group its first member came "
-        "from, even beyond rule 3's margin (legs of one length)",
+        "--checkpoints",
+        default=None,
+        help="a checkpoint file, or a folder with <category>/modules.pt or <category>.pt "
+        "(default: the shipped checkpoints)",
+    )
+    sp.add_argument(
+        "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
     )
 
 
@@ -136,69 +170,40 @@ def add_generate_and_evaluate(sub) -> None:
     sp = sub.add_parser(
         "generate", help="generate new shapes: where / what / how with supp. C's rejection rules, assembled"
     )
-    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
+    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument("--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png")
-    sp.add_argument("--sample", action="store_true", help="sample the modules instead of MAP inference")
-    sp.add_argument("--no-symmetry", action="store_true", help="no symmetry-aware re-ranking (Sec. 5)")
-    sp.add_argument(
-        "--no-duplicate", action="store_true", help="no two parts of one source shape attached to each other (Fig. 8d)"
-    )
-    sp.add_argument(
-        "--no-duplicate-anywhere",
-        action="store_true",
-        help="not in the paper: no two parts of one source shape anywhere in the shape",
-    )
-    sp.add_argument(
-        "--wide-window",
-        choices=("all", "symmetric"),
-        default="all",
-        help="rule 3's margin of 100 with symmetry (supp. C) applies to every candidate (all, default) or to "
-        "symmetric candidates only (symmetric, the official code's reading)",
-    )
-    sp.add_argument(
-        "--how-decoys",
-        type=int,
-        default=TEST_DECOYS,
-        help="not in the paper: the how module sees this many random unattached slots highlighted beside "
-        f"V_target, as in its training (default {TEST_DECOYS}, the official code's; 0: V_target alone)",
-    )
-    sp.add_argument(
-        "--consistent-edges",
-        action="store_true",
-        help="not in the paper: a part joining at two or more slots takes the admissible edges that "
-        "lay out best (spsm/generate/consistency.py)",
-    )
-    add_sibling_copies(sp)
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
     sp.add_argument(
-        "--checkpoints",
+        "--score",
+        nargs="?",
+        const="basic",
+        choices=("basic", "full"),
         default=None,
-        help="folder with <category>/modules.pt or <category>.pt (default: the shipped checkpoints)",
+        help="score what was made: Root, Stab (with 95%% intervals), Parts, Novel; `--score full` adds FD and "
+        "Fool (trains the realism PointNets, minutes)",
     )
-    sp.add_argument(
-        "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
-    )
+    add_generation_options(sp)
+    _add_run_source(sp)
     add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_generate)
 
     sp = sub.add_parser("evaluate", help="a Table 1 row: generate -n shapes, score Root, Stab, Fool, FD, Parts, Novel")
-    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp or all")
+    sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=50, help="generated shapes to score (default 50)")
     sp.add_argument("--seed", type=int, default=0)
     sp.add_argument(
         "--method",
         default="ours",
         help="ours (default), no-symmetry, no-duplicate, random, or, not in the paper, no-duplicate-anywhere "
-        "and consistent-edges",
+        "and consistent-edges; generation options set on top",
     )
     sp.add_argument("--no-fool", action="store_true", help="skip training the real-vs-generated PointNet (fool = null)")
-    sp.add_argument(
-        "--data", default=None, help="folder with graphs/<category>.npz and <category>.npz (default: toy_data)"
-    )
+    add_generation_options(sp)
+    _add_run_source(sp)
     add_device(sp)
     common(sp)
     sp.set_defaults(run=cmd_evaluate)

@@ -10,6 +10,7 @@ have ``part_kind == MESH`` and keep their triangles in ``mesh_*`` arrays (format
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -29,10 +30,26 @@ MESH_FORMAT_VERSION = 2  # format 1 plus the mesh block; written only when some 
 MESH = 2  # part_kind of a part stored as its own triangle mesh (real data)
 
 
+CATEGORY_NAME = re.compile(r"[a-z][a-z0-9_-]*")
+
+
 def check_category(category: str) -> str:
-    if category not in CATEGORIES:
-        raise UnknownNameError(f"unknown category {category!r}; choose one of {', '.join(CATEGORIES)}.")
+    """A category is a name of the data: the toy four, or any lower-case name (``bench``) whose files a data
+    folder holds (``<name>.npz``, ``graphs/<name>.npz``); a missing file is reported where it is read."""
+    if category in CATEGORIES:
+        return category
+    if not isinstance(category, str) or not CATEGORY_NAME.fullmatch(category):
+        raise UnknownNameError(
+            f"unknown category {category!r}: a category is {', '.join(CATEGORIES)}, or a lower-case name "
+            "(letters, digits, - and _) of your own data's files."
+        )
     return category
+
+
+def data_categories(data) -> list[str]:
+    """The categories a data folder holds: its ``<category>.npz`` files, in the toy order, then by name."""
+    names = [p.stem for p in Path(data).glob("*.npz") if CATEGORY_NAME.fullmatch(p.stem)]
+    return sorted(names, key=lambda c: (CATEGORIES.index(c) if c in CATEGORIES else len(CATEGORIES), c))
 
 
 def check_split(split: str) -> str:
@@ -274,4 +291,18 @@ def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:
 
 def _category_file(category: str, root=None) -> Path:
     check_category(category)
+    check_category_in(category, root)
     return find(f"{category}.npz", root, "toy data file", "write it with `spsm toy-data --write` or `spsm partnet`")
+
+
+def check_category_in(category: str, root=None) -> None:
+    """A category outside the toy four must be one the data folder holds (``<category>.npz``)."""
+    from .locate import data_dir
+
+    folder, why = data_dir(root)
+    if category not in CATEGORIES and not (folder / f"{category}.npz").exists():
+        held = ", ".join(data_categories(folder)) or "no category"
+        raise UnknownNameError(
+            f"unknown category {category!r}: the data folder {folder} ({why}) holds {held}; a category of your "
+            f"own needs its {category}.npz there (`spsm partnet`) and --data pointing at it."
+        )

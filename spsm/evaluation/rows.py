@@ -24,9 +24,9 @@ import time
 
 import numpy as np
 
+from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
-from ..nn.how_decoys import TEST_DECOYS
 from .classifiers import PointNetConfig, train_realism_classifiers
 from .table import evaluate_shapes
 
@@ -69,37 +69,79 @@ def evaluate_method(
     fool: bool = True,
     progress: bool = False,
     balance: str = REALISM_BALANCE,
+    options: dict | None = None,
 ) -> dict:
     """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
 
+    ``options``: ``GenerationOptions`` fields set on top of the method's (``nll_margin=30``, ...).
     The row has ``root, stab, fool, fd, parts, novel`` (0-100 where a share) and the generation
-    figures ``attempts``, ``accepted``, ``rejected`` (reason -> count), ``generate_s``.
+    figures ``attempts``, ``accepted``, ``rejected`` (reason -> count), ``generate_s``, and ``run``:
+    the options, checkpoint and data used (``generate/provenance.py``).
     """
     from ..generate.model import load_pretrained
 
     check_category(category)
-    options = method_options(method)
+    fields = {**method_options(method), **(options or {})}
     model = load_pretrained(category) if model is None else model
     t0 = time.perf_counter()
-    report = model.run(n, seed, progress=progress, **options)
+    report = model.run(n, seed, progress=progress, **fields)
     generate_s = time.perf_counter() - t0
     if not report.shapes:
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
-    realism = None
-    if fool and len(report.shapes) > 1:
-        realism = train_realism_classifiers(
-            load_toy(category, "train"), report.shapes, REALISM, REALISM_CLASSIFIERS, progress, balance
-        )
-    row = evaluate_shapes(category, report.shapes, realism=realism, seed=seed, progress=progress)
+    row = score_report(report, fd=True, fool=fool, progress=progress, balance=balance)
+    row.pop("run")
     return {
         **row,
         "method": method,
-        "how_decoys": options.get("how_decoys", TEST_DECOYS),
+        "how_decoys": report.provenance["options"]["how_decoys"],
         "attempts": report.attempts,
         "accepted": report.accepted,
         "rejected": report.rejected,
         "generate_s": round(generate_s, 1),
+        "run": report.provenance,
     }
+
+
+def score_report(
+    report, fd: bool = False, fool: bool = False, progress: bool = False, balance: str = REALISM_BALANCE
+) -> dict:
+    """Table 1's columns for the shapes of a ``GenerationReport`` (``model.run``), against its own data.
+
+    Root, Stab (each with its 95 % interval), Parts, Novel and multi-source always; ``fd=True`` adds FD
+    (the shipped category PointNet's features: the toy four only) and ``fool=True`` Fool (trains
+    ``REALISM_CLASSIFIERS`` realism PointNets on the data's train split against these shapes: minutes).
+    Novelty and the FD / Fool references are the report's own data folder's splits.
+    """
+    from ..slots.cache import toy_graphs
+
+    run = report.provenance
+    category, data = run["category"], _data_folder(run)
+    if not report.shapes:
+        raise SpsmError(f"{category}: the report holds no shapes to score.")
+    if any(s.assembled is None for s in report.shapes):
+        raise SpsmError("scoring needs assembled shapes (Root and Stab test their meshes); run with assemble=True.")
+    realism = None
+    if fool and len(report.shapes) > 1:
+        realism = train_realism_classifiers(
+            load_toy(category, "train", root=data), report.shapes, REALISM, REALISM_CLASSIFIERS, progress, balance
+        )
+    reference = None if data is None else load_toy(category, "test", root=data)
+    row = evaluate_shapes(
+        category,
+        report.shapes,
+        reference=reference,
+        training=toy_graphs(category, "train", root=data),
+        realism=realism,
+        seed=run["seed"],
+        progress=progress,
+        fd=fd and category in CATEGORIES,
+    )
+    return {**row, "run": run}
+
+
+def _data_folder(run: dict):
+    """The data folder a run read, or None for the default (so the shipped graphs serve as they are)."""
+    return None if run["data"]["chosen_by"] == "the packaged data" else run["data"]["folder"]
 
 
 def held_out_real_row(

@@ -52,6 +52,7 @@ def evaluate_shapes(
     stability: StabilityConfig = StabilityConfig(),
     seed: int = 0,
     progress: bool = False,
+    fd: bool = True,
 ) -> dict:
     """The Table 1 row of ``shapes`` (generated or dataset shapes of ``category``).
 
@@ -61,7 +62,8 @@ def evaluate_shapes(
     - ``realism``: a real-vs-generated classifier of this category (``train_realism_classifier``),
       trained on other generated shapes than these, or a list of them (``train_realism_classifiers``:
       ``fool`` is then their mean, ``fool_by_classifier`` each one's); without one ``fool`` is None;
-    - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``).
+    - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``);
+    - ``fd=False``: no Frechet distance (``fd`` is None; nor is the category PointNet loaded).
 
     Returns ``root, stab, fool, fd, parts, novel`` plus ``multi_source`` (% using parts of two or more
     source shapes), ``shapes``, ``stab_failures`` (reason -> count), ``seconds`` and ``intervals``: the
@@ -71,11 +73,15 @@ def evaluate_shapes(
     check_category(category)
     start = time.perf_counter()
     items = as_eval_shapes(shapes)
-    ref = _test_split(category) if reference is None else as_eval_shapes(reference)
+    needs_reference = (fd and len(items) > 1) or (realism is not None and fool_shapes is None)
+    ref = None if not needs_reference else _test_split(category) if reference is None else as_eval_shapes(reference)
     roots = [root_check(s.meshes, root) for s in items]
     stabs = stability_checks(items, stability, root, rooted=[r.rooted for r in roots], progress=progress)
-    classifier = load_category_classifier() if classifier is None else classifier
-    fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed)) if len(items) > 1 else None
+    if fd and len(items) > 1:
+        classifier = load_category_classifier() if classifier is None else classifier
+        fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed))
+    else:
+        fd = None
     fool, fooled = None, ref if fool_shapes is None else as_eval_shapes(fool_shapes)
     judges = [realism] if isinstance(realism, Classifier) else list(realism or [])  # one classifier, or several
     fools = [judge.fool(fooled, seed) for judge in judges]
@@ -97,7 +103,7 @@ def evaluate_shapes(
     if len(fools) > 1:
         row["fool_by_classifier"] = [round(f, 2) for f in fools]
     # Fool's share is over the held-out shapes, pooled over the classifiers; every other over the scored shapes
-    trials = {"fool": len(fooled) * max(len(fools), 1)}
+    trials = {"fool": len(fooled) * max(len(fools), 1)} if fooled is not None else {}
     row["intervals"] = {
         k: list(share_interval(row[k], trials.get(k, len(items)))) for k in SHARES if row[k] is not None
     }

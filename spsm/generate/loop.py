@@ -66,6 +66,12 @@ class GenerationOptions:
     # that lays out best (consistency.py); --consistent-edges
     sibling_copies: bool = False  # not in the paper: the copies of a sibling's source symmetry group
     # (tier 0 of symmetry.py) are tried first even when their NLL lies beyond rule 3's margin; --sibling-copies
+    # supp. C's thresholds (rules.py), the paper's numbers by default, settable for ablations
+    where_continue_min: float = rules.WHERE_CONTINUE_MIN  # rule 1: p_continue below it, nothing chosen: reject
+    edge_threshold_offset: float = rules.EDGE_THRESHOLD_OFFSET  # rule 2: 1 / (max(|V|+1, |C|) + offset)
+    nll_margin: float = rules.NLL_MARGIN  # rule 3: the NLL window above the best candidate ...
+    nll_margin_symmetry: float = rules.NLL_MARGIN_SYMMETRY  # ... and its width where symmetry is involved
+    max_parts: int = rules.MAX_PARTS  # rule 4: more parts than this rejects the graph
 
     def __post_init__(self):
         if self.retrieval not in ("what", "random"):
@@ -78,6 +84,12 @@ class GenerationOptions:
             raise ValueError(f"how_decoys must be a whole number >= 0, got {self.how_decoys!r}.")
         if self.wide_window not in WIDE_WINDOWS:
             raise ValueError(f"wide_window must be one of {', '.join(WIDE_WINDOWS)}, got {self.wide_window!r}.")
+        for name in ("where_continue_min", "edge_threshold_offset", "nll_margin", "nll_margin_symmetry"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:
+                raise ValueError(f"{name} must be a number >= 0, got {value!r}.")
+        if isinstance(self.max_parts, bool) or not isinstance(self.max_parts, int) or self.max_parts < 1:
+            raise ValueError(f"max_parts must be a whole number >= 1, got {self.max_parts!r}.")
 
 
 @dataclass
@@ -117,7 +129,7 @@ def assign_edges(p: np.ndarray, rng: np.random.Generator | None):
     return sorted(pairs)
 
 
-def select_where(graph, free, sample_rng, picks: list):
+def select_where(graph, free, sample_rng, picks: list, continue_min: float = rules.WHERE_CONTINUE_MIN):
     """Where to attach (Sec. 5), a sub-generator: returns (V_target, last p_continue) or None (rule 1).
 
     ``picks`` receives a ``WherePick`` per selected slot.
@@ -126,7 +138,7 @@ def select_where(graph, free, sample_rng, picks: list):
     while True:
         p_cont, logits = yield "where", (graph, list(chosen))
         if not chosen:
-            if rules.where_rejects(p_cont):  # rule 1: nothing selected and p_continue < 0.5
+            if rules.where_rejects(p_cont, continue_min):  # rule 1: nothing selected and p_continue < 0.5
                 return None, p_cont
         elif (sample_rng.random() >= p_cont) if sample_rng is not None else p_cont < rules.WHERE_CONTINUE_MIN:
             return chosen, p_cont
@@ -159,7 +171,7 @@ class Attempt:
             graph = builder.graph()
             free = builder.unattached()
             picks: list = []
-            v_target, p_last = yield from select_where(graph, free, sample_rng, picks)
+            v_target, p_last = yield from select_where(graph, free, sample_rng, picks, opts.where_continue_min)
             step = StepTrace(
                 len(trace.steps),
                 builder.num_parts,
@@ -191,7 +203,7 @@ class Attempt:
                 builder.connect(v[r], new[c])
                 step.edges.append((int(v[r]), int(new[c]), float(p)))
             step.chosen = int(entry)
-            if rules.too_many_parts(builder.num_parts):  # rule 4
+            if rules.too_many_parts(builder.num_parts, opts.max_parts):  # rule 4
                 step.outcome = rules.TOO_MANY_PARTS
                 return self._end(builder, trace, rules.TOO_MANY_PARTS, step)
         graph = builder.graph()
@@ -224,7 +236,7 @@ class Attempt:
         use_symmetry = opts.symmetry and opts.retrieval == "what"  # the random baseline re-ranks nothing
         symmetric, siblings = targets_and_siblings(builder, bank, v) if use_symmetry else (False, set())
         step.symmetric, step.siblings = symmetric, sorted(int(s) for s in siblings)
-        step.margin = rules.nll_margin(symmetric)
+        step.margin = rules.nll_margin(symmetric, opts.nll_margin, opts.nll_margin_symmetry)
         window = pool[rules.within_margin(nll[pool], step.margin)]
         step.best_nll = float(nll[pool].min())
         if symmetric and siblings and opts.sibling_copies:
@@ -242,7 +254,7 @@ class Attempt:
             other = tiers == TIER_OTHER
             if siblings and other.any():
                 tiers[other] = self.approx.tiers(window[other], siblings)
-            keep = rules.kept_by_symmetric_window(nll[window], step.best_nll, tiers < TIER_OTHER)
+            keep = rules.kept_by_symmetric_window(nll[window], step.best_nll, tiers < TIER_OTHER, opts.nll_margin)
             window, tiers = window[keep], tiers[keep]
         step.window = len(window)
         order = np.argsort(tiers, kind="stable")
@@ -305,10 +317,15 @@ class Attempt:
                     p = matrices.get(c, np.ones((1, 1)))
                     pairs = assign_edges(p, sample_rng)
                     probs = [float(p[r, k]) for r, k in pairs]
-                    reason = rules.candidate_rejection(len(v), n_c, probs)
+                    reason = rules.candidate_rejection(len(v), n_c, probs, self.options.edge_threshold_offset)
                     if reason is None and self.options.consistent_edges:
                         pairs = consistent_assignment(
-                            graph, v, bank.cliques[c], p, pairs, rules.edge_threshold(len(v), n_c)
+                            graph,
+                            v,
+                            bank.cliques[c],
+                            p,
+                            pairs,
+                            rules.edge_threshold(len(v), n_c, self.options.edge_threshold_offset),
                         )
                         probs = [float(p[r, k]) for r, k in pairs]
                 if reason is None or len(step.candidates) < TRACE_TRIED:

@@ -27,13 +27,13 @@ from ..device import resolve_device
 from ..errors import SpsmError
 from ..nn.checkpoint import CheckpointError, PretrainedMissing
 from ..nn.checkpoint_path import checkpoint_path
-from ..nn.how_decoys import TEST_DECOYS
 from ..nn.modules_io import load_modules
 from ..slots.cache import toy_graphs
 from .bank import RetrievalBank
 from .driver import run_lockstep
 from .loop import Attempt, GenerationOptions
 from .outliers import OutlierModel
+from .provenance import generation_options, run_provenance
 from .scoring import BankScorer
 from .sources import SourceStore
 from .symmetry import ApproxSymmetry
@@ -74,11 +74,13 @@ class GeneratedShape:
 class GenerationReport:
     shapes: list  # the first n accepted GeneratedShape, attempt order
     attempts: int
-    accepted: int  # all accepted attempts (may exceed n in the last wave)
+    accepted: int  # all accepted attempts: a wave runs to its end, so this may exceed n
     rejected: dict = field(default_factory=dict)  # reason -> count
     rejected_traces: list = field(default_factory=list)
     seconds_generation: float = 0.0  # the Sec. 5 loop, rejected attempts included
-    seconds_assembly: float = 0.0  # re-attaching points + Sec. 6 optimisation
+    seconds_hydration: float = 0.0  # slot points and meshes of the kept graphs (``sources.py``)
+    seconds_assembly: float | None = None  # the Sec. 6 optimisation; None when nothing was assembled
+    provenance: dict = field(default_factory=dict)  # options, checkpoint, data (``provenance.py``)
 
     @property
     def shapes_per_s(self) -> float:
@@ -87,12 +89,17 @@ class GenerationReport:
 
     def summary(self) -> dict:
         return {
+            "shapes": len(self.shapes),
             "attempts": self.attempts,
             "accepted": self.accepted,
+            # accepted attempts past the n asked for: the last wave runs to its end; they are not kept
+            "accepted_beyond_n": self.accepted - len(self.shapes),
             "rejected": dict(self.rejected),
             "shapes_per_s": round(self.shapes_per_s, 2),
             "generation_s": round(self.seconds_generation, 2),
-            "assembly_s": round(self.seconds_assembly, 2),
+            "hydration_s": round(self.seconds_hydration, 2),
+            "assembly_s": None if self.seconds_assembly is None else round(self.seconds_assembly, 2),
+            **self.provenance,
         }
 
 
@@ -146,47 +153,30 @@ class GenerationModel:
         self,
         n: int = 8,
         seed: int = 0,
-        sample: bool = False,
-        symmetry: bool = True,
-        duplicates: bool = True,
+        options: GenerationOptions | None = None,
+        *,
         start=None,
         assemble: bool = True,
         max_attempts: int | None = None,
         progress: bool = False,
         wave: int = WAVE,
-        retrieval: str = "what",
-        consistent_edges: bool = False,
         assembly: AssemblyConfig | None = None,
-        duplicate_scope: str = "attached",
-        wide_window: str = "all",
-        how_decoys: int = TEST_DECOYS,
-        sibling_copies: bool = False,
+        **fields,
     ) -> GenerationReport:
         """Generate until ``n`` graphs are accepted (or ``max_attempts``), then hydrate and assemble them.
 
+        ``options``: the ``GenerationOptions`` (default: the paper's rules and numbers); ``fields``: any of
+        its fields on top (``sample=True``, ``symmetry=False``, ``nll_margin=30``, ...).
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
         (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
         Sec. 6 optimizer's configuration (default ``ASSEMBLY``, Adam on the paper's schedule, one attempt);
         ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster.
-        ``duplicate_scope`` (with ``duplicates=False``), ``wide_window``, ``how_decoys``: ``GenerationOptions``.
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
-        try:
-            options = GenerationOptions(
-                sample=sample,
-                symmetry=symmetry,
-                duplicates=duplicates,
-                retrieval=retrieval,
-                consistent_edges=consistent_edges,
-                duplicate_scope=duplicate_scope,
-                wide_window=wide_window,
-                how_decoys=how_decoys,
-                sibling_copies=sibling_copies,
-            )
-        except ValueError as exc:
-            raise SpsmError(str(exc)) from None
+        options = generation_options(options, **fields)
+        assembly = ASSEMBLY if assembly is None else assembly
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0
         t0 = time.perf_counter()
@@ -204,36 +194,38 @@ class GenerationModel:
             bar.set_postfix(attempts=done)
         bar.close()
         t1 = time.perf_counter()
-        shapes = self._finish(accepted[:n], seed, assemble, ASSEMBLY if assembly is None else assembly)
-        return GenerationReport(
-            shapes,
+        graphs = [self.sources.hydrate(r.graph, r.builder) for r in accepted[:n]]
+        t2 = time.perf_counter()
+        assembled = [None] * len(graphs)
+        if assemble and graphs:
+            from ..assembly import assemble_many
+
+            assembled = assemble_many(
+                graphs, seed=seed, config=assembly, device=self.device, progress=progress, label=self.category
+            )
+        report = GenerationReport(
+            [self._shape(g, a, r) for g, a, r in zip(graphs, assembled, accepted)],
             done,
             len(accepted),
             dict(sorted(reasons.items())),
             rejected_traces,
             t1 - t0,
-            time.perf_counter() - t1,
+            t2 - t1,
+            time.perf_counter() - t2 if assemble and graphs else None,
         )
+        report.provenance = run_provenance(self, options, seed, assembly if assemble else None)
+        return report
 
-    def generate(
-        self, n: int = 8, seed: int = 0, sample: bool = False, symmetry: bool = True, duplicates: bool = True, **options
-    ) -> list[GeneratedShape]:
+    def generate(self, n: int = 8, seed: int = 0, options: GenerationOptions | None = None, **fields) -> list:
         """``n`` accepted generated shapes (fewer if ``max_attempts`` ran out); see ``run``."""
-        return self.run(n, seed, sample, symmetry, duplicates, **options).shapes
+        return self.run(n, seed, options, **fields).shapes
 
-    def _finish(self, results, seed: int, assemble: bool, assembly: AssemblyConfig) -> list[GeneratedShape]:
-        graphs = [self.sources.hydrate(r.graph, r.builder) for r in results]
-        assembled = [None] * len(graphs)
-        if assemble and graphs:
-            from ..assembly import assemble_many
-
-            assembled = assemble_many(graphs, seed=seed, config=assembly, device=self.device)
-        return [
-            GeneratedShape(
-                g.name, g, a, r.trace, list(r.builder.part_bank), list(r.builder.slot_bank), list(r.builder.slot_local)
-            )
-            for g, a, r in zip(graphs, assembled, results)
-        ]
+    @staticmethod
+    def _shape(graph, assembled, result) -> GeneratedShape:
+        b = result.builder
+        return GeneratedShape(
+            graph.name, graph, assembled, result.trace, list(b.part_bank), list(b.slot_bank), list(b.slot_local)
+        )
 
 
 # ------------------------------------------------------------------------------------ loading
@@ -245,8 +237,14 @@ def _category_of(path: Path, category: str | None) -> str:
             return guess
     raise SpsmError(
         f"cannot tell the category of checkpoint {path} from its name; pass category=... "
-        f"(one of {', '.join(CATEGORIES)})."
+        f"({', '.join(CATEGORIES)} or your data's own)."
     )
+
+
+def _is_category_name(name) -> bool:
+    from ..data.toy_io import CATEGORY_NAME
+
+    return isinstance(name, str) and CATEGORY_NAME.fullmatch(name) is not None and not Path(name).exists()
 
 
 def load_pretrained(category_or_path, category: str | None = None, data=None, device="auto") -> GenerationModel:
@@ -256,11 +254,12 @@ def load_pretrained(category_or_path, category: str | None = None, data=None, de
     the checkpoint loads onto it whatever device wrote it (``spsm.device``).
     ``data``: a folder in the toy_data format whose ``graphs/<category>.npz`` train split is the
     bank (default: the shipped toy data).  A category's checkpoint is found by
-    ``spsm.nn.checkpoint_path.checkpoint_path``; a missing checkpoint raises ``PretrainedMissing``.
+    ``spsm.nn.checkpoint_path.checkpoint_path`` (in ``checkpoints/`` of ``data``); a missing checkpoint
+    raises ``PretrainedMissing``.
     """
-    if str(category_or_path) in CATEGORIES:
+    if str(category_or_path) in CATEGORIES or _is_category_name(category_or_path):
         category = str(category_or_path)
-        path = checkpoint_path(category)
+        path = checkpoint_path(category, data=data)
     else:
         path = Path(category_or_path)
         if not path.exists():

@@ -102,8 +102,13 @@ def read_generated(path) -> SlotGraph:
     return graph_from_dict(d, str(path))
 
 
-def write_generated(shapes, out, category: str = "", gallery=None, gallery_title: str | None = None) -> dict:
+def write_generated(
+    shapes, out, category: str = "", gallery=None, gallery_title: str | None = None, provenance: dict | None = None
+) -> dict:
     """Write each shape's JSON and (if assembled) .glb, atomically; returns the paths.
+
+    ``provenance``: the run's record (``GenerationReport.provenance``: options, checkpoint, data),
+    stored in every shape's JSON under ``"run"``.
 
     ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature; when given, one
     ``gallery.png`` of the shapes is drawn too.  It is passed in (the command line passes it) so that
@@ -112,7 +117,10 @@ def write_generated(shapes, out, category: str = "", gallery=None, gallery_title
     out = Path(out)
     files = {"graphs": [], "meshes": [], "gallery": None}
     for s in shapes:
-        files["graphs"].append(str(write_json(graph_dict(s, category), out / f"{s.name}.json")))
+        record = graph_dict(s, category)
+        if provenance:
+            record["run"] = provenance
+        files["graphs"].append(str(write_json(record, out / f"{s.name}.json")))
         if s.assembled is not None:
             files["meshes"].append(str(s.assembled.export(out / f"{s.name}.glb")))
     if shapes and gallery is not None:

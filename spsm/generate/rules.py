@@ -13,6 +13,9 @@ calls them in this order at each step:
 
 Supp. C writes "one of the edge predicted by the **Where** module" in rule 2; edges are predicted by
 the how module (Sec. 5), so we read it as the how module's probabilities of the chosen edges.
+
+Each rule takes its threshold as an argument whose default is the paper's number, so that an ablation
+sets it through ``GenerationOptions`` (``spsm generate --nll-margin 30``) instead of patching a constant.
 """
 
 from __future__ import annotations
@@ -49,14 +52,14 @@ FEWER_SLOTS = "fewer-slots-than-targets"  # |V_target| > |C_target|
 WEAK_EDGE = "weak-edge"  # a chosen edge below the threshold
 
 
-def where_rejects(p_continue: float) -> bool:
+def where_rejects(p_continue: float, minimum: float = WHERE_CONTINUE_MIN) -> bool:
     """Rule 1 (supp. C): with no slot selected yet, p_continue < 0.5 rejects the partial graph."""
-    return p_continue < WHERE_CONTINUE_MIN
+    return p_continue < minimum
 
 
-def edge_threshold(num_targets: int, num_clique_slots: int) -> float:
+def edge_threshold(num_targets: int, num_clique_slots: int, offset: float = EDGE_THRESHOLD_OFFSET) -> float:
     """Rule 2 (supp. C): 1 / (max(|V_target| + 1, |C_target|) + 0.5)."""
-    return 1.0 / (max(num_targets + 1, num_clique_slots) + EDGE_THRESHOLD_OFFSET)
+    return 1.0 / (max(num_targets + 1, num_clique_slots) + offset)
 
 
 def too_few_slots(num_targets: int, num_clique_slots: int) -> bool:
@@ -64,19 +67,21 @@ def too_few_slots(num_targets: int, num_clique_slots: int) -> bool:
     return num_targets > num_clique_slots
 
 
-def candidate_rejection(num_targets: int, num_clique_slots: int, edge_probs) -> str | None:
+def candidate_rejection(
+    num_targets: int, num_clique_slots: int, edge_probs, offset: float = EDGE_THRESHOLD_OFFSET
+) -> str | None:
     """Rule 2 (supp. C): why a candidate is rejected, or None if it is kept."""
     if too_few_slots(num_targets, num_clique_slots):
         return FEWER_SLOTS
-    threshold = edge_threshold(num_targets, num_clique_slots)
+    threshold = edge_threshold(num_targets, num_clique_slots, offset)
     if any(float(p) < threshold for p in edge_probs):
         return WEAK_EDGE
     return None
 
 
-def nll_margin(symmetric: bool) -> float:
+def nll_margin(symmetric: bool, plain: float = NLL_MARGIN, with_symmetry: float = NLL_MARGIN_SYMMETRY) -> float:
     """Rule 3 (supp. C): 60, or 100 when the target slots are involved in symmetry."""
-    return NLL_MARGIN_SYMMETRY if symmetric else NLL_MARGIN
+    return with_symmetry if symmetric else plain
 
 
 def within_margin(nll: np.ndarray, margin: float) -> np.ndarray:
@@ -85,12 +90,14 @@ def within_margin(nll: np.ndarray, margin: float) -> np.ndarray:
     return nll <= nll.min() + margin
 
 
-def kept_by_symmetric_window(nll: np.ndarray, best: float, symmetric: np.ndarray) -> np.ndarray:
+def kept_by_symmetric_window(
+    nll: np.ndarray, best: float, symmetric: np.ndarray, plain: float = NLL_MARGIN
+) -> np.ndarray:
     """Rule 3 as the official code reads "100 for parts involved in symmetry" (``wide_window="symmetric"``):
     of a window of 100, only candidates that rank as ``symmetric`` stay beyond the plain margin of 60."""
-    return np.asarray(symmetric, bool) | (np.asarray(nll, float) <= best + NLL_MARGIN)
+    return np.asarray(symmetric, bool) | (np.asarray(nll, float) <= best + plain)
 
 
-def too_many_parts(num_parts: int) -> bool:
+def too_many_parts(num_parts: int, maximum: int = MAX_PARTS) -> bool:
     """Rule 4 (supp. C): more than 20 parts rejects the graph."""
-    return num_parts > MAX_PARTS
+    return num_parts > maximum

@@ -19,17 +19,25 @@ def generate_to_folder(
     gallery=None,
     progress: bool = True,
     device="auto",
+    score=None,
     **options,
 ) -> dict:
     """Generate ``n`` accepted shapes (``GenerationModel.run`` options), write them to ``<out>/<category>/``.
 
-    ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule), default the shipped checkpoints;
-    ``data``: the folder whose training graphs are the bank; ``gallery`` as ``write_generated`` takes it.
+    ``checkpoints``: a checkpoint file or a folder (``spsm.nn.checkpoint_path`` rule), default the shipped
+    checkpoints; ``data``: the folder whose training graphs are the bank; ``gallery`` as ``write_generated``
+    takes it.  ``score``: a scoring function of the report (``spsm.score_report``), passed in so that
+    generation never imports evaluation; its result is the summary's ``score``.
     Returns the run's summary with the folder, the gallery and the number of shapes.
     """
     source = category if checkpoints is None else checkpoint_path(category, checkpoints)
     model = load_pretrained(source, category=category, data=data, device=device)
     report = model.run(n, seed, progress=progress, **options)
     folder = Path(out) / category
-    files = write_generated(report.shapes, folder, category, gallery=gallery)
-    return {**report.summary(), "out": str(folder), "gallery": files["gallery"], "shapes": len(report.shapes)}
+    files = write_generated(report.shapes, folder, category, gallery=gallery, provenance=report.provenance)
+    summary = {**report.summary(), "out": str(folder), "gallery": files["gallery"]}
+    if score is not None and report.shapes:
+        row = score(report)
+        row.pop("run", None)
+        summary["score"] = row
+    return summary

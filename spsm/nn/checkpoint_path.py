@@ -9,21 +9,23 @@ from ..data.toy_io import check_category
 from .checkpoint import PretrainedMissing
 
 
-def checkpoint_path(category: str, folder=None) -> Path:
+def checkpoint_path(category: str, folder=None, data=None) -> Path:
     """The checkpoint of ``category`` in ``folder``: ``<category>/modules.pt`` (what ``spsm train`` writes
-    and the package ships) if it exists, else ``<category>.pt``.
+    and the package ships) if it exists, else ``<category>.pt``; ``folder`` may also be the file itself.
 
-    Without ``folder``: the ``checkpoints/`` folder of the data folder (``$SPSM_DATA``, else the
-    packaged data; ``spsm.data.locate``).  When neither file exists, ``PretrainedMissing`` names the
+    Without ``folder``: the ``checkpoints/`` folder of the data folder (``data``, else ``$SPSM_DATA``, else
+    the packaged data; ``spsm.data.locate``).  When neither file exists, ``PretrainedMissing`` names the
     places spsm looks.
     """
     check_category(category)
     if folder is None:
-        base, why = data_dir()
+        base, why = data_dir(data)
         base, why = (
             base / "checkpoints",
             f"checkpoints/ of {why}" if why.startswith("the ") else f"checkpoints/ of the data folder {why}",
         )
+    elif Path(folder).is_file():
+        return Path(folder)
     else:
         base, why = Path(folder), "given by --checkpoints / folder="
     for path in (base / category / "modules.pt", base / f"{category}.pt"):

@@ -19,7 +19,7 @@ from .._version import __version__
 from ..data.locate import data_path, find
 from ..data.npz import offsets, read_npz, write_npz
 from ..data.toy import SPLITS
-from ..data.toy_io import check_category, check_split, load_toy
+from ..data.toy_io import check_category, check_category_in, check_split, load_toy
 from ..errors import ShapeRejected
 from .extract import extract_slot_graph
 from .graph import SlotGraph
@@ -147,7 +147,6 @@ def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
 def toy_graphs(category: str, split: str, root=None) -> list[SlotGraph]:
     """The shipped slot graphs (without points) of one toy split."""
     check_split(split)
-    path = find(
-        Path("graphs") / f"{check_category(category)}.npz", root, "slot-graph file", "write it with `spsm graphs`"
-    )
+    check_category_in(check_category(category), root)
+    path = find(Path("graphs") / f"{category}.npz", root, "slot-graph file", "write it with `spsm graphs`")
     return load_graphs(path, split)

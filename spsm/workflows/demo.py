@@ -58,8 +58,13 @@ def demo_category(category: str, per_category: int, seed: int, out: Path, device
     """One category's part of the demo: generate, assemble, write, test.  Returns (counts, shapes, files, verdicts)."""
     model = load_pretrained(category, device=device)
     report = model.run(per_category, seed, progress=progress, **options)
-    files = write_generated(report.shapes, out / category, category)
-    found = {"attempts": report.attempts, "accepted": report.accepted, "rejected": dict(report.rejected)}
+    files = write_generated(report.shapes, out / category, category, provenance=report.provenance)
+    found = {
+        "attempts": report.attempts,
+        "accepted": report.accepted,
+        "rejected": dict(report.rejected),
+        "run": report.provenance,
+    }
     pairs = [(category, s) for s in report.shapes]
     return found, pairs, files["meshes"], shape_verdicts(pairs) if pairs else []
 
@@ -84,14 +89,13 @@ def run_demo(
     gallery,
     max_attempts: int | None = None,
     progress: bool = True,
-    consistent_edges: bool = False,
-    sibling_copies: bool = False,
     device="auto",
     workers: int | None = None,
+    **options,
 ) -> dict:
     """Generate, assemble, test, write and draw; returns the counts, the verdicts and the files.
 
-    ``consistent_edges``, ``sibling_copies``: not in the paper (``GenerationOptions``), as ``spsm generate``.
+    ``options``: ``GenerationOptions`` fields (``nll_margin=30``, ``sibling_copies=True``, ...), as ``spsm generate``.
     ``workers``: processes the categories run in (default ``demo_workers``: the CPU's cores); 1 runs them here.
 
     ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature (passed in, so that
@@ -114,8 +118,7 @@ def run_demo(
         out=out,
         device=device,
         max_attempts=max_attempts,
-        consistent_edges=consistent_edges,
-        sibling_copies=sibling_copies,
+        **options,
     )
     if workers == 1:
         runs = [one(c, progress=progress) for c in categories]

@@ -1,0 +1,67 @@
+"""What a generation run used, recorded beside what it made: the options, the checkpoint and the data.
+
+Every JSON that ``spsm generate``, ``evaluate`` and ``demo`` print, and every written shape's graph
+file, carries this record, so a figure can be traced to the exact rules (``GenerationOptions``, the
+paper's numbers unless set), the checkpoint file (path and SHA-256 of its bytes) and the data folder.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import asdict, fields, replace
+from pathlib import Path
+
+from .._version import __version__
+from ..data.locate import data_dir
+from ..errors import SpsmError
+from .loop import GenerationOptions
+
+
+def generation_options(options: GenerationOptions | None = None, **changes) -> GenerationOptions:
+    """``options`` (default: the paper's) with ``changes`` applied, refused in one sentence if unknown or bad."""
+    known = [f.name for f in fields(GenerationOptions)]
+    unknown = sorted(set(changes) - set(known))
+    if unknown:
+        raise SpsmError(f"unknown generation option {unknown[0]!r}; the options are {', '.join(known)}.")
+    if options is not None and not isinstance(options, GenerationOptions):
+        raise SpsmError(f"options must be a GenerationOptions, got {type(options).__name__}.")
+    try:
+        return replace(options or GenerationOptions(), **changes)
+    except ValueError as exc:
+        raise SpsmError(str(exc)) from None
+
+
+def file_sha256(path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def checkpoint_record(model) -> dict:
+    """The checkpoint a model was loaded from: path and content hash (computed once per model)."""
+    if model.checkpoint is None:
+        return {"path": None, "sha256": None}
+    if getattr(model, "_checkpoint_sha256", None) is None:
+        model._checkpoint_sha256 = file_sha256(model.checkpoint)
+    return {"path": str(Path(model.checkpoint).resolve()), "sha256": model._checkpoint_sha256}
+
+
+def data_record(data) -> dict:
+    """The data folder whose training graphs are the bank, and how it was chosen."""
+    folder, how = data_dir(data)
+    return {"folder": str(Path(folder).resolve()), "chosen_by": how}
+
+
+def run_provenance(model, options: GenerationOptions, seed: int, assembly) -> dict:
+    """The record of one run (see the module docstring)."""
+    return {
+        "category": model.category,
+        "seed": int(seed),
+        "options": asdict(options),
+        "assembly": None if assembly is None else asdict(assembly),
+        "checkpoint": checkpoint_record(model),
+        "data": data_record(model.data),
+        "spsm": __version__,
+    }
