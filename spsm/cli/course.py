@@ -1,12 +1,26 @@
-"""``spsm course [DIR]``: the notebooks out of the installed package, ready to open in JupyterLab."""
+"""``spsm course [DIR]``: the notebooks out of the installed package, ready to open in JupyterLab;
+``spsm course --html DIR``: the course as a static site to read in a browser without Python."""
 
 from __future__ import annotations
 
-from .common import common
+from .common import check_positive, common
 
 
 def cmd_course(args) -> dict:
-    """Copy the course into DIR; the output's ``open`` is the line that opens it, which ``--open`` runs."""
+    """Copy the course into DIR (or build the site into ``--html DIR``); ``--open`` then opens it."""
+    if args.html:
+        from ..course.site import build_site
+
+        check_positive(jobs=args.jobs)
+        names = [n for n in args.notebooks.split(",") if n.strip()] if args.notebooks else None
+        result = build_site(args.html, notebooks=names, force=args.force, jobs=args.jobs, progress=not args.quiet)
+        if args.open:
+            import webbrowser
+            from pathlib import Path
+
+            webbrowser.open(Path(result["open"]).resolve().as_uri())
+        return {k: (len(v) if isinstance(v, list) else v) for k, v in result.items()}
+
     from ..course.install import install_course
 
     result = install_course(args.dir, force=args.force)
@@ -21,11 +35,28 @@ def cmd_course(args) -> dict:
 def add_course(sub) -> None:
     from ..course.install import DEFAULT_DIR
 
-    sp = sub.add_parser("course", help="copy the course notebooks (with their outputs) into DIR to run in JupyterLab")
+    sp = sub.add_parser(
+        "course",
+        help="copy the course notebooks (with their outputs) into DIR to run in JupyterLab, "
+        "or build them as a static site (--html DIR)",
+    )
     sp.add_argument(
         "dir", nargs="?", default=str(DEFAULT_DIR), help=f"folder for the notebooks (default ./{DEFAULT_DIR})"
     )
-    sp.add_argument("--force", action="store_true", help="overwrite notebooks that differ from the packaged ones")
-    sp.add_argument("--open", action="store_true", help="start JupyterLab on the first notebook afterwards")
+    sp.add_argument(
+        "--html",
+        metavar="DIR",
+        help="execute the notebooks afresh and write the course as a static site in DIR (open DIR/index.html)",
+    )
+    sp.add_argument("--notebooks", metavar="LIST", help="with --html: only these notebooks, e.g. 01,07 (default: all)")
+    sp.add_argument("--jobs", type=int, default=None, help="with --html: kernels run side by side (default: 2)")
+    sp.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite notebooks that differ from the packaged ones (--html: replace DIR)",
+    )
+    sp.add_argument(
+        "--open", action="store_true", help="start JupyterLab on the first notebook afterwards (--html: the browser)"
+    )
     common(sp)
     sp.set_defaults(run=cmd_course)

@@ -1,12 +1,13 @@
 """The course around the notebooks: ``show_source`` (the package's own lines beside an equation), ``check``
 (build-it-yourself exercises, with ``case`` to rebuild a case and ``exercises`` to list them), ``train_live``
-(a module trained from scratch in a lesson) and ``install_course`` (the notebooks copied out of the installed
-package)."""
+(a module trained from scratch in a lesson), ``install_course`` (the notebooks copied out of the installed
+package) and ``build_site`` (the course as a static site to read without Python)."""
 
 from .exercises import EXERCISES, case, check, exercises
 from .install import install_course
 from .live_training import LIVE_STEPS, LiveRun, shipped_curves, train_live
 from .scaffolds import HowScaffold, WhatScaffold, WhereScaffold
+from .site import build_site
 from .source import show_source
 
 __all__ = [
@@ -16,6 +17,7 @@ __all__ = [
     "LiveRun",
     "WhatScaffold",
     "WhereScaffold",
+    "build_site",
     "case",
     "check",
     "exercises",

@@ -123,12 +123,17 @@ def box_fill(lo, hi, colour, opacity: float = 0.35):
 
 def make_renderer(objects, bounds, width: int = WIDTH, height: int = HEIGHT, background: str = "white"):
     """A Renderer showing ``objects`` around ``bounds`` (2, 3): ambient + camera-mounted light,
-    a perspective camera from the front-left, a little above (y up), and OrbitControls."""
+    a perspective camera from the front-left, a little above (y up), and OrbitControls.
+
+    The objects sit in a Group moved by minus the centre of ``bounds``, so the orbit turns about the scene's
+    origin: OrbitControls faces its camera towards the origin when the browser makes it, and ``lookAt`` is a
+    message only a live frontend carries out, so a view drawn from saved widget state without a kernel
+    (``spsm course --html``) shows the same first frame as JupyterLab."""
     bounds = np.asarray(bounds, float)
     centre = bounds.mean(0)
     radius = max(float(np.linalg.norm(bounds[1] - bounds[0])) / 2, 1e-3)
     direction = np.array([-0.75, 0.55, 1.2])
-    eye = centre + 2.9 * radius * direction / np.linalg.norm(direction)
+    eye = 2.9 * radius * direction / np.linalg.norm(direction)
     light = p3.DirectionalLight(color="white", intensity=0.55, position=(0.3, 1.0, 0.5))
     camera = p3.PerspectiveCamera(
         position=tuple(map(float, eye)),
@@ -139,9 +144,10 @@ def make_renderer(objects, bounds, width: int = WIDTH, height: int = HEIGHT, bac
         far=radius * 50,
         children=[light],
     )
-    scene = p3.Scene(children=[*objects, camera, p3.AmbientLight(color="white", intensity=0.6)], background=background)
-    controls = p3.OrbitControls(controlling=camera, target=tuple(map(float, centre)))
-    camera.lookAt(tuple(map(float, centre)))
+    content = p3.Group(children=list(objects), position=tuple(map(float, -centre)))
+    scene = p3.Scene(children=[content, camera, p3.AmbientLight(color="white", intensity=0.6)], background=background)
+    controls = p3.OrbitControls(controlling=camera, target=(0.0, 0.0, 0.0))
+    camera.lookAt((0.0, 0.0, 0.0))
     return p3.Renderer(camera=camera, scene=scene, controls=[controls], width=width, height=height, antialias=True)
 
 
