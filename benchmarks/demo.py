@@ -115,7 +115,7 @@ def main() -> None:
             solver: {
                 c: round(median_of(r, lambda c=c, a=a: _python(RATE.format(c=c, assembly=a))), 2) for c in CATEGORIES
             }
-            for solver, a in (("paper_adam", "None"), ("gauss_newton", "spsm.FAST_ASSEMBLY"))
+            for solver, a in (("paper_adam", "None"), ("gauss_newton", "spsm.FAST_ASSEMBLY.replace(restarts=0)"))
         },
         "repeats": r,
     }

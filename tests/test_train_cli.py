@@ -3,10 +3,16 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
+import pytest
 import torch
 
+from spsm.data.locate import packaged_data
+from spsm.errors import SpsmError
+from spsm.nn.checkpoint_path import checkpoint_path
 from spsm.nn.modules_io import load_modules
+from spsm.train.config import config_overrides
 
 
 def run(*argv):
@@ -41,6 +47,8 @@ def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
     assert evaluated.pop("how_decoys") == 0  # V_target alone highlighted
     assert evaluated == {
         **{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
+        "missing_modules": [],
+        "note": None,
         "checkpoint": trained["checkpoint"],
         "checkpoints": str(tmp_path),
     }
@@ -116,25 +124,63 @@ def test_update_replaces_one_module_and_keeps_the_others(tmp_path):
     }
 
 
-def test_update_without_a_checkpoint_says_so(tmp_path):
+def test_update_into_a_new_folder_keeps_the_shipped_modules_beside_the_new_one(tmp_path):
+    trained = run(
+        "train",
+        *("--category", "lamp", "--module", "where", "--update", "--out", str(tmp_path)),
+        *("--epochs", "1", "--steps", "2", "--val-steps", "4", "--eval-steps", "6"),
+    )
+    shipped = torch.load(checkpoint_path("lamp"), weights_only=True)["states"]
+    merged = torch.load(trained["checkpoint"], weights_only=True)["states"]
+    assert trained["kept_modules_from"] == str(tmp_path / "lamp" / "modules.pt")
+    for name in ("what", "how"):  # the shipped modules, bit for bit
+        assert all(torch.equal(merged[name][k], shipped[name][k]) for k in shipped[name])
+    assert any(not torch.equal(merged["where"][k], shipped["where"][k]) for k in shipped["where"])
+
+
+def test_update_of_own_data_without_a_checkpoint_says_so(tmp_path):
     out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "spsm",
-            "train",
-            "--category",
-            "lamp",
-            "--module",
-            "where",
-            "--update",
-            "--out",
-            str(tmp_path),
-        ],
+        [sys.executable, "-m", "spsm", "train", "--category", "lamp", "--module", "where", "--update"]
+        + ["--out", str(tmp_path), "--data", str(packaged_data())],
         capture_output=True,
         text=True,
     )
     assert out.returncode != 0 and "Traceback" not in out.stderr and "modules.pt" in out.stderr
+
+
+def test_set_takes_any_train_config_field_and_refuses_others():
+    assert config_overrides(["semi_hard=one", "batch_size=8", "what_in_batch=true", "lr=0.002"]) == {
+        "semi_hard": "one",
+        "batch_size": 8,
+        "what_in_batch": True,
+        "lr": 0.002,
+    }
+    with pytest.raises(
+        SpsmError, match=r"--set 'batchsize=8': expected FIELD=VALUE with a TrainConfig field: batch_size"
+    ):
+        config_overrides(["batchsize=8"])
+    with pytest.raises(SpsmError, match="batch_size takes a int, got 'eight'"):
+        config_overrides(["batch_size=eight"])
+    with pytest.raises(SpsmError, match="keep must be 'best' or 'last'"):
+        config_overrides(["keep=first"])
+
+
+def test_set_reaches_the_stored_recipe_and_epochs_print_a_line(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "spsm", "train", "--category", "lamp", "--module", "what", "--set", "semi_hard=one"]
+        + ["--epochs", "2", "--steps", "2", "--val-steps", "4", "--eval-steps", "6", "--out", str(tmp_path), "--json"],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    trained = json.loads(out.stdout.strip().splitlines()[-1])
+    assert "what epoch 1/2: validation avg_rank" in out.stdout + out.stderr
+    assert "what epoch 2/2: validation avg_rank" in out.stdout + out.stderr
+    recipe = torch.load(trained["checkpoint"], weights_only=True)["extra"]["recipe"]
+    assert recipe["what"]["config"]["semi_hard"] == "one"
+    assert Path(trained["curves"]).name == "curves_what.png"  # named for the module trained
+    evaluated = run("eval-modules", "--category", "lamp", "--checkpoints", str(tmp_path), "--eval-steps", "6")
+    assert evaluated["missing_modules"] == ["where", "how"] and "holds no where, how module" in evaluated["note"]
 
 
 def test_resume_continues_from_the_checkpoint_and_never_comes_back_worse(tmp_path):

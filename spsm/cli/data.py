@@ -22,7 +22,7 @@ def cmd_data(args) -> dict:
         shapes = load_toy(category, args.split, root=args.data)[: args.limit]
         return score_extraction(shapes, config, progress=not args.quiet, desc=f"{category}/{args.split}").summary()
 
-    return per_category(args.category, run)
+    return per_category(args.category, run, data=args.data)
 
 
 def cmd_toy_data(args) -> dict:
@@ -43,7 +43,7 @@ def cmd_graphs(args) -> dict:
 
     return {
         c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
-        for c in categories(args.category)
+        for c in categories(args.category, args.data)
     }
 
 
@@ -52,12 +52,41 @@ def cmd_partnet(args) -> dict:
     from ..config import ExtractionConfig
     from ..slots.partnet import convert_partnet
 
+    if args.example is not None:
+        return write_partnet_example(args.example)
+    given = (("--root", args.root), ("--category", args.category), ("--out", args.out))
+    missing = [flag for flag, value in given if not value]
+    if missing:
+        raise SpsmError(f"spsm partnet needs {', '.join(missing)} (or --example DIR to write a small PartNet).")
     if args.limit is not None and args.limit <= 0:
         raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
     config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
     return convert_partnet(
-        args.root, args.category, args.out, splits=args.splits, config=config, limit=args.limit, progress=not args.quiet
+        args.root,
+        args.category,
+        args.out,
+        splits=args.splits,
+        config=config,
+        limit=args.limit,
+        progress=not args.quiet,
+        name=args.name,
     )
+
+
+def write_partnet_example(folder) -> dict:
+    """``spsm partnet --example DIR``: the small PartNet of ``spsm.data.partnet_example``, refused over files."""
+    from pathlib import Path
+
+    from ..data.partnet_example import write_example
+
+    folder = Path(folder)
+    if folder.exists() and any(folder.iterdir()):
+        raise SpsmError(f"--example {folder}: the folder is not empty; name a new one.")
+    counts = write_example(folder)
+    counts["next"] = (
+        f"spsm partnet --root {folder} --splits {counts['splits']} --category Chair --name bench --out DATA"
+    )
+    return counts
 
 
 def add_data(sub) -> None:
@@ -91,10 +120,21 @@ def add_graphs_and_toy_data(sub) -> None:
 def add_partnet(sub) -> None:
     sp = sub.add_parser("partnet", help="convert PartNet shape folders to the toy_data format (supp. A filters)")
     sp.add_argument(
-        "--root", required=True, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)"
+        "--root", default=None, help="folder of PartNet shape folders (<anno_id>/result_after_merging.json)"
     )
-    sp.add_argument("--category", required=True, help="Chair, Table, StorageFurniture or Lamp")
-    sp.add_argument("--out", required=True, help="folder to write <category>.npz to (then --data DIR reads it)")
+    sp.add_argument("--category", default=None, help="Chair, Table, StorageFurniture or Lamp (PartNet's hierarchy)")
+    sp.add_argument(
+        "--name",
+        default=None,
+        help="the category's name in spsm (default chair, table, storage or lamp; e.g. bench for your own)",
+    )
+    sp.add_argument("--out", default=None, help="folder to write <name>.npz to (then --data DIR reads it)")
+    sp.add_argument(
+        "--example",
+        default=None,
+        metavar="DIR",
+        help="write a small PartNet (chairs of many proportions, broken folders, split lists) into DIR and stop",
+    )
     sp.add_argument(
         "--splits",
         default=None,

@@ -109,6 +109,7 @@ def cmd_evaluate(args) -> dict:
     if args.n <= 1:
         raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
     method_options(args.method)  # an unknown method fails before anything loads
+    check_positive(max_attempts=args.max_attempts)
     options = _options(args)
 
     def run(category):
@@ -124,6 +125,7 @@ def cmd_evaluate(args) -> dict:
             fool=not args.no_fool,
             progress=not args.quiet,
             options=options,
+            max_attempts=args.max_attempts,
         )
         return rounded(row, 2)
 
@@ -202,6 +204,7 @@ def add_generate_and_evaluate(sub) -> None:
         "and consistent-edges; generation options set on top",
     )
     sp.add_argument("--no-fool", action="store_true", help="skip training the real-vs-generated PointNet (fool = null)")
+    sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
     add_generation_options(sp)
     _add_run_source(sp)
     add_device(sp)

@@ -13,7 +13,7 @@ def cmd_train(args) -> dict:
 
     matplotlib.use("Agg")
     from ..device import resolve_device
-    from ..train.config import SCHEDULES, TrainConfig
+    from ..train.config import SCHEDULES, TrainConfig, config_overrides
     from ..train.workflow import module_names, train_category
     from ..viz.still import plot_training_curves
 
@@ -34,12 +34,13 @@ def cmd_train(args) -> dict:
         )
         if v is not None
     }
+    overrides.update(config_overrides(args.set))
     if args.recipe is not None:
         return train_with_recipe(args, overrides)
     if args.schedule == "class" and overrides:
         raise SpsmError(
             "--schedule class sets epochs, steps, validation and rates per module; drop "
-            + ", ".join("--" + k.replace("steps_per_epoch", "steps").replace("_", "-") for k in overrides)
+            + ", ".join(_flag(k, args) for k in overrides)
             + "."
         )
     tc = None if args.schedule == "class" else TrainConfig(seed=args.seed, **overrides)
@@ -62,7 +63,15 @@ def cmd_train(args) -> dict:
             workers=workers,
             seed=args.seed,
         ),
+        data=args.data,
     )
+
+
+def _flag(field: str, args) -> str:
+    """How the command line set a TrainConfig field: ``--set FIELD`` or its own flag (``--steps``)."""
+    if field in {pair.partition("=")[0] for pair in args.set or ()}:
+        return "--set " + field
+    return "--" + field.replace("steps_per_epoch", "steps").replace("_", "-")
 
 
 def train_with_recipe(args, overrides: dict) -> dict:
@@ -81,7 +90,7 @@ def train_with_recipe(args, overrides: dict) -> dict:
             ("--update", args.update),
             ("--resume", args.resume),
             ("--seed", args.seed != 0),
-            *(("--" + k.replace("steps_per_epoch", "steps").replace("_", "-"), True) for k in overrides),
+            *((_flag(k, args), True) for k in overrides),
         )
         if given
     ]
@@ -102,6 +111,7 @@ def train_with_recipe(args, overrides: dict) -> dict:
             workers=args.workers or 2,
             progress=not args.quiet,
         ),
+        data=args.data,
     )
 
 
@@ -123,6 +133,7 @@ def cmd_eval_modules(args) -> dict:
             device=args.device,
             how_decoys=args.how_decoys,
         ),
+        data=args.data,
     )
 
 
@@ -165,7 +176,8 @@ def add_modules(sub) -> None:
     sp.add_argument(
         "--update",
         action="store_true",
-        help="replace only --module in the existing <out>/<category>/modules.pt, keep its other modules",
+        help="replace only --module in <out>/<category>/modules.pt and keep its other modules; a new --out "
+        "starts from a copy of the shipped checkpoint (one retrained module beside the shipped others)",
     )
     sp.add_argument(
         "--resume",
@@ -174,6 +186,14 @@ def add_modules(sub) -> None:
         "use another --seed for fresh teacher-forcing steps)",
     )
     sp.add_argument("--lr", type=float, default=None, help=f"Adam's rate (default {defaults.lr})")
+    sp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="any TrainConfig field, e.g. --set semi_hard=one --set batch_size=64 (repeatable; "
+        "spsm.train.config.TrainConfig lists them with their sources)",
+    )
     sp.add_argument("--data", default=None, help="folder with graphs/<category>.npz (default: the shipped toy_data)")
     add_device(sp)
     common(sp)

@@ -70,6 +70,7 @@ def evaluate_method(
     progress: bool = False,
     balance: str = REALISM_BALANCE,
     options: dict | None = None,
+    max_attempts: int | None = None,
 ) -> dict:
     """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
 
@@ -84,7 +85,7 @@ def evaluate_method(
     fields = {**method_options(method), **(options or {})}
     model = load_pretrained(category) if model is None else model
     t0 = time.perf_counter()
-    report = model.run(n, seed, progress=progress, **fields)
+    report = model.run(n, seed, progress=progress, max_attempts=max_attempts, **fields)
     generate_s = time.perf_counter() - t0
     if not report.shapes:
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")

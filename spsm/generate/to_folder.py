@@ -40,4 +40,7 @@ def generate_to_folder(
         row = score(report)
         row.pop("run", None)
         summary["score"] = row
+    elif score is not None:
+        summary["score"] = None
+        summary["note"] = f"no attempt of {report.attempts} was accepted: nothing to score (see rejected)."
     return summary

@@ -15,10 +15,10 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from ..config import ExtractionConfig
-from ..data.partnet import load_partnet_shape, partnet_category, read_split_lists
+from ..data.partnet import HIERARCHY_FILE, load_partnet_shape, partnet_category, read_split_lists
 from ..data.shape import Shape
 from ..data.toy import SPLITS
-from ..data.toy_io import MESH, _record_arrays, write_category
+from ..data.toy_io import MESH, _record_arrays, check_category, write_category
 from ..errors import PartNetError, ShapeRejected, SpsmError
 from .extract import extract_slot_graph
 
@@ -57,24 +57,31 @@ def convert_partnet(
     config: ExtractionConfig | None = None,
     limit: int | None = None,
     progress: bool = True,
+    name: str | None = None,
 ) -> dict:
-    """Convert the PartNet shapes of one category under ``root`` to ``out/<category>.npz``.
+    """Convert the PartNet shapes of one category under ``root`` to ``out/<name>.npz``.
 
     ``splits`` is a folder of PartNet split lists (``Chair.train.json`` ...); without it every
-    shape of the category goes to train.  Returns the counts: shapes per split, rejections by
-    reason (supp. A filters and unreadable folders) and skipped folders (other categories).
+    shape of the category goes to train.  ``name``: the category's name in spsm (default chair,
+    table, storage or lamp; ``bench`` for benches modelled with PartNet's chair hierarchy).
+    Returns the counts: every folder under ``root`` is kept (shapes per split), rejected (by reason:
+    supp. A filters and unreadable folders), skipped (another category) or in no split list.
     """
     pn, ours, _ = partnet_category(category)
+    ours = check_category(name) if name is not None else ours
     root, out = Path(root), Path(out)
     config = config or ExtractionConfig()
     if not root.is_dir():
         raise PartNetError("missing-folder", f"PartNet folder {root} does not exist or is not a folder.")
     _check_writable(out)
     listed = read_split_lists(splits, pn) if splits is not None else None
+    folders = sorted((p.name for p in root.iterdir() if p.is_dir()), key=lambda n: (len(n), n))
+    unlisted = []
     if listed is not None:
         jobs = list(listed.items())
+        # folders no split list names (not converted) are accounted for, by name
+        unlisted = [f for f in folders if f not in listed and (root / f / HIERARCHY_FILE).exists()]
     else:
-        folders = sorted((p.name for p in root.iterdir() if p.is_dir()), key=lambda n: (len(n), n))
         jobs = [(a, "train") for a in folders]
     jobs = jobs[:limit]
     records, split_of, names, parents = [], [], [], {}
@@ -99,6 +106,8 @@ def convert_partnet(
         "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
         "rejected": dict(sorted(rejected.items())),
         "skipped": dict(sorted(skipped.items())),
+        "not_in_any_split": unlisted,
+        "folders_read": len(jobs),
         "inconsistent_parts_kept": inconsistent_kept,
     }
     if not records:

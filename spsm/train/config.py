@@ -5,7 +5,7 @@ Paper numbers: Adam, batch 32, 32 negatives per step.  The rest is ours, for CPU
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 
 @dataclass(frozen=True)
@@ -46,6 +46,35 @@ class TrainConfig:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+def config_overrides(pairs, base: TrainConfig | None = None) -> dict:
+    """``key=value`` strings (``spsm train --set``) as TrainConfig fields, each value read with the type of
+    the field's default; an unknown key or a value of the wrong kind is refused in one sentence."""
+    from ..errors import SpsmError
+
+    base = base or TrainConfig()
+    known = list(asdict(base))
+    out = {}
+    for pair in pairs or ():
+        key, sep, value = pair.partition("=")
+        if not sep or key not in known:
+            raise SpsmError(f"--set {pair!r}: expected FIELD=VALUE with a TrainConfig field: {', '.join(known)}.")
+        kind = type(getattr(base, key))
+        try:
+            if kind is bool:
+                if value.lower() not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError(value)
+                out[key] = value.lower() in ("true", "1", "yes")
+            else:
+                out[key] = kind(value)
+        except ValueError:
+            raise SpsmError(f"--set {pair!r}: {key} takes a {kind.__name__}, got {value!r}.") from None
+    try:
+        replace(base, **out)  # the config's own checks (negatives_from, keep, ...)
+    except ValueError as exc:
+        raise SpsmError(f"--set: {exc}") from None
+    return out
 
 
 SCHEDULES = ("default", "class")

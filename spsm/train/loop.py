@@ -105,8 +105,11 @@ def train_module(
     start_from: torch.nn.Module | None = None,
     on_validation=None,
     module_class: type | None = None,
+    report=None,
 ):
     """(trained module with its best epoch's weights, History).
+
+    ``report(line)``: called with one line per validated epoch (epoch, validation metric, best so far).
 
     ``module_class``: train this class instead of the package's (same constructor; ``build_module``), e.g.
     a student's module in a lesson.
@@ -118,7 +121,7 @@ def train_module(
     """
     with deterministic_algorithms():
         return _train_module(
-            name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class
+            name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class, report
         )
 
 
@@ -141,7 +144,9 @@ def deterministic_algorithms():
         torch.use_deterministic_algorithms(before, warn_only=warn_only)
 
 
-def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class):
+def _train_module(
+    name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class, report=None
+):
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc, module_class).to(device)
@@ -185,6 +190,11 @@ def _train_module(name, train_graphs, val_graphs, mc, tc, progress, device, star
         hist.val_epochs.append(epoch)
         if score > best:
             best, best_state, hist.best_epoch = score, copy.deepcopy(module.state_dict()), epoch
+        if report is not None:
+            report(
+                f"{name} epoch {epoch + 1}/{tc.epochs}: validation {METRIC[name]} {score:.1f} "
+                f"(best {best:.1f}, epoch {hist.best_epoch + 1}), training loss {hist.losses[-1]:.3f}"
+            )
     bar.close()
     if tc.keep == "last":
         best_state, hist.best_epoch = copy.deepcopy(module.state_dict()), tc.epochs - 1

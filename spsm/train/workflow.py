@@ -9,20 +9,23 @@ and the loss curves.  ``evaluate_checkpoint`` scores a checkpoint on the same st
 from __future__ import annotations
 
 import multiprocessing
+import shutil
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import torch
+from tqdm.auto import tqdm
 
+from ..data.toy import SPLITS
 from ..device import resolve_device
 from ..errors import SpsmError, UnknownNameError
 from ..metrics.edge_symmetry import symmetric_edge_scores
 from ..metrics.modules import predicted_edges
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS, test_steps
 from ..nn.build import MODULES, build_module
-from ..nn.checkpoint import CheckpointError, load_checkpoint, round_to_stored
+from ..nn.checkpoint import CheckpointError, PretrainedMissing, load_checkpoint, round_to_stored
 from ..nn.checkpoint_path import checkpoint_path
 from ..nn.config import ModelConfig
 from ..nn.modules_io import load_modules, save_modules
@@ -48,9 +51,39 @@ def module_names(module: str) -> list[str]:
     return [module]
 
 
+def check_splits(category: str, data=None) -> None:
+    """Every split must hold a slot graph of two or more parts (a teacher-forcing step needs one), or training
+    is refused in one sentence before it starts."""
+    counts = {s: sum(g.num_parts >= 2 for g in toy_graphs(category, s, root=data)) for s in SPLITS}
+    empty = [s for s, k in counts.items() if k == 0]
+    if empty:
+        held = ", ".join(f"{s} {k}" for s, k in counts.items())
+        raise SpsmError(
+            f"{category}: the {' and '.join(empty)} split{'s' if len(empty) > 1 else ''} of the data hold no slot "
+            f"graph of two or more parts (graphs per split: {held}); training needs one in every split "
+            "(convert more shapes, or move some into it)."
+        )
+
+
+def merge_base(category: str, target: Path, own: bool) -> Path:
+    """The checkpoint ``--update`` / ``--resume`` merges into: ``target`` if it exists; for ``--update`` of
+    the shipped data into a new folder, a copy of the category's shipped checkpoint (its other modules are
+    kept: one retrained module beside the shipped others).  ``own``: --resume, or the user's own data."""
+    if target.exists() or own:
+        return target
+    try:
+        shipped = checkpoint_path(category)
+    except PretrainedMissing:
+        return target  # load_modules names the missing file
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(shipped, target)
+    return target
+
+
 def curves_name(names: list[str], merged: bool, resume: bool) -> str:
-    """``curves_all_modules.png`` for a full run; a merging run names its modules, so the earlier curves stay."""
-    if not merged:
+    """``curves_all_modules.png`` for a run of all three; any other run names its modules (a merging run so
+    that the earlier curves stay)."""
+    if not merged and sorted(names) == ["how", "what", "where"]:
         return "curves_all_modules.png"
     return "curves_" + "_".join(names) + ("_resumed" if resume else "") + ".png"
 
@@ -176,12 +209,14 @@ def train_category(
         raise SpsmError(f"schedule {schedule!r} sets every module's training; do not pass a TrainConfig too.")
     configs = module_configs(names, tc, schedule, seed)
     device = str(resolve_device(device))
+    check_splits(category, data)  # before any training: one sentence, not a crash after it
     folder = Path(out) / category
-    kept, kept_recipe = {}, {}
+    kept, kept_recipe, kept_from = {}, {}, None
     if update or resume:
         # read the checkpoint before any training: a run that cannot merge fails at once
-        kept, old_mc, _ = load_modules(folder / "modules.pt", device=device)
-        kept_recipe = load_checkpoint(folder / "modules.pt").get("extra", {}).get("recipe", {})
+        kept_from = merge_base(category, folder / "modules.pt", resume or data is not None)
+        kept, old_mc, _ = load_modules(kept_from, device=device)
+        kept_recipe = load_checkpoint(kept_from).get("extra", {}).get("recipe", {})
         if old_mc != mc:
             raise CheckpointError(
                 f"checkpoint {folder / 'modules.pt'} has another model configuration; "
@@ -204,18 +239,33 @@ def train_category(
             for name in names:
                 start = kept[name] if resume else None
                 modules[name], histories[name] = train_module(
-                    name, train, val, mc, configs[name], progress=progress, device=device, start_from=start
+                    name,
+                    train,
+                    val,
+                    mc,
+                    configs[name],
+                    progress=progress,
+                    device=device,
+                    start_from=start,
+                    report=tqdm.write if progress else None,
                 )
         finally:
             torch.set_num_threads(previous)
     train_wall = time.perf_counter() - start_wall
     for name in names:
         round_to_stored(modules[name])  # the metrics below then describe the fp16 file
-    test = toy_graphs(category, "test", root=data)
-    # the protocol's test steps whatever seed trained: the stored metrics are comparable across checkpoints,
-    # also for one continued with --resume --seed 1
-    metrics = module_metrics(modules, test, eval_steps)
     recipe = {**kept_recipe, **recipe_of(schedule, configs, histories, resume, workers, threads)}
+    try:
+        test = toy_graphs(category, "test", root=data)
+        # the protocol's test steps whatever seed trained: the stored metrics are comparable across checkpoints,
+        # also for one continued with --resume --seed 1
+        metrics = module_metrics(modules, test, eval_steps)
+    except Exception as exc:  # the training is not lost: the modules are written first
+        path = save_modules(folder / "modules.pt", modules, mc, {}, recipe=recipe)
+        raise SpsmError(
+            f"the modules trained, but scoring them on the test split failed ({type(exc).__name__}: {exc}); "
+            f"they are saved without metrics in {path}."
+        ) from exc
     path = save_modules(folder / "modules.pt", modules, mc, metrics, recipe=recipe)
     curves = folder / curves_name(names, update or resume, resume) if plot_curves is not None else None
     if curves is not None:
@@ -238,6 +288,7 @@ def train_category(
         "device": device,
         "workers": workers,
         "checkpoint": str(path),
+        "kept_modules_from": None if kept_from is None else str(kept_from),
         "curves": None if curves is None else str(curves),
     }
 
@@ -356,8 +407,14 @@ def evaluate_checkpoint(
         metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
         metrics["edge_ceiling"] = scores["exact_ceiling"]
     recipe = load_checkpoint(path).get("extra", {}).get("recipe") or recipe_of_file(category, path)
+    missing = [n for n in ("where", "what", "how") if n not in modules]
     return {
         **metrics,
+        # a file written by `spsm train --module what` holds that module alone: say so, not only by absence
+        "missing_modules": missing,
+        "note": None
+        if not missing
+        else f"{path} holds no {', '.join(missing)} module; merge one in with `spsm train --update`.",
         "checkpoint": str(path),
         "checkpoints": "shipped" if checkpoints is None else str(checkpoints),
         "recipe": recipe,
