@@ -168,7 +168,8 @@ def test_every_link_opens_a_page_of_the_site(built):
             target = parts.path or name
             if target not in ids:
                 broken.append(f"{name}: {a['href']} (no such page)")
-            elif parts.fragment and unquote(parts.fragment) not in ids[target]:
+            elif parts.fragment and not {parts.fragment, unquote(parts.fragment)} & ids[target]:
+                # a browser looks the fragment up as written, then percent-decoded (nbconvert writes ids encoded)
                 broken.append(f"{name}: {a['href']} (no such place on {target})")
     assert not broken, broken[:10]
     index = _soup(folder / "index.html")
@@ -206,10 +207,11 @@ def test_each_page_loads_offline_without_errors_and_its_3d_views_turn(built, bro
                 page.mouse.move(x, y)
                 page.mouse.down()
                 for step in range(1, 11):
-                    page.mouse.move(x + 18 * step, y + 4 * step)
+                    page.mouse.move(x + 8 * step, y + 2 * step)
                 page.mouse.up()
-                after = _poll(lambda c=canvas, b=before: (lambda png: png if png and png != b else None)(_drawn(c)))
+                after = _poll(lambda c=canvas, b=before: (lambda png: png if png != b else None)(c.screenshot()))
                 assert after, f"{name}: 3D view {i} looks the same after a drag across it"
+                assert _colours(after)[0] >= 16, f"{name}: 3D view {i} is blank after a drag across it"
                 if shots:
                     shots.mkdir(parents=True, exist_ok=True)
                     (shots / f"{Path(name).stem}-view{i}.png").write_bytes(after)

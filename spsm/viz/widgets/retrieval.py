@@ -33,13 +33,12 @@ def _columns(step, candidates, meshes) -> list[tuple]:
 
 
 def _face_the_row(renderer, allb, width: int, height: int) -> None:
-    """Look at the row from the front, a little above, far enough to see all of it."""
-    centre = allb.mean(0)
+    """Look at the row from the front, a little above, far enough to see all of it (``make_renderer`` has put the
+    row's centre at the scene's origin, which the orbit turns about)."""
     span = float(allb[1, 0] - allb[0, 0])
     dist = 0.55 * span / (width / height * np.tan(np.radians(renderer.camera.fov) / 2))
-    renderer.camera.position = tuple(map(float, centre + dist * np.array([0.0, 0.3, 1.0])))
-    renderer.camera.lookAt(tuple(map(float, centre)))
-    renderer.controls[0].target = tuple(map(float, centre))
+    renderer.camera.position = tuple(map(float, dist * np.array([0.0, 0.3, 1.0])))
+    renderer.camera.lookAt((0.0, 0.0, 0.0))
 
 
 def show_retrieval(step, candidates, width: int = 900, height: int = 260) -> RetrievalView:
