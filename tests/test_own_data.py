@@ -61,7 +61,7 @@ def test_an_empty_split_is_one_sentence_before_training(example, tmp_path):
         "train", "--category", "bench", "--data", str(tmp_path / "data"), "--out", str(tmp_path / "c"), *TRAIN, ok=False
     )
     assert out.returncode == 2 and "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1
-    assert "the test split of the data hold no slot graph of two or more parts" in out.stderr
+    assert "the test split of the data holds no slot graph of two or more parts" in out.stderr
     assert not (tmp_path / "c").exists()  # refused before anything was trained or written
 
 

@@ -59,8 +59,9 @@ def check_splits(category: str, data=None) -> None:
     if empty:
         held = ", ".join(f"{s} {k}" for s, k in counts.items())
         raise SpsmError(
-            f"{category}: the {' and '.join(empty)} split{'s' if len(empty) > 1 else ''} of the data hold no slot "
-            f"graph of two or more parts (graphs per split: {held}); training needs one in every split "
+            f"{category}: the {' and '.join(empty)} split{'s' if len(empty) > 1 else ''} of the data "
+            f"{'hold' if len(empty) > 1 else 'holds'} no slot graph of two or more parts (graphs per split: {held}); "
+            "training needs one in every split "
             "(convert more shapes, or move some into it)."
         )
 
