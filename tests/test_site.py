@@ -199,3 +199,18 @@ def test_the_page_template_loads_nothing_from_the_web():
     assert "http" not in template
     for block in ("html_head_js_mathjax", "html_head_js_mermaidjs", "html_head_js_requirejs", "notebook_css"):
         assert f"block {block}" in template
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--notebooks", "42"], "no course notebook '42'"),
+        (["--jobs", "0"], "--jobs must be a positive number"),
+    ],
+)
+def test_the_command_line_answers_bad_input_with_one_sentence(tmp_path, capsys, args, message):
+    from spsm.cli import main
+
+    assert main(["course", "--html", str(tmp_path / "site"), *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and not (tmp_path / "site").exists()

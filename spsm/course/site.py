@@ -98,8 +98,11 @@ def build_site(folder, notebooks=None, force: bool = False, jobs: int | None = N
     glossary = next(f for f in files if f.name == "glossary.md")
     _check_target(folder, force)
     jobs = jobs or min(2, os.cpu_count() or 1)
-    folder.absolute().parent.mkdir(parents=True, exist_ok=True)
-    build = Path(tempfile.mkdtemp(prefix=f".{folder.name}.build.", dir=folder.absolute().parent))
+    try:
+        folder.absolute().parent.mkdir(parents=True, exist_ok=True)
+        build = Path(tempfile.mkdtemp(prefix=f".{folder.name}.build.", dir=folder.absolute().parent))
+    except OSError as exc:
+        raise SpsmError(f"cannot write the course site beside {folder}: {exc.strerror or exc}.") from None
     try:
         with tempfile.TemporaryDirectory(prefix="spsm-site-run.") as scratch:
             for f in files:  # the whole course, so a notebook finds whatever its neighbours would

@@ -56,6 +56,11 @@ def title(nb, stem: str) -> str:
     return stem
 
 
+def _count(n: int) -> str:
+    words = ["no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+    return f"{words[n] if n < len(words) else n} notebook{'' if n == 1 else 's'}"
+
+
 def _cell(value: str) -> str:
     return value.replace("|", "\\|").replace("\n", " ")
 
@@ -65,17 +70,19 @@ def index_notebook(entries: list[tuple[str, str]], table: dict[str, dict[str, st
     import nbformat
 
     have = [c for c in COLUMNS if any(c in row for row in table.values())]
-    head = "| notebook | " + " | ".join(have) + " |" if have else "| notebook |"
-    rule = "| --- |" + " --- |" * len(have)
+    head = "| " + " | ".join(["notebook", *have]) + " |"
+    rule = "|" + " --- |" * (1 + len(have))
     rows = [
-        f"| [{_cell(name)}]({stem}.html) | " + " | ".join(_cell(table.get(stem, {}).get(c, "–")) for c in have) + " |"
+        "| "
+        + " | ".join([f"[{_cell(name)}]({stem}.html)", *(_cell(table.get(stem, {}).get(c, "–")) for c in have)])
+        + " |"
         for stem, name in entries
     ]
     minutes = "*min*: the minutes a fresh kernel takes to run the notebook on a 2-core CPU." if "min" in have else ""
     text = (
         f"""# spsm — the course
 
-*The Shape Part Slot Machine* (Wang et al., ECCV 2022) as ten notebooks to read in a browser, without
+*The Shape Part Slot Machine* (Wang et al., ECCV 2022) as {_count(len(entries))} to read in a browser, without
 Python: each page is a notebook as it ran when this site was built (spsm {__version__}, {built}), with
 its outputs. The 3D views are live: drag to turn them, scroll to zoom. Symbols and terms are in the
 [glossary](glossary.html). To run and change the code, install spsm and open the notebooks in
