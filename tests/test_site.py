@@ -214,3 +214,13 @@ def test_the_command_line_answers_bad_input_with_one_sentence(tmp_path, capsys, 
     assert main(["course", "--html", str(tmp_path / "site"), *args]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and not (tmp_path / "site").exists()
+
+
+def test_the_wheel_carries_every_site_file():
+    import tomllib
+    from fnmatch import fnmatch
+
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["spsm.course"]
+    for path in FILES.iterdir():
+        name = path.relative_to(FILES.parent).as_posix()
+        assert any(fnmatch(name, g) for g in globs), f"pyproject.toml's package-data leaves out spsm/course/{name}"
