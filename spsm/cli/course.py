@@ -53,7 +53,7 @@ def add_course(sub) -> None:
     sp.add_argument(
         "--force",
         action="store_true",
-        help="overwrite notebooks that differ from the packaged ones (--html: replace DIR)",
+        help="overwrite notebooks that differ from the packaged ones (--html: replace a DIR that holds no site)",
     )
     sp.add_argument(
         "--open", action="store_true", help="start JupyterLab on the first notebook afterwards (--html: the browser)"
