@@ -22,7 +22,7 @@ from tqdm.auto import tqdm
 from ..assembly.optimize import one_thread  # module queries are small tensors: one thread is faster
 from ..config import AssemblyConfig
 from ..data.toy import CATEGORIES
-from ..data.toy_io import check_category
+from ..data.toy_io import check_category, check_category_in
 from ..device import resolve_device
 from ..errors import SpsmError
 from ..nn.checkpoint import CheckpointError, PretrainedMissing
@@ -259,6 +259,7 @@ def load_pretrained(category_or_path, category: str | None = None, data=None, de
     """
     if str(category_or_path) in CATEGORIES or _is_category_name(category_or_path):
         category = str(category_or_path)
+        check_category_in(category, data)
         path = checkpoint_path(category, data=data)
     else:
         path = Path(category_or_path)
