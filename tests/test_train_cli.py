@@ -11,6 +11,7 @@ import torch
 from spsm.data.locate import packaged_data
 from spsm.errors import SpsmError
 from spsm.nn.checkpoint_path import checkpoint_path
+from spsm.nn.config import ModelConfig
 from spsm.nn.modules_io import load_modules
 from spsm.train.config import config_overrides
 
@@ -260,3 +261,20 @@ def test_merging_runs_name_their_curves_so_the_earlier_ones_stay():
     assert curves_name(["where", "what", "how"], merged=False, resume=False) == "curves_all_modules.png"
     assert curves_name(["where"], merged=True, resume=False) == "curves_where.png"
     assert curves_name(["how"], merged=True, resume=True) == "curves_how_resumed.png"
+
+
+def test_a_chain_in_a_worker_reports_every_epoch_and_every_run():
+    from spsm.slots.cache import toy_graphs
+    from spsm.train.config import TrainConfig
+    from spsm.train.workflow import train_chain
+
+    train, val = toy_graphs("lamp", "train")[:20], toy_graphs("lamp", "val")[:10]
+    lines = []
+    runs = [
+        TrainConfig(epochs=2, steps_per_epoch=2, val_steps=4),
+        TrainConfig(epochs=1, steps_per_epoch=2, val_steps=4),
+    ]
+    train_chain("how", train, val, ModelConfig(rounds=2, clique_rounds=2), runs, report=lines.append)
+    epochs = [line for line in lines if " epoch " in line]
+    assert [line.split(":")[0] for line in epochs] == ["how epoch 1/2", "how epoch 2/2", "how epoch 1/1"]
+    assert sum("run" in line and "done" in line for line in lines) == 2

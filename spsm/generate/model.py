@@ -170,7 +170,8 @@ class GenerationModel:
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
         (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
         Sec. 6 optimizer's configuration (default ``ASSEMBLY``, Adam on the paper's schedule, one attempt);
-        ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster.
+        ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster; pass it as
+        ``spsm.FAST_ASSEMBLY.replace(restarts=0)``: a generated graph never passes the restart test (``ASSEMBLY``).
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")

@@ -102,12 +102,12 @@ def module_configs(names: list[str], tc: TrainConfig | None, schedule: str | Non
 def train_chain(name: str, train, val, mc: ModelConfig, configs, device="cpu", report=None):
     """One module through a chain of runs (one ``TrainConfig`` each): each run after the first continues from
     the weights the one before it stored (rounded to fp16 as the checkpoint kept them).
-    (module, History of every run).  ``report(line)``: called with one line after each run."""
+    (module, History of every run).  ``report(line)``: called with one line per validated epoch and after each run."""
     module, histories = None, []
     for k, tc in enumerate(configs):
         if k:
             round_to_stored(module)
-        module, hist = train_module(name, train, val, mc, tc, False, device, start_from=module)
+        module, hist = train_module(name, train, val, mc, tc, False, device, start_from=module, report=report)
         histories.append(hist)
         if report is not None:
             best = max(hist.val) if hist.val else float("nan")
@@ -122,7 +122,8 @@ def stderr_lines(category: str):
 
 def _chain_in_worker(name, category, data, mc_dict, tc_dicts, device, threads, progress=False):
     """One module's chain trained in a worker process: its state dict and Histories.  ``progress``: one line
-    on stderr per finished run (bars from two processes would garble each other; a chain can run for an hour)."""
+    on stderr per validated epoch and per finished run (bars from two processes would garble each other; a chain
+    can run for an hour)."""
     torch.set_num_threads(threads)
     train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
     report = stderr_lines(category) if progress else None
