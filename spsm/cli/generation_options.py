@@ -56,6 +56,7 @@ def add_generation_options(sp) -> None:
     flag(
         "--how-decoys",
         dest=OPTION + "how_decoys",
+        metavar="K",
         type=int,
         help="not in the paper: the how module sees this many random unattached slots highlighted beside "
         f"V_target, as in its training (default {TEST_DECOYS}, the official code's; 0: V_target alone)",
@@ -79,12 +80,14 @@ def add_generation_options(sp) -> None:
     flag(
         "--where-continue-min",
         dest=OPTION + "where_continue_min",
+        metavar="P",
         type=float,
         help=f"rule 1: with no slot chosen, p_continue below this rejects (default {rules.WHERE_CONTINUE_MIN})",
     )
     flag(
         "--edge-threshold-offset",
         dest=OPTION + "edge_threshold_offset",
+        metavar="X",
         type=float,
         help="rule 2: an edge below 1 / (max(|V|+1, |C|) + offset) rejects its candidate "
         f"(default {rules.EDGE_THRESHOLD_OFFSET})",
@@ -92,18 +95,21 @@ def add_generation_options(sp) -> None:
     flag(
         "--nll-margin",
         dest=OPTION + "nll_margin",
+        metavar="M",
         type=float,
         help=f"rule 3: the NLL window above the best candidate (default {rules.NLL_MARGIN:g})",
     )
     flag(
         "--nll-margin-symmetry",
         dest=OPTION + "nll_margin_symmetry",
+        metavar="M",
         type=float,
         help=f"rule 3: the window where symmetry is involved (default {rules.NLL_MARGIN_SYMMETRY:g})",
     )
     flag(
         "--max-parts",
         dest=OPTION + "max_parts",
+        metavar="N",
         type=int,
         help=f"rule 4: more parts than this rejects the graph (default {rules.MAX_PARTS})",
     )
