@@ -56,8 +56,14 @@ def test_a_tiny_recipe_trains_each_chain_and_stores_its_commands(tmp_path, monke
     ]
     assert stored["how"]["steps"] == 3 and stored["where"]["steps"] == 2
     assert {k: result[k] for k in ("attach_acc", "avg_rank", "edge_acc")} == metrics
-    lines = capsys.readouterr().err.splitlines()  # one line per run of each chain
-    assert [line.split(",")[0] for line in lines if line.startswith("lamp what")] == [
+    lines = capsys.readouterr().err.splitlines()  # one line per validated epoch and per run of each chain
+    assert [line.split(":")[0].split(",")[0] for line in lines if line.startswith("lamp what")] == [
+        "lamp what epoch 1/1",
+        "lamp what",
+        "lamp what epoch 1/1",
+        "lamp what",
+    ]
+    assert [line.split(",")[0] for line in lines if line.startswith("lamp what: run")] == [
         "lamp what: run 1 of 2 done",
         "lamp what: run 2 of 2 done",
     ]
