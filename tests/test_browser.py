@@ -31,7 +31,6 @@ import io
 import json
 import os
 import re
-import shutil
 import signal
 import socket
 import subprocess
@@ -43,12 +42,12 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from chromium import launched_chromium
 
 try:
     from playwright.sync_api import TimeoutError as PlaywrightTimeout
-    from playwright.sync_api import sync_playwright
-except ImportError:  # the fixture below skips and says why
-    PlaywrightTimeout = sync_playwright = None
+except ImportError:  # the browser fixture skips and says why
+    PlaywrightTimeout = None
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = [
@@ -142,16 +141,6 @@ RUN_SETTLED = "() => !!(window.__spsmRun && window.__spsmRun.settled)"
 
 HAS_WEBGL_CANVAS = """() => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea .jupyter-threejs canvas'))
   .some(c => ['webgl', 'webgl2', 'experimental-webgl'].includes(c.__spsmContext))"""
-
-
-def _chromium() -> str:
-    path = os.environ.get("SPSM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-    if not path:
-        pytest.skip(
-            "no Chromium: neither SPSM_CHROMIUM nor `chromium` on PATH (Debian: apt-get install chromium; "
-            ".ci/run does this when it can)"
-        )
-    return path
 
 
 def _free_port() -> int:
@@ -286,15 +275,7 @@ def lab(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def browser():
-    executable = _chromium()
-    if sync_playwright is None:
-        pytest.skip("Python playwright is missing (it is in the test extra: pip install -e '.[test]')")
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=executable, headless=True, args=CHROMIUM_FLAGS)
-        try:
-            yield b
-        finally:
-            b.close()
+    yield from launched_chromium(CHROMIUM_FLAGS)
 
 
 @pytest.fixture(scope="module")

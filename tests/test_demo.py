@@ -7,6 +7,7 @@ from collections import Counter
 from pathlib import Path
 
 import trimesh
+from helpers import spsm_json
 
 from spsm.evaluation.root import is_rooted
 from spsm.evaluation.stability import is_stable
@@ -63,13 +64,7 @@ def test_demo_refuses_a_zero_count():
 
 
 def _demo_json(out, *args):
-    run = subprocess.run(
-        [sys.executable, "-m", "spsm", "demo", *args, "--out", str(out), "--json", "--quiet"],
-        capture_output=True,
-        text=True,
-    )
-    assert run.returncode == 0, run.stderr
-    return json.loads(run.stdout.strip().splitlines()[-1])
+    return spsm_json("demo", *args, "--out", str(out))
 
 
 def test_demo_in_worker_processes_makes_what_one_process_makes(tmp_path):

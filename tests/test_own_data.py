@@ -2,22 +2,13 @@
 under a category name of the data's own ("bench"), with every input folder accounted for."""
 
 import json
-import subprocess
-import sys
 
 import pytest
 import torch
+from helpers import spsm_json
 
 from spsm.cli import main
 from spsm.train import workflow
-
-
-def spsm_json(*argv, ok=True):
-    out = subprocess.run([sys.executable, "-m", "spsm", *argv, "--json", "--quiet"], capture_output=True, text=True)
-    if not ok:
-        return out
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 @pytest.fixture(scope="module")

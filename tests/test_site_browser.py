@@ -18,20 +18,15 @@ from __future__ import annotations
 import io
 import json
 import os
-import shutil
 import time
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 import pytest
 from bs4 import BeautifulSoup
+from chromium import launched_chromium
 
 from spsm.course import site_widgets
-
-try:
-    from playwright.sync_api import sync_playwright
-except ImportError:  # the fixture below skips and says why
-    sync_playwright = None
 
 SITE_NOTEBOOKS = ["01", "07"]
 CHROMIUM_FLAGS = [
@@ -60,24 +55,9 @@ WEBGL_CANVASES = """() => Array.from(document.querySelectorAll('.jupyter-threejs
   .filter(c => ['webgl', 'webgl2', 'experimental-webgl'].includes(c.__spsmContext) && c.width > 0).length"""
 
 
-def _chromium() -> str:
-    path = os.environ.get("SPSM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-    if not path:
-        pytest.skip("no Chromium: neither SPSM_CHROMIUM nor `chromium` on PATH (Debian: apt-get install chromium)")
-    return path
-
-
 @pytest.fixture(scope="module")
 def browser():
-    executable = _chromium()
-    if sync_playwright is None:
-        pytest.skip("Python playwright is missing (it is in the test extra: pip install -e '.[test]')")
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=executable, headless=True, args=CHROMIUM_FLAGS)
-        try:
-            yield b
-        finally:
-            b.close()
+    yield from launched_chromium(CHROMIUM_FLAGS)
 
 
 @pytest.fixture(scope="module")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers import spsm_json
 
 from spsm.data.locate import packaged_data
 from spsm.errors import SpsmError
@@ -15,11 +16,7 @@ from spsm.nn.config import ModelConfig
 from spsm.nn.modules_io import load_modules
 from spsm.train.config import config_overrides
 
-
-def run(*argv):
-    out = subprocess.run([sys.executable, "-m", "spsm", *argv, "--json", "--quiet"], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout.strip().splitlines()[-1])
+run = spsm_json
 
 
 def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):

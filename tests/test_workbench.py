@@ -7,19 +7,14 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import spsm_json
 
 import spsm
 from spsm.nn.checkpoint_path import checkpoint_path
 
 
-def _spsm_json(*argv):
-    out = subprocess.run([sys.executable, "-m", "spsm", *argv, "--json", "--quiet"], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout.strip().splitlines()[-1])
-
-
 def test_generate_records_options_checkpoint_and_data_and_scores_its_shapes(tmp_path):
-    result = _spsm_json(
+    result = spsm_json(
         "generate", "--category", "lamp", "-n", "3", "--nll-margin", "40", "--out", str(tmp_path), "--score"
     )
     shipped = checkpoint_path("lamp")
@@ -40,7 +35,7 @@ def test_generate_records_options_checkpoint_and_data_and_scores_its_shapes(tmp_
 
 
 def test_no_assembly_reports_no_assembly_time(tmp_path):
-    result = _spsm_json("generate", "--category", "table", "-n", "2", "--no-assemble", "--out", str(tmp_path))
+    result = spsm_json("generate", "--category", "table", "-n", "2", "--no-assemble", "--out", str(tmp_path))
     assert result["assembly_s"] is None and result["hydration_s"] >= 0 and result["assembly"] is None
 
 
@@ -57,7 +52,7 @@ def test_evaluate_takes_a_checkpoint_file_and_records_it(tmp_path):
     shipped = checkpoint_path("lamp")
     copy = tmp_path / "mine.pt"
     copy.write_bytes(shipped.read_bytes())
-    row = _spsm_json("evaluate", "--category", "lamp", "-n", "2", "--no-fool", "--checkpoints", str(copy))
+    row = spsm_json("evaluate", "--category", "lamp", "-n", "2", "--no-fool", "--checkpoints", str(copy))
     assert row["run"]["checkpoint"]["path"] == str(copy.resolve())
     assert row["run"]["checkpoint"]["sha256"] == hashlib.sha256(shipped.read_bytes()).hexdigest()
     assert row["shapes"] == 2 and row["fd"] is not None and row["fool"] is None

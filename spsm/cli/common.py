@@ -8,15 +8,14 @@ from ..errors import SpsmError
 
 def categories(name: str, data=None) -> list[str]:
     """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
-    from ..data.toy_io import check_category, check_category_in, data_categories
+    from ..data.toy_io import check_category_in, data_categories
 
     if name == "all":
         found = list(CATEGORIES) if data is None else data_categories(data)
         if not found:
             raise SpsmError(f"--category all: the data folder {data} holds no <category>.npz file.")
         return found
-    check_category_in(check_category(name), data)  # a name the data does not hold: say what it holds
-    return [name]
+    return [check_category_in(name, data)]  # a name the data does not hold: say what it holds
 
 
 def per_category(name: str, run, data=None) -> dict:

@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 
 from .._version import __version__
 from ..errors import DataFormatError, UnknownNameError
-from .locate import find
+from .locate import data_dir, find
 from .npz import offsets, read_npz, write_npz
 from .primitives import primitive_mesh
 from .shape import SYMMETRY_KINDS, GroundTruth, Part, Shape
@@ -206,11 +206,17 @@ def shapes_from_arrays(arrays: dict, split: str | None = None) -> list[Shape]:
     Mesh parts (``part_kind == MESH``) come back from the mesh block; files of real data carry
     shape names and no ground truth (``truth=None``).
     """
-    wanted = None if split is None else arrays["meta"]["splits"].index(check_split(split))
     _check_mesh_block(arrays)
     names = shape_names(arrays)
-    keep = [s for s in range(len(names)) if wanted is None or arrays["split"][s] == wanted]
-    return [shape_at(arrays, s, names[s]) for s in keep]
+    return [shape_at(arrays, s, names[s]) for s in split_rows(arrays, split)]
+
+
+def split_rows(arrays: dict, split: str | None) -> list[int]:
+    """The file rows of the shapes of one split (all rows for None)."""
+    if split is None:
+        return list(range(len(arrays["split"])))
+    wanted = arrays["meta"]["splits"].index(check_split(split))
+    return [s for s in range(len(arrays["split"])) if arrays["split"][s] == wanted]
 
 
 def _check_mesh_block(arrays: dict) -> None:
@@ -244,9 +250,8 @@ class ShapesByName:
     def __init__(self, category: str, split: str = "train", root=None):
         self.arrays = read_category(_category_file(category, root))
         _check_mesh_block(self.arrays)
-        wanted = self.arrays["meta"]["splits"].index(check_split(split))
         names = shape_names(self.arrays)
-        self.index = {names[s]: s for s in range(len(names)) if self.arrays["split"][s] == wanted}
+        self.index = {names[s]: s for s in split_rows(self.arrays, split)}
         self._shapes: dict[str, Shape] = {}
 
     def __contains__(self, name: str) -> bool:
@@ -290,15 +295,14 @@ def load_toy(category: str, split: str = "train", root=None) -> list[Shape]:
 
 
 def _category_file(category: str, root=None) -> Path:
-    check_category(category)
     check_category_in(category, root)
     return find(f"{category}.npz", root, "toy data file", "write it with `spsm toy-data --write` or `spsm partnet`")
 
 
-def check_category_in(category: str, root=None) -> None:
-    """A category outside the toy four must be one the data folder holds (``<category>.npz``)."""
-    from .locate import data_dir
-
+def check_category_in(category: str, root=None) -> str:
+    """``check_category``, and a category outside the toy four must be one the data folder holds
+    (``<category>.npz``)."""
+    check_category(category)
     folder, why = data_dir(root)
     if category not in CATEGORIES and not (folder / f"{category}.npz").exists():
         held = ", ".join(data_categories(folder)) or "no category"
@@ -306,3 +310,4 @@ def check_category_in(category: str, root=None) -> None:
             f"unknown category {category!r}: the data folder {folder} ({why}) holds {held}; a category of your "
             f"own needs its {category}.npz there (`spsm partnet`) and --data pointing at it."
         )
+    return category

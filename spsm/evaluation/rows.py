@@ -21,9 +21,11 @@ tell from real ones, so a sound protocol gives it a Fool near 50.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 
+from ..data.locate import data_dir
 from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
@@ -90,16 +92,16 @@ def evaluate_method(
     if not report.shapes:
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
     row = score_report(report, fd=True, fool=fool, progress=progress, balance=balance)
-    row.pop("run")
+    run = row.pop("run")  # last in the row, after the generation figures
     return {
         **row,
         "method": method,
-        "how_decoys": report.provenance["options"]["how_decoys"],
+        "how_decoys": run["options"]["how_decoys"],
         "attempts": report.attempts,
         "accepted": report.accepted,
         "rejected": report.rejected,
         "generate_s": round(generate_s, 1),
-        "run": report.provenance,
+        "run": run,
     }
 
 
@@ -141,8 +143,10 @@ def score_report(
 
 
 def _data_folder(run: dict):
-    """The data folder a run read, or None for the default (so the shipped graphs serve as they are)."""
-    return None if run["data"]["chosen_by"] == "the packaged data" else run["data"]["folder"]
+    """The data folder a run read, or None when it is the one the defaults read (whose shipped test graphs
+    then serve as they are)."""
+    folder = Path(run["data"]["folder"])
+    return None if folder == data_dir()[0].resolve() else folder
 
 
 def held_out_real_row(

@@ -147,6 +147,6 @@ def write_toy_graphs(category: str, root=None, progress: bool = True) -> Path:
 def toy_graphs(category: str, split: str, root=None) -> list[SlotGraph]:
     """The shipped slot graphs (without points) of one toy split."""
     check_split(split)
-    check_category_in(check_category(category), root)
+    check_category_in(category, root)
     path = find(Path("graphs") / f"{category}.npz", root, "slot-graph file", "write it with `spsm graphs`")
     return load_graphs(path, split)

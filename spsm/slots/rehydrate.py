@@ -30,6 +30,7 @@ class SlotPoints:
         self.partner = graph.partners
         self._samples: dict[int, np.ndarray] = {}
         self._trees: dict[int, cKDTree] = {}
+        self._regions: dict[int, np.ndarray] = {}
         self._slots: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def _points(self, part: int) -> np.ndarray:
@@ -43,10 +44,13 @@ class SlotPoints:
         return self._trees[part]
 
     def _region(self, slot: int) -> np.ndarray:
-        """World points of slot ``slot``: its part's samples within tau of the partner part."""
-        a, b = int(self.graph.slot_part[slot]), int(self.graph.slot_other[slot])
-        tau = self.graph.taus[(min(a, b), max(a, b))]
-        return self._points(a)[within(self._points(a), self._tree(b), tau)]
+        """World points of slot ``slot``: its part's samples within tau of the partner part (kept: a slot's
+        region serves its own points and its partner's d_o)."""
+        if slot not in self._regions:
+            a, b = int(self.graph.slot_part[slot]), int(self.graph.slot_other[slot])
+            tau = self.graph.taus[(min(a, b), max(a, b))]
+            self._regions[slot] = self._points(a)[within(self._points(a), self._tree(b), tau)]
+        return self._regions[slot]
 
     def slot(self, slot: int) -> tuple[np.ndarray, np.ndarray]:
         """(points in the part frame (k, 3), d_o (k,)) of slot ``slot``, as extraction computed them."""
