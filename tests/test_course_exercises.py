@@ -17,7 +17,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order
 
 from spsm.course import EXERCISES, case, check, exercises, show_source
-from spsm.course.exercises import _describe
+from spsm.course.checks.values import describe as _describe
 from spsm.data.locate import packaged_notebooks
 from spsm.errors import SpsmError
 

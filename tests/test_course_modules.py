@@ -14,7 +14,7 @@ import torch
 import torch.nn.functional as F
 
 from spsm.course import HowScaffold, WhatScaffold, WhereScaffold, check, exercises
-from spsm.course.answers import MyHow, MyWhat, MyWhere
+from spsm.course.checks.answers import MyHow, MyWhat, MyWhere
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 

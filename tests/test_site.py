@@ -11,11 +11,13 @@ import nbformat
 import pytest
 from bs4 import BeautifulSoup
 
-from spsm.course import site, site_index, site_widgets
-from spsm.course.site_assets import HTML_MANAGER, REQUIREJS, write_assets
-from spsm.course.site_links import rewrite_links, site_href
-from spsm.course.site_math import tex_to_mathml
-from spsm.course.site_render import FILES
+from spsm.course.site import build as site
+from spsm.course.site import index as site_index
+from spsm.course.site import widgets as site_widgets
+from spsm.course.site.assets import HTML_MANAGER, REQUIREJS, write_assets
+from spsm.course.site.links import rewrite_links, site_href
+from spsm.course.site.mathml import tex_to_mathml
+from spsm.course.site.render import FILES, VENDOR
 from spsm.errors import SpsmError, UnknownNameError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -61,7 +63,7 @@ def test_math_is_mathml_and_unknown_latex_stays_readable():
 
 def test_every_formula_of_the_course_becomes_mathml():
     """The notebooks' $...$ and $$...$$, as nbconvert's markdown parser hands them over, all convert."""
-    from spsm.course.site_render import exporter
+    from spsm.course.site.render import exporter
 
     html = exporter()
     failed = []
@@ -154,12 +156,12 @@ def test_notebooks_are_chosen_by_number_or_name_in_course_order():
 def test_the_vendored_scripts_carry_their_versions_and_the_installed_widget_protocol(tmp_path):
     import ipywidgets._version as widgets
 
-    embed = lzma.decompress((FILES / "embed-amd.js.xz").read_bytes()).decode()
+    embed = lzma.decompress((VENDOR / "embed-amd.js.xz").read_bytes()).decode()
     assert f'"{HTML_MANAGER}"' in embed
     assert 'define("@jupyter-widgets/controls"' in embed and 'define("@jupyter-widgets/base"' in embed
     # the model versions the Python side writes into the state, which this renderer registers
     assert f'"{widgets.__jupyter_widgets_controls_version__}"' in embed
-    assert f"RequireJS {REQUIREJS}" in (FILES / "require.js").read_text()
+    assert f"RequireJS {REQUIREJS}" in (VENDOR / "require.js").read_text()
     written = write_assets(tmp_path / "static")
     names = {p.relative_to(tmp_path / "static").as_posix() for p in written}
     assert {"require.js", "embed-amd.js", "jupyter-threejs/index.js", "jupyter-threejs/three.js", "lab.css"} <= names
@@ -183,7 +185,7 @@ def test_a_folder_that_is_not_a_site_is_refused_before_anything_runs(tmp_path):
 
 
 def test_a_failed_build_leaves_no_half_written_site(tmp_path, monkeypatch):
-    from spsm.course import site_execute
+    from spsm.course.site import execute as site_execute
 
     def fail(paths, jobs, progress=True):
         raise site_execute.NotebookFailed("00_tour.ipynb raised while it was executed for the site: boom")
@@ -220,7 +222,9 @@ def test_the_wheel_carries_every_site_file():
     import tomllib
     from fnmatch import fnmatch
 
-    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["spsm.course"]
-    for path in FILES.iterdir():
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"][
+        "spsm.course.site"
+    ]
+    for path in [*FILES.iterdir(), *VENDOR.iterdir()]:
         name = path.relative_to(FILES.parent).as_posix()
-        assert any(fnmatch(name, g) for g in globs), f"pyproject.toml's package-data leaves out spsm/course/{name}"
+        assert any(fnmatch(name, g) for g in globs), f"pyproject.toml's package-data leaves out spsm/course/site/{name}"

@@ -26,7 +26,7 @@ import pytest
 from bs4 import BeautifulSoup
 from chromium import launched_chromium
 
-from spsm.course import site_widgets
+from spsm.course.site import widgets as site_widgets
 
 SITE_NOTEBOOKS = ["01", "07"]
 CHROMIUM_FLAGS = [

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from ..errors import SpsmError
+from ...errors import SpsmError
 
 TIMEOUT_S = 600  # one cell, as nbval's --nbval-cell-timeout
 

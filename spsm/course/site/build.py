@@ -5,7 +5,7 @@ its widget state kept, and written as one page with its outputs; the glossary an
 README's Start-here table) are pages too, and the notebooks' links to each other and to the glossary
 become links between the pages.  The 3D views are three.js scenes drawn from the saved state: they
 turn and zoom with the mouse, and controls whose effect needs Python say so under the view
-(``site_widgets``).  Every script and style is in ``DIR/static`` (``site_assets``): reading makes no
+(``widgets.py``).  Every script and style is in ``DIR/static`` (``assets.py``): reading makes no
 network request.  The site is built in a temporary folder beside DIR and moved into place whole.
 """
 
@@ -18,8 +18,8 @@ import time
 from datetime import UTC, datetime
 from pathlib import Path
 
-from ..errors import SpsmError, UnknownNameError
-from .install import course_files
+from ...errors import SpsmError, UnknownNameError
+from ..install import course_files
 
 MARK = ".spsm-site"  # in every built site: a folder holding it may be replaced by a new build
 BANNER = (
@@ -86,10 +86,11 @@ def build_site(folder, notebooks=None, force: bool = False, jobs: int | None = N
     import nbformat
     from tqdm.auto import tqdm
 
-    from . import site_index, site_widgets
-    from .site_assets import write_assets
-    from .site_execute import execute_all
-    from .site_render import exporter, render_page
+    from . import index as site_index
+    from . import widgets as site_widgets
+    from .assets import write_assets
+    from .execute import execute_all
+    from .render import exporter, render_page
 
     start = time.perf_counter()
     folder = Path(folder)

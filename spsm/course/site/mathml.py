@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from html import escape
 
-from ..errors import SpsmError
+from ...errors import SpsmError
 
 
 class MathMissing(SpsmError):

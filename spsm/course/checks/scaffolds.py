@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from ..nn.how import HowModule
-from ..nn.what import WhatModule
-from ..nn.where import WhereModule, prefix_rows
+from ...nn.how import HowModule
+from ...nn.what import WhatModule
+from ...nn.where import WhereModule, prefix_rows
 
 
 class StudentMethodMissing(NotImplementedError):

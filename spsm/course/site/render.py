@@ -1,16 +1,17 @@
 """One page of the course site from one notebook: nbconvert's HTML exporter with the site's template
-(``site_files/page.html.j2``: scripts from ``static/``, no CDN, the course's navigation), math written
-as MathML (``site_math``) and links pointed at the site's pages (``site_links``)."""
+(``site/files/page.html.j2``: scripts from ``static/``, no CDN, the course's navigation), math written
+as MathML (``mathml.py``) and links pointed at the site's pages (``links.py``)."""
 
 from __future__ import annotations
 
 import logging
 from pathlib import Path
 
-from .site_links import rewrite_links
-from .site_math import tex_to_mathml
+from .links import rewrite_links
+from .mathml import tex_to_mathml
 
-FILES = Path(__file__).resolve().parent / "site_files"
+FILES = Path(__file__).resolve().parent / "files"  # the site's own template and styles
+VENDOR = Path(__file__).resolve().parent / "vendor"  # third-party scripts, kept as released
 TEMPLATE = FILES / "page.html.j2"
 # the widget renderer (html-manager's embed-amd.js), loaded after the page by nbconvert's template
 WIDGET_RENDERER = "static/embed-amd.js"

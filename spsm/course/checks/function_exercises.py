@@ -1,189 +1,17 @@
-"""The course's build-it-yourself exercises: each compares a student's function with spsm's own.
+"""The function exercises: each one equation of the paper, spsm's own lines as the reference, seeded cases.
 
-``check(exercise_id, answer)`` runs the student's function and the package's on the same seeded
-cases and says what differs: the inputs of the first case where they disagree, both answers, or the
-exception the student's function raised.  It always returns True or False with one sentence first,
-whatever the answer is, so a notebook never stops on it; ``answer=None`` prints the task and hint.
-``case(exercise_id, k)`` rebuilds the k-th case, and ``exercises()`` lists the course's exercises.
-
-Each exercise's cases start with a few small hand-made ones that separate its usual slips, then
-seeded random ones.  Every reference below is the package's own code, so an exercise and the
-lesson's ``show_source`` listing are the same lines.
+Each exercise's cases start with a few small hand-made ones that separate its usual slips, then seeded random
+ones.  Every reference below is the package's own code, so an exercise and the lesson's ``show_source``
+listing are the same lines.
 """
 
 from __future__ import annotations
 
-import copy
-import inspect
-import numbers
-from collections.abc import Callable
-from dataclasses import dataclass
-from typing import NamedTuple
-
 import numpy as np
 import torch
 
-from ..errors import SpsmError
-
-
-class _Refused(Exception):
-    """An answer of the wrong form; its text completes "your function returned ..." (or "your step returned ...")."""
-
-
-@dataclass(frozen=True)
-class Exercise:
-    id: str
-    notebook: str
-    task: str  # what to write, one sentence
-    hint: str
-    reference: Callable  # spsm's own answer, same signature as the student's
-    cases: Callable[[np.random.Generator], list]  # seeded argument tuples
-    judge: Callable  # (yours, spsm's, args, tolerance) -> None if they agree, else why not; raises _Refused
-    tolerance: float = 1e-5
-    scope: str = "function"  # what the student writes: one function, compared with spsm's case by case
-
-
-class ExerciseInfo(NamedTuple):
-    id: str
-    notebook: str
-    scope: str
-    task: str
-
-
-# ------------------------------------------------------------------------------ answers in other containers
-def _kind(value) -> str:
-    """A few words naming a value's type, to complete a sentence."""
-    if value is None:
-        return "None"
-    if isinstance(value, torch.Tensor):
-        return f"a torch tensor of shape {tuple(value.shape)}"
-    if isinstance(value, np.ndarray):
-        return f"a numpy array of shape {value.shape}"
-    if isinstance(value, (tuple, list)):
-        return f"a {type(value).__name__} of {len(value)} items"
-    return f"a {type(value).__name__}"
-
-
-def _one_value(value):
-    """The single element of a size-1 tensor or array (any container of one value), else the value itself."""
-    if isinstance(value, torch.Tensor) and value.numel() == 1:
-        return value.item()  # a Python bool, int or float
-    if isinstance(value, np.ndarray) and value.size == 1:
-        return value.item()
-    return value
-
-
-def _as_bool(value, how: str = "return the comparison itself (distance < tau)") -> bool:
-    one = _one_value(value)
-    if isinstance(one, (bool, np.bool_)):
-        return bool(one)
-    raise _Refused(f"{_kind(value)}, not True or False: {how}")
-
-
-def _as_number(value) -> float:
-    one = _one_value(value)
-    if isinstance(one, numbers.Real) and not isinstance(one, (bool, np.bool_)):
-        return float(one)
-    raise _Refused(f"{_kind(value)}, not one number")
-
-
-def _as_pairs(value, rows: int) -> list[tuple[int, int]]:
-    """(row, column) pairs from a list of tuples or lists, an (n, 2) array or tensor, or any iterable of pairs."""
-    if isinstance(value, torch.Tensor):
-        value = value.detach().cpu().numpy()
-    if not isinstance(value, np.ndarray):
-        try:
-            value = list(value)
-        except TypeError:
-            raise _Refused(f"{_kind(value)}, not a list of (row, column) pairs") from None
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise _Refused("something that is not a list of (row, column) pairs of integers") from None
-    if a.ndim != 2 or a.shape[1] != 2:
-        got = f"{len(a)} items" if a.ndim == 1 else f"shape {a.shape}"
-        raise _Refused(f"{got}, not one (row, column) pair for each of the {rows} rows")
-    if not np.all(np.isfinite(a) & (a == np.round(a))):
-        raise _Refused("pairs that are not whole numbers: a pair is a (row, column) index")
-    return [(int(r), int(c)) for r, c in a]
-
-
-# ------------------------------------------------------------------------------ judges: None when yours agrees
-def _same_bool(got, want, args, tolerance) -> str | None:
-    got, want = _as_bool(got), bool(want)
-    return None if got == want else f"yours says {got}, spsm's says {want}"
-
-
-def _same_rooted(got, want, args, tolerance) -> str | None:
-    got, want = _as_bool(got, "return whether every part is reached (len(reached) == num_parts)"), bool(want)
-    return None if got == want else f"yours says {got}, spsm's says {want}"
-
-
-def _same_distance(got, want, args, tolerance) -> str | None:
-    """A distance as one real number; a complex one is refused with the reason (sqrtm's rounding noise)."""
-    one = _one_value(got)
-    if isinstance(one, numbers.Complex) and not isinstance(one, numbers.Real):
-        raise _Refused(
-            f"{_kind(got)}, not a real distance: scipy.linalg.sqrtm can return complex values whose imaginary "
-            "parts are rounding noise; keep the real part (np.real)"
-        )
-    return _same_number(got, want, args, tolerance)
-
-
-def _same_number(got, want, args, tolerance) -> str | None:
-    got = _as_number(got)
-    if not np.isfinite(got):
-        return f"yours is {got}"
-    off = abs(got - want)
-    return None if off <= tolerance * (1 + abs(want)) else f"off by {off:.3g}"
-
-
-def _same_tensor(why_torch: str) -> Callable:
-    """A judge for answers the package differentiates: a torch tensor carrying autograd, else refused."""
-
-    def judge(got, want, args, tolerance) -> str | None:
-        if not isinstance(got, torch.Tensor):
-            raise _Refused(f"{_kind(got)}, not a torch tensor: {why_torch}")
-        if want.requires_grad and not got.requires_grad:
-            raise _Refused(f"a torch tensor without autograd (detached, or built under torch.no_grad): {why_torch}")
-        if got.is_complex() or got.dtype == torch.bool:
-            raise _Refused(f"a {got.dtype} tensor, not real numbers")
-        got_a, want_a = got.detach().cpu().double().numpy(), want.detach().cpu().double().numpy()
-        if got_a.shape != want_a.shape:
-            return f"shape {got_a.shape}, expected {want_a.shape}"
-        if not np.all(np.isfinite(got_a)):
-            return f"yours has {np.count_nonzero(~np.isfinite(got_a))} NaN or infinite values"
-        worst = float(np.max(np.abs(got_a - want_a), initial=0.0))
-        scale = 1 + float(np.max(np.abs(want_a), initial=0.0))
-        return None if worst <= tolerance * scale else f"off by up to {worst:.3g}"
-
-    return judge
-
-
-def _same_assignment(got, want, args, tolerance) -> str | None:
-    """Any one-to-one choice with the best sum of log p agrees (ties may pick another), in any order."""
-    p = np.asarray(args[0], float)
-    rows, cols = p.shape
-    pairs = _as_pairs(got, rows)
-    if len(pairs) != rows:
-        return f"{len(pairs)} pairs for {rows} rows"
-    column_of, row_of = {}, {}
-    for r, c in sorted(pairs):
-        if not (0 <= r < rows and 0 <= c < cols):
-            return f"pair ({r}, {c}) is outside the {rows} x {cols} matrix"
-        if r in column_of:
-            return f"row {r} appears twice"
-        if c in row_of:
-            return f"rows {row_of[c]} and {r} share column {c}"
-        column_of[r], row_of[c] = c, r
-    log_p = np.log(np.clip(p, 1e-9, 1))
-    yours, best = sum(log_p[r, c] for r, c in pairs), sum(log_p[r, c] for r, c in want)
-    if yours >= best - tolerance * (1 + abs(best)):
-        return None
-    why = f"your pairs' sum of log p is {yours:.4g}, the best is {best:.4g}"
-    if sum(p[r, c] for r, c in pairs) > sum(p[r, c] for r, c in want):
-        why += "; yours has the larger sum of p, which is not what MAP maximises"
-    return why
+from .judges import same_assignment, same_bool, same_distance, same_number, same_rooted, same_tensor
+from .kinds import Exercise
 
 
 # ------------------------------------------------------------------------------ 00: Root from contacts
@@ -196,7 +24,7 @@ def _rooted_reference(num_parts, contacts, grounded):
     from types import SimpleNamespace
     from unittest import mock
 
-    from ..evaluation import root
+    from ...evaluation import root
 
     on_floor = {int(i) for i in grounded}
     boxes = []
@@ -230,7 +58,7 @@ def _rooted_cases(rng):
 
 # ------------------------------------------------------------------------------ 08: FD from two feature sets
 def _fd_reference(features_a, features_b):
-    from ..evaluation.frechet import frechet_distance
+    from ...evaluation.frechet import frechet_distance
 
     return frechet_distance(features_a, features_b)
 
@@ -263,9 +91,9 @@ def _fd_cases(rng):
 def _adjacent_reference(points_a, points_b, theta):
     from scipy.spatial import cKDTree
 
-    from ..geometry import bounding_sphere_radius
-    from ..slots.adjacency import pair_radius, smallest_distances
-    from ..slots.symmetry import PartCloud
+    from ...geometry import bounding_sphere_radius
+    from ...slots.adjacency import pair_radius, smallest_distances
+    from ...slots.symmetry import PartCloud
 
     clouds, bounds = [], []
     for pts in (np.asarray(points_a, float), np.asarray(points_b, float)):
@@ -306,7 +134,7 @@ def _round_reference(encoder, t, h, h0, edges):
 
 
 def _round_cases(rng):
-    from ..nn.encoder import SlotGraphEncoder
+    from ...nn.encoder import SlotGraphEncoder
 
     cases = []
     with torch.random.fork_rng(devices=[]):  # the encoders' seeded weights leave the student's RNG alone
@@ -323,7 +151,7 @@ def _round_cases(rng):
 
 # ------------------------------------------------------------------------------ 03: the where factorisation
 def _where_reference(p_continue, p_next):
-    from ..nn.where import sequence_log_prob
+    from ...nn.where import sequence_log_prob
 
     return sequence_log_prob(p_continue, p_next)
 
@@ -343,7 +171,7 @@ def _where_cases(rng):
 
 # ------------------------------------------------------------------------------ 04: the mixture NLL
 def _nll_reference(x, log_pi, mu, log_sigma):
-    from ..nn.what import mixture_nll
+    from ...nn.what import mixture_nll
 
     return mixture_nll(x, log_pi, mu, log_sigma)
 
@@ -366,7 +194,7 @@ def _nll_cases(rng):
 
 # ------------------------------------------------------------------------------ 05: one-to-one edges
 def _assign_reference(p):
-    from ..nn.how import one_to_one
+    from ...nn.how import one_to_one
 
     return sorted(one_to_one(p))
 
@@ -385,7 +213,7 @@ def _assign_cases(rng):
 
 # ------------------------------------------------------------------------------ 06: rule 2's threshold
 def _threshold_reference(num_targets, num_clique_slots):
-    from ..generate.rules import edge_threshold
+    from ...generate.rules import edge_threshold
 
     return edge_threshold(num_targets, num_clique_slots)
 
@@ -398,7 +226,7 @@ def _threshold_cases(rng):
 def _residual_reference(points, point_part, t, s, match, d_o):
     from types import SimpleNamespace
 
-    from ..assembly.objective import residuals
+    from ...assembly.objective import residuals
 
     return residuals(SimpleNamespace(points=points, point_part=point_part, d_o=d_o), t, s, match)[1]
 
@@ -436,7 +264,7 @@ EXERCISES = {
             "not required.",
             _rooted_reference,
             _rooted_cases,
-            _same_rooted,
+            same_rooted,
         ),
         Exercise(
             "tau-adjacency",
@@ -446,7 +274,7 @@ EXERCISES = {
             "average of the two parts' bounding-sphere radii (each about its own box centre), not r alone.",
             _adjacent_reference,
             _adjacent_cases,
-            _same_bool,
+            same_bool,
         ),
         Exercise(
             "message-round",
@@ -457,7 +285,7 @@ EXERCISES = {
             "encoder.f_update[t], then encoder.norm[t].",
             _round_reference,
             _round_cases,
-            _same_tensor(
+            same_tensor(
                 "training backpropagates through every round into f_msg and f_update, so a round must return "
                 "a torch tensor carrying autograd"
             ),
@@ -470,7 +298,7 @@ EXERCISES = {
             "log(1 - p_continue[-1]). p_continue has one more entry than p_next.",
             _where_reference,
             _where_cases,
-            _same_number,
+            same_number,
         ),
         Exercise(
             "mixture-nll",
@@ -481,7 +309,7 @@ EXERCISES = {
             "(not a sum or a max of per-component NLLs).",
             _nll_reference,
             _nll_cases,
-            _same_tensor(
+            same_tensor(
                 "the what module's triplet loss backpropagates through l(X) into the mixture and the embedding, "
                 "so nll must return a torch tensor carrying autograd"
             ),
@@ -494,7 +322,7 @@ EXERCISES = {
             "maximise the sum of log p; scipy.optimize.linear_sum_assignment minimises a cost.",
             _assign_reference,
             _assign_cases,
-            _same_assignment,
+            same_assignment,
         ),
         Exercise(
             "rule2-threshold",
@@ -503,7 +331,7 @@ EXERCISES = {
             "1 / (max(|V_target| + 1, |C_target|) + 0.5): mind the + 1 on |V_target|.",
             _threshold_reference,
             _threshold_cases,
-            _same_number,
+            same_number,
         ),
         Exercise(
             "assembly-residual",
@@ -514,7 +342,7 @@ EXERCISES = {
             "the length and subtract d_o.",
             _residual_reference,
             _residual_cases,
-            _same_tensor(
+            same_tensor(
                 "the assembly residual must be a torch tensor carrying autograd (a numpy residual breaks the "
                 "optimizer's backward pass)"
             ),
@@ -530,125 +358,7 @@ EXERCISES = {
             "The result is FD itself, not its square root.",
             _fd_reference,
             _fd_cases,
-            _same_distance,
+            same_distance,
         ),
     ]
 }
-
-
-# ------------------------------------------------------------------------------ check, case, exercises
-def _describe(value, depth: int = 0) -> str:
-    """A value as the messages print it: small inputs in full, big arrays by shape and first values."""
-    try:
-        if isinstance(value, torch.nn.Module):
-            return f"<{type(value).__name__}>"
-        if isinstance(value, torch.Tensor):
-            value = value.detach().cpu().numpy()
-        if isinstance(value, np.ndarray):
-            if value.size > 12:  # big inputs by shape and first values: spsm.course.case rebuilds them
-                return (
-                    f"array{value.shape} starting {np.array2string(value.reshape(-1)[:4], precision=3, separator=', ')}"
-                )
-            return np.array2string(value, precision=4, suppress_small=True, separator=", ").replace("\n", "")
-        if isinstance(value, np.generic):
-            return repr(value.item())
-        if isinstance(value, (list, tuple)) and depth < 2 and len(value) <= 12:
-            inner = ", ".join(_describe(v, depth + 1) for v in value)
-            return f"({inner}{',' if len(value) == 1 else ''})" if isinstance(value, tuple) else f"[{inner}]"
-        text = repr(value)
-    except Exception:  # a student's object whose repr fails still gets a name
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= 300 else text[:300] + " ..."
-
-
-def _all_exercises() -> dict:
-    """Function exercises (this file) and module and step exercises (their own files), in notebook order."""
-    from .module_exercises import MODULE_EXERCISES
-    from .step_exercises import STEP_EXERCISES
-
-    both = {**EXERCISES, **MODULE_EXERCISES, **STEP_EXERCISES}
-    return dict(sorted(both.items(), key=lambda kv: kv[1].notebook))  # stable: a notebook's own order kept
-
-
-def exercise(exercise_id: str):
-    known = _all_exercises()
-    if not isinstance(exercise_id, str) or exercise_id not in known:
-        raise SpsmError(f"unknown exercise {exercise_id!r}; the exercises are: {', '.join(known)}.")
-    return known[exercise_id]
-
-
-def exercises() -> list[ExerciseInfo]:
-    """Every exercise of the course in notebook order: its id, notebook, scope and task."""
-    return [ExerciseInfo(e.id, e.notebook, e.scope, e.task) for e in _all_exercises().values()]
-
-
-def case(exercise_id: str, k: int, seed: int = 0) -> tuple:
-    """The argument tuple of case ``k`` (1-based, as ``check`` numbers them) for the same ``seed``."""
-    ex = exercise(exercise_id)
-    if ex.scope != "function":
-        raise SpsmError(f"{exercise_id} is a {ex.scope} exercise: its check loads the shipped weights, no cases.")
-    cases = ex.cases(np.random.default_rng(seed))
-    if isinstance(k, bool) or not isinstance(k, numbers.Integral) or not 1 <= k <= len(cases):
-        raise SpsmError(f"{exercise_id} has cases 1 to {len(cases)}, got {k!r}.")
-    return tuple(cases[int(k) - 1])
-
-
-def _verdict(ex: Exercise, got, want, args) -> str | None:
-    """None when ``got`` agrees with spsm's answer, else the end of the message's first sentence."""
-    if got is None:
-        return ": your function returned None (is its return line missing?)."
-    try:
-        why = ex.judge(got, want, args, ex.tolerance)
-    except _Refused as refused:
-        return f": your function returned {refused}."
-    except Exception as exc:  # an answer no judge foresaw still gets a sentence, never a traceback
-        return f": your function returned {_kind(got)}, which cannot be compared ({type(exc).__name__}: {exc})."
-    return None if why is None else f" differs ({why})."
-
-
-def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool:
-    """Compare ``answer`` (the student's function) with spsm's on seeded cases; True if all agree.
-
-    Any answer gets True or False and a message whose first line says why; only an unknown
-    ``exercise_id`` raises (``SpsmError``, a ``ValueError``)."""
-    ex = exercise(exercise_id)
-    say = print if verbose else (lambda *a: None)
-    if answer is None:
-        say(f"{exercise_id} — not answered yet. Task: {ex.task}\nHint: {ex.hint}")
-        return False
-    if ex.scope == "module":
-        from .module_exercises import check_module
-
-        return bool(check_module(ex, answer, seed, say))
-    if ex.scope == "step":
-        if not callable(answer):
-            say(f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name.")
-            return False
-        ok = bool(ex.replay(answer, seed, say))
-        if not ok:
-            say(f"Hint: {ex.hint}")
-        return ok
-    if not callable(answer):
-        say(
-            f"{exercise_id} — check takes your function itself, not {_kind(answer)}: pass its name, without calling it."
-        )
-        return False
-    cases = ex.cases(np.random.default_rng(seed))
-    names = list(inspect.signature(ex.reference).parameters)
-    rebuild = f"spsm.course.case({exercise_id!r}, {{k}}{'' if seed == 0 else f', seed={seed}'})"
-    for k, args in enumerate(cases, 1):
-        want = ex.reference(*args)
-        shown = [f"inputs: {', '.join(f'{n} = {_describe(a)}' for n, a in zip(names, args))}"]
-        try:
-            got = answer(*copy.deepcopy(args))  # a copy: the student's code may write into its inputs
-        except Exception as exc:  # the student's code: report it, never raise
-            why = f": your function raised {type(exc).__name__}: {exc}"
-        else:
-            why = _verdict(ex, got, want, args)
-            shown += [f"yours:  {_describe(got)}", f"spsm's: {_describe(want)}"]
-        if why is not None:
-            shown.append(f"rebuild it with {rebuild.format(k=k)}")
-            say(f"{exercise_id} — case {k} of {len(cases)}{why}\n" + "\n".join(shown) + f"\nHint: {ex.hint}")
-            return False
-    say(f"{exercise_id} — all {len(cases)} cases agree with spsm.")
-    return True

@@ -3,8 +3,8 @@ network request.
 
 - ``require.js`` (RequireJS 2.3.8, MIT) and ``embed-amd.js`` (``@jupyter-widgets/html-manager`` 1.0.15,
   BSD-3-Clause: the release whose widget models are those of the locked ipywidgets 8.1 / jupyterlab_widgets
-  3.0), both from the npm registry, kept in ``site_files/`` (embed-amd.js xz-compressed);
-  ``site_files/README.md`` says how a maintainer refreshes them.
+  3.0), both from the npm registry, kept in ``site/vendor/`` (embed-amd.js xz-compressed);
+  ``site/vendor/README.md`` says how a maintainer refreshes them.
 - ``jupyter-threejs/index.js`` and ``three.js``: pythreejs's own bundle, copied from the installed
   pythreejs package, so the JavaScript is always the version of the Python side that saved the state.
 - ``lab.css``: the JupyterLab light theme of the installed nbconvert's ``lab`` template; ``site.css``: the
@@ -17,8 +17,8 @@ import lzma
 import shutil
 from pathlib import Path
 
-from ..errors import SpsmError
-from .site_render import FILES
+from ...errors import SpsmError
+from .render import FILES, VENDOR
 
 HTML_MANAGER = "1.0.15"
 REQUIREJS = "2.3.8"
@@ -70,8 +70,8 @@ def write_assets(static: Path) -> list[Path]:
         (static / name).write_bytes(data)
         written.append(static / name)
 
-    put("require.js", (FILES / "require.js").read_bytes())
-    put("embed-amd.js", lzma.decompress((FILES / "embed-amd.js.xz").read_bytes()))
+    put("require.js", (VENDOR / "require.js").read_bytes())
+    put("embed-amd.js", lzma.decompress((VENDOR / "embed-amd.js.xz").read_bytes()))
     for name in ("index.js", "three.js"):
         shutil.copyfile(threejs / name, static / "jupyter-threejs" / name)
         written.append(static / "jupyter-threejs" / name)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from .._version import __version__
+from ..._version import __version__
 
 START_HERE = "## Start here"
 COLUMNS = ("what you learn", "paper", "min")  # of the README's table, in this order
@@ -17,7 +17,7 @@ ROW = re.compile(r"^\|\s*\[(\d\d_[A-Za-z0-9_]+)\]\([^)]*\)\s*\|(.*)\|\s*$")
 
 def readme_text() -> str:
     """The README: beside the package in a clone or editable install, else from the installed metadata."""
-    beside = Path(__file__).resolve().parents[2] / "README.md"
+    beside = Path(__file__).resolve().parents[3] / "README.md"
     if beside.is_file() and START_HERE in beside.read_text(encoding="utf-8"):
         return beside.read_text(encoding="utf-8")
     from importlib import metadata

@@ -1,6 +1,6 @@
 """Module-scope exercises: the student's where / what / how module checked against the package's.
 
-The student subclasses a scaffold (``spsm/course/scaffolds.py``) and writes the methods that hold the module's
+The student subclasses a scaffold (``spsm/course/checks/scaffolds.py``) and writes the methods that hold the module's
 equations.  ``check("where-module", MyWhere)`` then
 
 1. builds the student's class with the shipped checkpoint's configuration and loads the shipped weights
@@ -16,30 +16,22 @@ print both runs' metrics side by side).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from .kinds import ModuleExercise
+from .values import tensor_difference
+
 PROBE_STEPS = 12  # seeded test steps per check: a few seconds, and multi-slot targets among them
 
 
-@dataclass(frozen=True)
-class ModuleExercise:
-    id: str
-    notebook: str
-    module: str  # "where", "what" or "how"
-    task: str
-    hint: str
-    scope: str = "module"
-
-
 def _chair_setup(seed: int):
-    from ..metrics.protocol import test_steps
-    from ..nn.checkpoint_path import checkpoint_path
-    from ..nn.modules_io import load_modules
-    from ..slots.cache import toy_graphs
-    from ..train.loop import bank_of
+    from ...metrics.protocol import test_steps
+    from ...nn.checkpoint_path import checkpoint_path
+    from ...nn.modules_io import load_modules
+    from ...slots.cache import toy_graphs
+    from ...train.loop import bank_of
 
     modules, mc, _ = load_modules(checkpoint_path("chair"))
     graphs = toy_graphs("chair", "test")
@@ -170,27 +162,8 @@ def _how_assign_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
 PROBES = {"where": _where_probes, "what": _what_probes, "how": _how_probes}
 
 
-def tensor_difference(got, want, rtol: float = 1e-4) -> str | None:
-    """None when the student's tensor ``got`` agrees with spsm's ``want``, else why not (shared by the step checks)."""
-    if not isinstance(got, torch.Tensor):
-        return f"yours is {type(got).__name__}, not a torch tensor"
-    if not want.is_floating_point():  # choices (slot ids, edge pairs): show both
-        same = got.shape == want.shape and bool((got.cpu() == want.cpu()).all())
-        return None if same else f"yours {got.tolist()}, spsm's {want.tolist()}"
-    got, want = got.detach().double().cpu(), want.detach().double().cpu()
-    if got.shape != want.shape:
-        return f"shape {tuple(got.shape)}, spsm's {tuple(want.shape)}"
-    if not want.numel():
-        return None
-    if torch.isnan(got).any():
-        return "yours holds NaN"
-    worst = float((got - want).abs().max())
-    scale = 1.0 + float(want.abs().max())
-    return None if worst <= rtol * scale else f"off by up to {worst:.3g} (spsm's values reach {scale - 1:.3g})"
-
-
 def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
-    from ..nn.build import CLASSES, build_module
+    from ...nn.build import CLASSES, build_module
     from .scaffolds import HOOKS, SCAFFOLDS
 
     scaffold = SCAFFOLDS[ex.module]

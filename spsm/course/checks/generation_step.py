@@ -1,0 +1,229 @@
+"""Step exercise of notebook 06: one MAP generation step (where -> what -> how with rules 1-3 of supp. C),
+replayed against the package's attempts: before each of their steps, the student's step is asked what to
+attach and compared with what the package's step did.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import torch
+
+from .kinds import StepExercise
+from .values import Refused, kind_of
+
+# ------------------------------------------------------------------------------ 06: one generation step
+GENERATION_ATTEMPTS = ((0, 7), (0, 1), (2, 7), (71, 0), (11, 2))
+"""Seeded MAP attempts of the shipped chair model the check replays, as (seed offset, attempt index): with the
+check's default seed they include a join of five slots whose best edges are not the row-wise best ones
+(attempt 7 of seed 0), steps that rule 3 ends (attempts 1 of seed 0, 7 of seed 2: a candidate beyond the margin
+would pass rule 2; 2 of seed 11: a candidate with fewer slots than targets would), and a kept two-slot join whose
+weaker edge lies between 1 / (2 + 1.5) and 1 / (2 + 0.5) (attempt 0 of seed 71)."""
+
+GENERATION_OPTIONS = {"symmetry": False}
+"""The check's ``GenerationOptions``: no symmetry re-ranking (Sec. 5), so rule 3's window is the plain margin of 60
+and one ranked list (no tiers); ``how_decoys`` keeps its default (the tools highlight the same decoys)."""
+
+
+def _graph_key(graph) -> tuple:
+    """What the modules read of G': slot features, parts, contacts."""
+    return (
+        np.asarray(graph.features, np.float32).tobytes(),
+        np.asarray(graph.slot_part, np.int64).tobytes(),
+        np.asarray(graph.contact_edges, np.int64).reshape(-1, 2).tobytes(),
+    )
+
+
+class _Recorder:
+    """The model's scorer, keeping every answer it gives an attempt under the query it answered."""
+
+    def __init__(self, scorer):
+        self.scorer, self.seen = scorer, {}
+
+    def answer(self, kind: str, queries):
+        out = self.scorer.answer(kind, queries)
+        for q, a in zip(queries, out):
+            graph, v = _graph_key(q[0]), np.asarray(q[1], np.int64)
+            if kind == "where":
+                self.seen[("where", graph, tuple(int(c) for c in v))] = a
+            elif kind == "what":
+                self.seen[("what", graph, v.tobytes())] = a
+            else:
+                for entry, matrix in zip(q[2], a):
+                    self.seen[("how", graph, v.tobytes(), int(entry))] = matrix
+        return out
+
+
+class GenerationTools:
+    """The three modules of a ``GenerationModel`` as one query each (Sec. 5), for the generation-step exercise.
+
+    ``where(graph, chosen)``: (p_continue, f_next logits of every slot of G') with the slots ``chosen`` so far
+    highlighted; ``what(graph, v_target)``: the NLL l(X_C) of every bank entry (supp. B); ``how(graph, v_target,
+    entry)``: the (|V_target|, |C|) edge probabilities for one bank entry, with the same decoys as generation
+    (``GenerationOptions.how_decoys``); ``num_slots(entry)``: |C|.  They are the package's own query functions
+    (``BankScorer``); a query the replayed attempt asked gets the very numbers it got (so that a float rounding of
+    another batch never decides a comparison), any other one is computed."""
+
+    def __init__(self, model, options, seen: dict | None = None):
+        self.model, self.options = model, options
+        self._seen = {} if seen is None else seen
+
+    def where(self, graph, chosen):
+        chosen = [int(c) for c in chosen]
+        key = ("where", _graph_key(graph), tuple(chosen))
+        if key not in self._seen:
+            self._seen[key] = self.model.scorer.where_scores([(graph, chosen)])[0]
+        p_continue, logits = self._seen[key]
+        return float(p_continue), np.array(logits)
+
+    def what(self, graph, v_target):
+        v = np.asarray(v_target, np.int64)
+        key = ("what", _graph_key(graph), v.tobytes())
+        if key not in self._seen:
+            self._seen[key] = self.model.scorer.what_nll([(graph, v)])[0]
+        return np.array(self._seen[key])
+
+    def how(self, graph, v_target, entry):
+        v, entry = np.asarray(v_target, np.int64), int(entry)
+        key = ("how", _graph_key(graph), v.tobytes(), entry)
+        if key not in self._seen:
+            decoys = self.options.how_decoys
+            query = (graph, v, [entry], decoys) if decoys else (graph, v, [entry])
+            self._seen[key] = self.model.scorer.how_probs([query])[0][0]
+        return np.array(self._seen[key])
+
+    def num_slots(self, entry) -> int:
+        return int(self.model.bank.num_slots[int(entry)])
+
+
+@functools.lru_cache(maxsize=1)
+def _chair_model():
+    from ...generate.model import load_pretrained
+
+    return load_pretrained("chair", device="cpu")
+
+
+def _package_attempts(model, seed: int, indices, options):
+    """The ``AttemptResult`` of each attempt index, run as ``GenerationModel.attempts`` runs them, and the
+    answers the modules gave them."""
+    from ...assembly.optimize import one_thread
+    from ...generate.driver import run_lockstep
+    from ...generate.loop import Attempt
+
+    recorder = _Recorder(model.scorer)
+    runner = Attempt(model.bank, model.outliers, model.sources.points_of, options, model.approx)
+    gens = [runner.run(np.random.default_rng([seed, int(i)]), None, int(i), seed) for i in indices]
+    with torch.inference_mode(), one_thread():
+        return run_lockstep(gens, recorder), recorder.seen
+
+
+def _step_outcome(step, num_slots: int):
+    """What the package's step did: (V_target, entry, sorted (target slot, clique slot) edges), or why it ended."""
+    from ...generate import rules
+
+    if step.chosen is None:
+        return step.outcome if step.outcome != "attached" else rules.ALL_CANDIDATES_REJECTED
+    edges = sorted((int(a), int(b) - num_slots) for a, b, _ in step.edges)
+    return [int(v) for v in step.v_target], int(step.chosen), edges
+
+
+def _as_step(got):
+    """The student's answer as (V_target sorted, entry, sorted edges) or a reason string; raises Refused."""
+    if isinstance(got, str):
+        return got
+    try:
+        v, entry, edges = got
+        v = sorted(int(x) for x in np.asarray(v).reshape(-1))
+        entry = int(np.asarray(entry).reshape(()))
+        edges = sorted((int(a), int(b)) for a, b in (np.asarray(edges).reshape(-1, 2) if len(edges) else []))
+    except (TypeError, ValueError) as exc:
+        raise Refused(
+            f"{kind_of(got)}: return (V_target, chosen bank entry, [(target slot, clique slot), ...]) or the reason "
+            f"string ({type(exc).__name__}: {exc})"
+        ) from None
+    return v, entry, edges
+
+
+def _step_difference(got, want, nll) -> str | None:
+    """None when the student's step did what the package's did, else the first difference, to end a sentence.
+    ``nll``: a function giving the NLL of a bank entry at this step (for the sentence)."""
+    if got == want:
+        return None
+    if isinstance(want, str):
+        theirs = f"spsm's ends the attempt: {want!r}"
+        return (
+            f"your step ends with {got!r}, {theirs}"
+            if isinstance(got, str)
+            else f"yours attaches entry {got[1]}, {theirs}"
+        )
+    if isinstance(got, str):
+        return f"your step ends with {got!r}, spsm's attaches entry {want[1]} at V_target {want[0]}"
+    if got[0] != want[0]:
+        return f"your V_target is {got[0]}, spsm's {want[0]}"
+    if got[1] != want[1]:
+        mine, theirs = nll(got[1]), nll(want[1])
+        tie = " (the same NLL: ties are tried in bank order, a stable sort)" if mine == theirs else ""
+        return (
+            f"at V_target {want[0]} your step attaches entry {got[1]} (NLL {mine:.1f}), "
+            f"spsm's entry {want[1]} (NLL {theirs:.1f}){tie}"
+        )
+    return f"entry {want[1]} joins with your edges {got[2]}, spsm's {want[2]} (target slot, clique slot)"
+
+
+def _entry_nll(tools, graph, v_target, entry) -> float:
+    """The what module's NLL l(X_C) of one bank entry at a step (supp. B), NaN for an entry not in the bank."""
+    nll = tools.what(graph, v_target)
+    return float(nll[entry]) if 0 <= entry < len(nll) else float("nan")
+
+
+def _replay_generation_step(answer, seed: int, say) -> bool:
+    """Replay the attempts of ``GENERATION_ATTEMPTS``: before each of their steps, G' rebuilt from the trace, the
+    student's MAP step (Sec. 5, rules 1-3 of supp. C) compared with what the package's step did."""
+    from ...generate.loop import GenerationOptions
+    from ...generate.replay import builder_before
+
+    ex_id = "generation-step"
+    model = _chair_model()
+    options = GenerationOptions(**GENERATION_OPTIONS)
+    steps = 0
+    for offset, index in GENERATION_ATTEMPTS:
+        (result,), seen = _package_attempts(model, seed + offset, [index], options)
+        tools = GenerationTools(model, options, seen)
+        where = f"attempt {index} of seed {seed + offset}"
+        for k, step in enumerate(result.trace.steps):
+            builder = builder_before(result.trace, model.bank, k)
+            graph, free = builder.graph(), [int(f) for f in builder.unattached()]
+            want = _step_outcome(step, graph.num_slots)
+            try:
+                got = answer(tools, graph, list(free))
+            except Exception as exc:  # the student's code: report it, never raise
+                say(f"{ex_id} — your step raised {type(exc).__name__} at {where}, step {k}: {exc}")
+                return False
+            try:
+                got = _as_step(got)
+            except Refused as refused:
+                say(f"{ex_id} — at {where}, step {k}, your step returned {refused}.")
+                return False
+            why = _step_difference(got, want, functools.partial(_entry_nll, tools, graph, step.v_target))
+            if why is not None:
+                say(f"{ex_id} — {where}, step {k}: {why}.")
+                return False
+            steps += 1
+    say(f"{ex_id} — your step makes spsm's choices at all {steps} steps of {len(GENERATION_ATTEMPTS)} attempts.")
+    return True
+
+
+GENERATION_STEP = StepExercise(
+    "generation-step",
+    "06",
+    "generation_step(tools, graph, free) -> (V_target, chosen bank entry, [(target slot, clique slot), ...]) "
+    "or the reason the attempt ends: one MAP where -> what -> how step with rules 1-3 (Sec. 5, supp. C)",
+    "Where: call tools.where(graph, chosen) and pick the free slot with the largest logit until p_continue "
+    "< 0.5 (rule 1, rules.WHERE_STOP, only while nothing is chosen) or no free slot is left. What: "
+    "nll = tools.what(graph, v) for sorted v; try the entries with nll <= nll.min() + 60 in NLL order "
+    "(ties in bank order). How: skip an entry with fewer slots than targets; a 1x1 join needs no how query "
+    "(p = [[1]]); else p = tools.how(graph, v, entry) and pairs = one_to_one(p); keep the first entry whose "
+    "chosen edges all reach 1 / (max(|v| + 1, |C|) + 0.5); none: rules.ALL_CANDIDATES_REJECTED (rule 3).",
+    _replay_generation_step,
+)
