@@ -14,6 +14,9 @@ from pathlib import Path
 from ...errors import SpsmError
 
 TIMEOUT_S = 600  # one cell, as nbval's --nbval-cell-timeout
+STARTUP_TIMEOUT_S = 300
+"""Seconds a kernel may take to answer its first request.  nbclient's 60 s are not enough beside another CPU-bound
+job: two kernels starting on a loaded 2-core machine (importing torch and pythreejs) have taken longer."""
 
 
 class NotebookFailed(SpsmError):
@@ -35,6 +38,7 @@ def execute_copy(path) -> str:
     client = NotebookClient(
         nb,
         timeout=TIMEOUT_S,
+        startup_timeout=STARTUP_TIMEOUT_S,
         kernel_name="python3",
         store_widget_state=True,
         resources={"metadata": {"path": str(path.parent)}},
@@ -47,7 +51,7 @@ def execute_copy(path) -> str:
     except CellExecutionError as exc:
         last = (str(exc).strip().splitlines() or ["a cell raised"])[-1]
         raise NotebookFailed(f"{path.name} raised while it was executed for the site: {last}") from None
-    except (CellTimeoutError, DeadKernelError) as exc:
+    except (CellTimeoutError, DeadKernelError, RuntimeError) as exc:  # RuntimeError: the kernel never answered
         tail = " ".join(log.read_text(errors="replace").split()[-30:])
         raise NotebookFailed(
             f"{path.name} did not finish while it was executed for the site: {exc} (kernel: {tail or 'no message'})"
