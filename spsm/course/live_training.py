@@ -134,12 +134,14 @@ def train_live(
     shipped: torch.nn.Module | None = None,
     progress: bool = True,
     module_class: type | None = None,
+    step=None,
 ) -> LiveRun:
     """Train module ``name`` of ``category`` from scratch for ``steps`` steps (default ``LIVE_STEPS``).
 
     ``eval_steps``: the test steps that score the three modules (default: the protocol's 200 test steps,
     the ones the checkpoint's stored metrics use); ``shipped``: the shipped module if already loaded;
-    ``module_class``: a student's module class to train instead of the package's (same seed, same start).
+    ``module_class``: a student's module class to train instead of the package's (same seed, same start);
+    ``step``: a student's training step ``step(module, opt, compute_loss) -> float`` (notebook 03) instead of spsm's.
     """
     if name not in MODULES:
         raise ValueError(f"unknown module {name!r}; choose one of {', '.join(MODULES)}.")
@@ -169,7 +171,7 @@ def train_live(
     torch.set_num_threads(LIVE_THREADS)
     try:
         start = time.perf_counter()
-        module, hist = train_module(name, train, val, mc, tc, progress=progress, module_class=module_class)
+        module, hist = train_module(name, train, val, mc, tc, progress=progress, module_class=module_class, step=step)
         seconds = time.perf_counter() - start
         trio = (untrained, module, shipped.eval())
         with torch.no_grad():

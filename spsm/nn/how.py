@@ -28,10 +28,12 @@ def one_to_one(p: np.ndarray) -> list[tuple[int, int]]:
 
 
 class HowModule(nn.Module):
+    encoder_class = SlotGraphEncoder  # the slot-graph encoder (Sec. 4.3); a lesson swaps in a student's own
+
     def __init__(self, rounds: int = 10, clique_rounds: int = 4, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
-        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
-        self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
+        self.encoder = self.encoder_class(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.clique_encoder = self.encoder_class(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
         self.f_edge = mlp(2 * node_dim, 1)
 
     def _flat_logits(self, graphs, partial_slots, v_slots, cliques, decoys=None):

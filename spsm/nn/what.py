@@ -34,6 +34,8 @@ def triplet_loss(nll_pos: torch.Tensor, nll_neg: torch.Tensor, margin: float = 2
 
 
 class WhatModule(nn.Module):
+    encoder_class = SlotGraphEncoder  # the slot-graph encoder (Sec. 4.3); a lesson swaps in a student's own
+
     def __init__(
         self,
         rounds: int = 10,
@@ -46,8 +48,8 @@ class WhatModule(nn.Module):
     ):
         super().__init__()
         self.k, self.d, self.margin = components, emb_dim, margin
-        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
-        self.clique_encoder = SlotGraphEncoder(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
+        self.encoder = self.encoder_class(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.clique_encoder = self.encoder_class(clique_rounds, node_dim=node_dim, graph_dim=graph_dim)
         self.f_emb = mlp(graph_dim, emb_dim)
         # Ours, not the paper's: the MDN reads layer-normalised graph features (sum readouts grow with
         # the graph's size) and its output layer starts at zero, so training starts from mu = 0,

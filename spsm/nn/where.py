@@ -76,9 +76,11 @@ def prefix_rows(steps, rng: np.random.Generator, prefixes: str = "all"):
 
 
 class WhereModule(nn.Module):
+    encoder_class = SlotGraphEncoder  # the slot-graph encoder (Sec. 4.3); a lesson swaps in a student's own
+
     def __init__(self, rounds: int = 10, node_dim: int = 64, graph_dim: int = 128):
         super().__init__()
-        self.encoder = SlotGraphEncoder(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
+        self.encoder = self.encoder_class(rounds, highlight=1, node_dim=node_dim, graph_dim=graph_dim)
         # p_continue(h_G' | V^i): the graph feature and the readout over the chosen slots V^i
         # (Sec. 4.3's subset readout; empty when nothing is chosen yet)
         self.f_continue = mlp(2 * graph_dim, 1)

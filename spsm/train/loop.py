@@ -64,9 +64,14 @@ def score_module(name: str, module, steps, bank=None) -> float:
     return OBJECTIVES[name].score(module, steps, bank)
 
 
-def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConfig) -> float:
-    """Optimisation step ``k``: batch k of ``samples``, the module's loss, backward, clipping, Adam; the loss."""
+def train_step(name: str, module, opt, samples, k: int, bank, rng, tc: TrainConfig, step=None) -> float:
+    """Optimisation step ``k``: batch k of ``samples``, the module's loss, backward, clipping, Adam; the loss.
+
+    ``step(module, opt, compute_loss) -> float``: another function for the part after the batch (e.g. a
+    student's, notebook 03), given the module's loss on batch k as ``compute_loss()``."""
     steps = [samples[k * tc.batch_size + b] for b in range(tc.batch_size)]
+    if step is not None:
+        return step(module, opt, lambda: OBJECTIVES[name].loss(module, steps, bank, rng, tc))
     loss = OBJECTIVES[name].loss(module, steps, bank, rng, tc)
     opt.zero_grad()
     loss.backward()
@@ -106,13 +111,14 @@ def train_module(
     on_validation=None,
     module_class: type | None = None,
     report=None,
+    step=None,
 ):
     """(trained module with its best epoch's weights, History).
 
     ``report(line)``: called with one line per validated epoch (epoch, validation metric, best so far).
 
     ``module_class``: train this class instead of the package's (same constructor; ``build_module``), e.g.
-    a student's module in a lesson.
+    a student's module in a lesson; ``step``: a student's optimisation step (``train_step``).
     ``start_from``: a trained module whose weights the run continues from (a warm restart of the rate schedule);
     its own validation score is the one to beat, so a resumed module never comes back worse on validation.
     At a given number of threads the run is reproducible bit for bit (``deterministic_algorithms``).
@@ -121,7 +127,18 @@ def train_module(
     """
     with deterministic_algorithms():
         return _train_module(
-            name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class, report
+            name,
+            train_graphs,
+            val_graphs,
+            mc,
+            tc,
+            progress,
+            device,
+            start_from,
+            on_validation,
+            module_class,
+            report,
+            step,
         )
 
 
@@ -145,7 +162,18 @@ def deterministic_algorithms():
 
 
 def _train_module(
-    name, train_graphs, val_graphs, mc, tc, progress, device, start_from, on_validation, module_class, report=None
+    name,
+    train_graphs,
+    val_graphs,
+    mc,
+    tc,
+    progress,
+    device,
+    start_from,
+    on_validation,
+    module_class,
+    report=None,
+    step=None,
 ):
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
@@ -172,7 +200,7 @@ def _train_module(
     for epoch in range(tc.epochs):
         module.train()
         for _ in range(tc.steps_per_epoch):
-            hist.losses.append(train_step(name, module, opt, samples, k, bank, rng, tc))
+            hist.losses.append(float(train_step(name, module, opt, samples, k, bank, rng, tc, step)))
             k += 1
             schedule.step()
             bar.update(1)

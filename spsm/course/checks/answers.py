@@ -1,4 +1,4 @@
-"""The answer key of the module exercises (notebooks 03-05), written as a student would write them.
+"""The answer key of the module exercises (notebooks 02-05), written as a student would write them.
 
 These are the classes the notebooks' collapsed answers show, line for line; notebook 09 builds its shape from
 them when the student brings no classes of their own.  They are written from the equations, not copied from
@@ -11,7 +11,46 @@ import torch
 import torch.nn.functional as F
 from scipy.optimize import linear_sum_assignment
 
-from .scaffolds import HowScaffold, WhatScaffold, WhereScaffold
+from .scaffolds import EncoderScaffold, HowScaffold, WhatScaffold, WhereScaffold
+
+
+class MyEncoder(EncoderScaffold):
+    def message(self, t, h, h0, edges):
+        u, v = edges  # the message on u <- v reads both ends and their initial states
+        return self.f_msg[t](torch.cat([h[u], h[v], h0[u], h0[v]], dim=1))
+
+    def aggregate(self, messages, edges, num_nodes):
+        total = torch.zeros(num_nodes, messages.shape[1], dtype=messages.dtype, device=messages.device)
+        return total.index_add(0, edges[0], messages)
+
+    def update(self, t, h, m, h0):
+        return self.norm[t](self.f_update[t](torch.cat([h, m, h0], dim=1)))
+
+    def gated(self, k, h):
+        return self.f_project[k](h) * torch.sigmoid(self.f_gate[k](h))
+
+    def readout(self, z, graph, num_graphs, mask=None):
+        if mask is not None:
+            z = z * mask[:, None].to(z.dtype)
+        return torch.zeros(num_graphs, z.shape[1], dtype=z.dtype, device=z.device).index_add(0, graph, z)
+
+    def forward(self, batch, subset=None):
+        batch = batch.to(self.f_init[0].weight.device)
+        h0 = self.f_init(batch.x)
+        h, kept = h0, [h0]
+        for t in range(self.rounds):  # rounds 1, 3, ... over part edges, 2, 4, ... over contact edges
+            edges = batch.part_edges if t % 2 == 0 else batch.contact_edges
+            h = self.update(t, h, self.aggregate(self.message(t, h, h0, edges), edges, batch.num_nodes), h0)
+            if t % 2 == 1:
+                kept.append(h)
+        nodes = self.f_node(torch.cat(kept, dim=1))
+        terms = [self.gated(k, hk) for k, hk in enumerate(kept)]
+        g = self.f_graph(torch.cat([self.readout(z, batch.graph, batch.num_graphs) for z in terms], dim=1))
+        if subset is None:
+            return nodes, g, None
+        subset = subset.to(nodes.device)
+        sub = [self.readout(z, batch.graph, batch.num_graphs, subset) for z in terms]
+        return nodes, g, self.f_graph(torch.cat(sub, dim=1))
 
 
 class MyWhere(WhereScaffold):

@@ -1,4 +1,4 @@
-"""Module-scope exercises: the student's where / what / how module checked against the package's.
+"""Module-scope exercises: the student's encoder and where / what / how modules checked against the package's.
 
 The student subclasses a scaffold (``spsm/course/checks/scaffolds.py``) and writes the methods that hold the module's
 equations.  ``check("where-module", MyWhere)`` then
@@ -20,8 +20,9 @@ from collections.abc import Callable, Iterator
 import numpy as np
 import torch
 
+from .encoder_checks import encoder_probes
 from .kinds import ModuleExercise
-from .values import tensor_difference
+from .values import NoGradient, gradient, tensor_difference
 
 PROBE_STEPS = 12  # seeded test steps per check: a few seconds, and multi-slot targets among them
 
@@ -46,18 +47,6 @@ def _chair_setup(seed: int):
         + [multi[2 + int(i)] for i in rng.choice(len(multi) - 2, 2, replace=False)]
     )
     return modules, mc, chosen, bank_of(graphs)
-
-
-def _gradient(loss, module, parameter: str):
-    if not isinstance(loss, torch.Tensor) or loss.grad_fn is None:
-        raise _NoGradient()
-    weight = dict(module.named_parameters())[parameter]
-    (grad,) = torch.autograd.grad(loss, weight, allow_unused=True)
-    return torch.zeros_like(weight) if grad is None else grad
-
-
-class _NoGradient(Exception):
-    pass
 
 
 # ------------------------------------------------------------------------------ probes: (name, thunk) in order
@@ -99,7 +88,7 @@ def _where_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
     yield "the loss from one factor per step", lambda: m.loss(steps, np.random.default_rng(seed), "one")
     yield (
         "the loss's gradient for f_next's first layer",
-        lambda: _gradient(m.loss(steps, np.random.default_rng(seed), "all"), m, "f_next.0.weight"),
+        lambda: gradient(m.loss(steps, np.random.default_rng(seed), "all"), m, "f_next.0.weight"),
     )
     for k, s in enumerate(steps):
         yield (
@@ -124,7 +113,7 @@ def _what_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
     loss = lambda use: m.loss(steps, bank, np.random.default_rng(seed), 32, use)  # noqa: E731
     yield "the triplet loss over the semi-hard negatives (negatives_loss, use='all')", lambda: loss("all")
     yield "the triplet loss over every negative (negatives_loss, use='mean')", lambda: loss("mean")
-    yield "the loss's gradient for the MDN's last layer", lambda: _gradient(loss("all"), m, "mdn.5.weight")
+    yield "the loss's gradient for the MDN's last layer", lambda: gradient(loss("all"), m, "mdn.5.weight")
 
 
 def _how_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
@@ -136,7 +125,7 @@ def _how_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
         )
     loss = lambda: m.loss(steps, np.random.default_rng(seed), 2)  # noqa: E731
     yield "the loss (edge_loss) with two extra unattached slots per step", loss
-    yield "the loss's gradient for f_edge's first layer", lambda: _gradient(loss(), m, "f_edge.0.weight")
+    yield "the loss's gradient for f_edge's first layer", lambda: gradient(loss(), m, "f_edge.0.weight")
     yield from _how_assign_probes(m, steps, bank, seed)
     for k, s in enumerate(steps):
         clique = s.graph.clique(s.target_part)
@@ -159,11 +148,33 @@ def _how_assign_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
         )
 
 
-PROBES = {"where": _where_probes, "what": _what_probes, "how": _how_probes}
+PROBES = {"encoder": encoder_probes, "where": _where_probes, "what": _what_probes, "how": _how_probes}
+
+
+def package_class(module: str) -> type:
+    """spsm's own class of a module exercise (a student's class overrides its methods)."""
+    from ...nn.build import CLASSES
+    from ...nn.encoder import SlotGraphEncoder
+
+    return SlotGraphEncoder if module == "encoder" else CLASSES[module]
+
+
+def build_student(module: str, mc, cls) -> torch.nn.Module:
+    """The student's class built with the shipped configuration: the where module's encoder (ten rounds, one
+    highlight bit) for the encoder exercise, else the module itself (``build_module``)."""
+    from ...nn.build import build_module
+
+    if module == "encoder":
+        return cls(mc.rounds, highlight=1, node_dim=mc.node_dim, graph_dim=mc.graph_dim)
+    return build_module(module, mc, cls)
+
+
+def shipped_part(modules: dict, module: str) -> torch.nn.Module:
+    """spsm's trained counterpart of the student's class: the where module's encoder, or the module."""
+    return modules["where"].encoder if module == "encoder" else modules[module]
 
 
 def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
-    from ...nn.build import CLASSES, build_module
     from .scaffolds import HOOKS, SCAFFOLDS
 
     scaffold = SCAFFOLDS[ex.module]
@@ -175,14 +186,14 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
         say(f"{ex.id} — build your class on spsm.course.{base}: class {answer.__name__}({base}).")
         return False
     for hook in HOOKS[ex.module]:
-        if getattr(answer, hook) in (getattr(scaffold, hook), getattr(CLASSES[ex.module], hook)):
+        if getattr(answer, hook) in (getattr(scaffold, hook), getattr(package_class(ex.module), hook)):
             say(f"{ex.id} — your class does not write {hook} yet.\nHint: {ex.hint}")
             return False
     modules, mc, steps, bank = _chair_setup(seed)
-    reference = modules[ex.module]
+    reference = shipped_part(modules, ex.module)
     try:
         torch.manual_seed(seed)
-        mine = build_module(ex.module, mc, answer)
+        mine = build_student(ex.module, mc, answer)
     except Exception as exc:
         say(f"{ex.id} — building your class raised {type(exc).__name__}: {exc}")
         return False
@@ -200,7 +211,7 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
         want = want_thunk()
         try:
             got = thunk()
-        except _NoGradient:
+        except NoGradient:
             say(f"{ex.id} — your loss carries no gradient (numpy, .item() or .detach() inside it?): {name}.")
             return False
         except Exception as exc:  # the student's code: report it, never raise
@@ -221,6 +232,18 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
 MODULE_EXERCISES = {
     e.id: e
     for e in [
+        ModuleExercise(
+            "encoder-module",
+            "02",
+            "encoder",
+            "class MyEncoder(EncoderScaffold) with message, aggregate, update (one round of Sec. 4.3's message "
+            "passing), gated and readout (the graph readout) and forward (T rounds, then the node and graph features)",
+            "message: self.f_msg[t] on cat([h[u], h[v], h0[u], h0[v]], 1) with (u, v) = edges. aggregate: index_add "
+            "of the messages at edges[0]. update: self.norm[t](self.f_update[t](cat([h, m, h0], 1))). gated: "
+            "self.f_project[k](h) * sigmoid(self.f_gate[k](h)). readout: index_add of z (times the mask) by graph. "
+            "forward: h0 = f_init(x); round t over part_edges for even t, contact_edges for odd t; keep h0 and the "
+            "state after every second round; f_node on their concatenation; f_graph on the concatenated readouts.",
+        ),
         ModuleExercise(
             "where-module",
             "03",

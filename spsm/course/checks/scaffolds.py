@@ -1,4 +1,4 @@
-"""The where / what / how modules with their equations left for the student to write (notebooks 03-05).
+"""The encoder and the where / what / how modules with their equations left for the student (notebooks 02-05).
 
 Each scaffold is the package's module with the same constructor and the same parameter names (so trained
 weights load into it, and the same seed starts it from the same weights) and the same plumbing (batching,
@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from ...nn.encoder import SlotGraphEncoder
 from ...nn.how import HowModule
 from ...nn.what import WhatModule
 from ...nn.where import WhereModule, prefix_rows
@@ -29,6 +30,37 @@ class StudentMethodMissing(NotImplementedError):
 
 def _missing(cls_name: str, method: str, task: str):
     raise StudentMethodMissing(f"write {method} in your subclass of {cls_name}: {task}")
+
+
+class EncoderScaffold(SlotGraphEncoder):
+    """Notebook 02: write one round of message passing (``message``, ``aggregate``, ``update``), the gated readout
+    (``gated``, ``readout``) and ``forward`` (the rounds over part and contact edges, then the readouts)."""
+
+    def message(self, t, h, h0, edges):
+        _missing(
+            "EncoderScaffold",
+            "message(t, h, h0, edges)",
+            "one message per directed edge u <- v: self.f_msg[t] on [h[u], h[v], h0[u], h0[v]]",
+        )
+
+    def aggregate(self, messages, edges, num_nodes):
+        _missing("EncoderScaffold", "aggregate(messages, edges, num_nodes)", "the sum of the messages at each node")
+
+    def update(self, t, h, m, h0):
+        _missing("EncoderScaffold", "update(t, h, m, h0)", "h^t from self.f_update[t] on [h, m, h0], then self.norm[t]")
+
+    def gated(self, k, h):
+        _missing("EncoderScaffold", "gated(k, h)", "f_project^k(h_u) * sigmoid(f_gate^k(h_u)) for every node")
+
+    def readout(self, z, graph, num_graphs, mask=None):
+        _missing("EncoderScaffold", "readout(z, graph, num_graphs, mask)", "the sum of z over the nodes of each graph")
+
+    def forward(self, batch, subset=None):
+        _missing(
+            "EncoderScaffold",
+            "forward(batch, subset)",
+            "(node features, graph features, subset graph features or None) after self.rounds rounds",
+        )
 
 
 class WhereScaffold(WhereModule):
@@ -102,8 +134,9 @@ class HowScaffold(HowModule):
         _missing("HowScaffold", "assign(p)", "the one-to-one (row, column) pairs that maximise the sum of log p")
 
 
-SCAFFOLDS = {"where": WhereScaffold, "what": WhatScaffold, "how": HowScaffold}
+SCAFFOLDS = {"encoder": EncoderScaffold, "where": WhereScaffold, "what": WhatScaffold, "how": HowScaffold}
 HOOKS = {
+    "encoder": ("message", "aggregate", "update", "gated", "readout", "forward"),
     "where": ("heads", "factor_nll"),
     "what": ("mixture_head", "nll", "negatives_loss"),
     "how": ("edge_logits", "edge_loss", "assign"),

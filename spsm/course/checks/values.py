@@ -112,3 +112,16 @@ def tensor_difference(got, want, rtol: float = 1e-4) -> str | None:
     worst = float((got - want).abs().max())
     scale = 1.0 + float(want.abs().max())
     return None if worst <= rtol * scale else f"off by up to {worst:.3g} (spsm's values reach {scale - 1:.3g})"
+
+
+class NoGradient(Exception):
+    """A loss that autograd cannot differentiate (numpy, ``.item()`` or a detached tensor inside it)."""
+
+
+def gradient(loss, module, parameter: str) -> torch.Tensor:
+    """d loss / d ``parameter`` of ``module`` (zeros where the loss does not depend on it); raises NoGradient."""
+    if not isinstance(loss, torch.Tensor) or loss.grad_fn is None:
+        raise NoGradient()
+    weight = dict(module.named_parameters())[parameter]
+    (grad,) = torch.autograd.grad(loss, weight, allow_unused=True)
+    return torch.zeros_like(weight) if grad is None else grad
