@@ -1,16 +1,21 @@
-"""The answer key of the module exercises (notebooks 02-05), written as a student would write them.
+"""The answer key of the module and step exercises (notebooks 02-07), written as a student would write them.
 
-These are the classes the notebooks' collapsed answers show, line for line; notebook 09 builds its shape from
-them when the student brings no classes of their own.  They are written from the equations, not copied from
+These are the classes and functions the notebooks' collapsed answers show, line for line; notebook 09 builds its
+method from them wherever the student brings none of their own.  They are written from the equations, not copied from
 ``spsm/nn/``: a loop where the package batches, ``torch.log_softmax`` where it uses ``logsumexp``.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from scipy.optimize import linear_sum_assignment
 
+from ...assembly.objective import reference_matches, reference_objective, scale_prior
+from ...assembly.schedule import phase, total_iterations
+from ...generate import rules
+from ...nn.how import one_to_one
 from .scaffolds import EncoderScaffold, HowScaffold, WhatScaffold, WhereScaffold
 
 
@@ -100,3 +105,75 @@ class MyHow(HowScaffold):
     def assign(self, p):
         rows, cols = linear_sum_assignment(-torch.log(torch.as_tensor(p).clamp_min(1e-9)).numpy())
         return [(int(r), int(c)) for r, c in zip(rows, cols)]
+
+
+def train_step(module, opt, compute_loss):
+    loss = compute_loss()
+    opt.zero_grad()
+    loss.backward()
+    torch.nn.utils.clip_grad_norm_(module.parameters(), max_norm=5.0)
+    opt.step()
+    return loss.item()
+
+
+def generation_step(tools, graph, free):
+    chosen = []
+    while True:
+        p_continue, logits = tools.where(graph, chosen)
+        if not chosen and rules.where_rejects(p_continue):  # rule 1
+            return rules.WHERE_STOP
+        if chosen and p_continue < rules.WHERE_CONTINUE_MIN:
+            break
+        rest = [f for f in free if f not in chosen]
+        chosen.append(rest[int(np.argmax(logits[rest]))])
+        if len(chosen) == len(free):
+            break
+    v = sorted(chosen)
+    nll = tools.what(graph, v)
+    window = np.flatnonzero(rules.within_margin(nll, rules.NLL_MARGIN))
+    for entry in window[np.argsort(nll[window], kind="stable")]:
+        n = tools.num_slots(entry)
+        if rules.too_few_slots(len(v), n):  # rule 2, first half
+            continue
+        p = np.ones((1, 1)) if len(v) == n == 1 else tools.how(graph, v, entry)
+        pairs = one_to_one(p)
+        if rules.candidate_rejection(len(v), n, [p[r, c] for r, c in pairs]) is None:
+            return v, int(entry), [(v[r], c) for r, c in pairs]
+    return rules.ALL_CANDIDATES_REJECTED  # rule 3
+
+
+def attempt(tools, rng, step):
+    graph = tools.new_graph()
+    start = int(rng.integers(tools.bank_size))  # a random part of the bank to start from
+    graph.add_part(start, tools.clique(start))
+    while not graph.complete():
+        found = step(tools, graph.graph(), [int(f) for f in graph.unattached()])
+        if isinstance(found, str):  # the step ends the attempt (rule 1 or 3)
+            return graph, found
+        v_target, entry, edges = found
+        new = graph.add_part(entry, tools.clique(entry))
+        for target, clique_slot in edges:
+            graph.connect(target, new[clique_slot])
+        if graph.num_parts > tools.max_parts:  # rule 4
+            return graph, rules.TOO_MANY_PARTS
+    score = tools.outlier_score(graph.graph())
+    if score is None:
+        return graph, rules.UNSEEN_SIZE
+    return graph, rules.OUTLIER if score < 0 else "complete"
+
+
+def optimize(graph, t0, config):
+    t = t0.clone().requires_grad_(True)
+    s = torch.ones_like(t0, requires_grad=True)
+    opt_t = torch.optim.Adam([t], lr=config.learning_rate)
+    opt_s = torch.optim.Adam([s], lr=config.learning_rate)
+    for it in range(total_iterations(config)):
+        matches = reference_matches(graph, t, s)
+        loss = reference_objective(graph, t, s, matches) + scale_prior(s, config.scale_prior_weight).sum()
+        opt = opt_t if phase(it, config) == "translation" else opt_s
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        with torch.no_grad():
+            s.clamp_(min=config.min_scale)
+    return t.detach(), s.detach()

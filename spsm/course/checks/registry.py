@@ -6,7 +6,8 @@ exception the student's function raised.  It always returns True or False with o
 whatever the answer is, so a notebook never stops on it; ``answer=None`` prints the task.
 ``case(exercise_id, k)`` rebuilds the k-th case, and ``exercises()`` lists the course's exercises.
 Function exercises live in ``function_exercises.py``, module exercises in ``module_checks.py``, step
-exercises in one file each (``training_step.py``, ``generation_step.py``, ``assembly_loop.py``).
+exercises in one file each (``training_step.py``, ``generation_step.py``, ``attempt_loop.py``,
+``assembly_loop.py``).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 
 from ...errors import SpsmError
 from .assembly_loop import ASSEMBLY_LOOP
+from .attempt_loop import ATTEMPT_LOOP
 from .function_exercises import EXERCISES
 from .generation_step import GENERATION_STEP
 from .kinds import Exercise, ExerciseInfo
@@ -26,7 +28,7 @@ from .module_checks import MODULE_EXERCISES, check_module
 from .training_step import TRAINING_STEP
 from .values import Refused, describe, kind_of
 
-STEP_EXERCISES = {e.id: e for e in (TRAINING_STEP, GENERATION_STEP, ASSEMBLY_LOOP)}
+STEP_EXERCISES = {e.id: e for e in (TRAINING_STEP, GENERATION_STEP, ATTEMPT_LOOP, ASSEMBLY_LOOP)}
 
 
 def _all_exercises() -> dict:

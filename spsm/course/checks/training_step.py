@@ -157,9 +157,9 @@ def _replay_training_step(answer, seed: int, say) -> bool:
 TRAINING_STEP = StepExercise(
     "where-training-step",
     "03",
-    "train_step(module, opt, compute_loss) -> float: one optimisation step (supp. D: Adam, the gradient's norm "
-    "clipped to 5) of any of the three modules; compute_loss() returns this step's teacher-forcing loss (Sec. 5), "
-    "a scalar torch tensor; return the loss as a Python float",
+    "train_step(module, opt, compute_loss) -> float: one optimisation step of any of the three modules (Adam, "
+    "supp. D; the gradient's total norm clipped to 5 first, as spsm train does: not in the paper); compute_loss() "
+    "returns this step's teacher-forcing loss (Sec. 5) as a scalar torch tensor; return the loss as a Python float",
     "zero the old gradient, backpropagate the loss, clip the gradient's total norm to 5.0 "
     "(torch.nn.utils.clip_grad_norm_) before the optimiser's step, return loss.item().",
     _replay_training_step,
