@@ -7,7 +7,7 @@ Two rooms: ``checks/`` (the exercises, their checks, scaffolds and answer key) a
 the lesson helpers are files of their own (``source.py``, ``live_training.py``, ``install.py``)."""
 
 from .checks import EXERCISES, answers, case, check, exercises
-from .checks.scaffolds import HowScaffold, WhatScaffold, WhereScaffold
+from .checks.scaffolds import EncoderScaffold, HowScaffold, WhatScaffold, WhereScaffold
 from .install import install_course
 from .live_training import LIVE_STEPS, LiveRun, shipped_curves, train_live
 from .site import build_site
@@ -15,6 +15,7 @@ from .source import show_source
 
 __all__ = [
     "EXERCISES",
+    "EncoderScaffold",
     "HowScaffold",
     "LIVE_STEPS",
     "LiveRun",

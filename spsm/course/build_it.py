@@ -191,6 +191,12 @@ def verdict(assembled) -> dict:
     return {
         "rooted": rooted,
         "stands": bool(result.stable),
-        "phrase": f"a {shape.num_parts}-part shape that {does}",
+        "phrase": f"{_article(shape.num_parts)} {shape.num_parts}-part shape that {does}",
         "parts": parts,
     }
+
+
+def _article(number: int) -> str:
+    """'an' before a number said with a vowel sound (8, 11, 18, 80 ...), else 'a'."""
+    said = str(number)
+    return "an" if said.startswith("8") or said in ("11", "18") else "a"

@@ -49,22 +49,28 @@ def encoder_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
     The inputs of each method are computed with spsm's own arithmetic from the shared weights (``f_init`` and
     earlier rounds), so a method is judged on its own, not on the one before it."""
     batch, subset = encoder_batch(steps, seed)
-    with torch.no_grad():
+    with torch.no_grad():  # the states of rounds 0 and 1 by spsm's arithmetic: h differs from h0 from round 1 on
         h0 = m.f_init(batch.x)
         edges = {0: batch.part_edges, 1: batch.contact_edges}
-        ref = {}
-        for t in (0, 1):
-            msg = torch.cat([h0[edges[t][0]], h0[edges[t][1]], h0[edges[t][0]], h0[edges[t][1]]], 1)
-            ref[t] = m.f_msg[t](msg)
-        summed = torch.zeros_like(h0).index_add(0, edges[1][0], ref[1])
+
+        def messages(t, h):
+            u, v = edges[t]
+            return m.f_msg[t](torch.cat([h[u], h[v], h0[u], h0[v]], 1))
+
+        def summed(t, h):
+            return torch.zeros_like(h0).index_add(0, edges[t][0], messages(t, h))
+
+        h1 = m.norm[0](m.f_update[0](torch.cat([h0, summed(0, h0), h0], 1)))
+        # the aggregate on part edges: a slot has one contact but several part edges, so a mean is not a sum there
+        sent, arrived = messages(0, h1), summed(1, h1)
     kinds = {0: "part edges (round 1)", 1: "contact edges (round 2)"}
-    for t in (0, 1):
-        yield f"the messages (message) over the {kinds[t]}", lambda t=t: m.message(t, h0, h0, edges[t])
-    yield "the sum of the messages at each node (aggregate)", lambda: m.aggregate(ref[1], edges[1], batch.num_nodes)
-    yield "the node states after round 2 (update)", lambda: m.update(1, h0, summed, h0)
+    yield f"the messages (message) over the {kinds[0]}", lambda: m.message(0, h0, h0, edges[0])
+    yield f"the messages (message) over the {kinds[1]}, after round 1", lambda: m.message(1, h1, h0, edges[1])
+    yield "the sum of the messages at each node (aggregate)", lambda: m.aggregate(sent, edges[0], batch.num_nodes)
+    yield "the node states after round 2 (update)", lambda: m.update(1, h1, arrived, h0)
     last = m.rounds // 2
     for k in (0, last):
-        yield f"the gated terms of readout {k} (gated)", lambda k=k: m.gated(k, h0)
+        yield f"the gated terms of readout {k} (gated)", lambda k=k: m.gated(k, h1)
     with torch.no_grad():
         z = m.f_project[0](h0) * torch.sigmoid(m.f_gate[0](h0))
     yield "the graph readout of the gated terms (readout)", lambda: m.readout(z, batch.graph, batch.num_graphs)
