@@ -171,9 +171,11 @@ class Method:
         widths = [max(len(r[i]) for r in rows) for i in range(4)]
         return "\n".join("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows)
 
-    def all_ran(self) -> bool:
-        """Every part ran at least one line of its own (so each one took part in the method)."""
-        return all(self.lines.ran(kw)[0] > 0 for kw in self.use)
+    def all_ran(self, assembled: bool = True) -> bool:
+        """Every part ran at least one line of its own (so each one took part in the method); with
+        ``assembled=False`` (no graph was accepted, so nothing was assembled) every part but the optimizer loop."""
+        parts = [kw for kw in self.use if assembled or kw != "optimize"]
+        return all(self.lines.ran(kw)[0] > 0 for kw in parts)
 
 
 def verdict(assembled) -> dict:
