@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from ..data.toy import CATEGORIES
 from ..errors import SpsmError
 
 
 def categories(name: str, data=None) -> list[str]:
     """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
+    from ..data.toy import CATEGORIES
     from ..data.toy_io import check_category_in, data_categories
 
     if name == "all":

@@ -32,17 +32,16 @@ def cmd_course(args) -> dict:
     return {k: (len(v) if isinstance(v, list) else v) for k, v in result.items()}
 
 
-def add_course(sub) -> None:
-    from ..course.install import DEFAULT_DIR
+COURSE_DIR = "spsm-course"  # spsm.course.install.DEFAULT_DIR, named here so that --help loads no course module
 
+
+def add_course(sub) -> None:
     sp = sub.add_parser(
         "course",
         help="copy the course notebooks (with their outputs) into DIR to run in JupyterLab, "
         "or build them as a static site (--html DIR)",
     )
-    sp.add_argument(
-        "dir", nargs="?", default=str(DEFAULT_DIR), help=f"folder for the notebooks (default ./{DEFAULT_DIR})"
-    )
+    sp.add_argument("dir", nargs="?", default=COURSE_DIR, help=f"folder for the notebooks (default ./{COURSE_DIR})")
     sp.add_argument(
         "--html",
         metavar="DIR",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from ..data.toy import DEFAULT_SEED
 from ..errors import SpsmError
 from .common import categories, common, per_category
 
@@ -28,11 +27,13 @@ def cmd_data(args) -> dict:
 def cmd_toy_data(args) -> dict:
     """Regenerate the toy dataset from its seed; check it against the shipped files or write it."""
     from ..data.locate import data_dir
+    from ..data.toy import DEFAULT_SEED
     from ..data.toy_io import regenerate_category
 
     out = data_dir(args.out)[0]
+    seed = DEFAULT_SEED if args.seed is None else args.seed
     return {
-        category: regenerate_category(category, out, args.seed, args.write, progress=not args.quiet)
+        category: regenerate_category(category, out, seed, args.write, progress=not args.quiet)
         for category in categories(args.category)
     }
 
@@ -110,7 +111,9 @@ def add_graphs_and_toy_data(sub) -> None:
 
     sp = sub.add_parser("toy-data", help="regenerate the toy dataset from its seed (check or --write)")
     sp.add_argument("--category", default="all")
-    sp.add_argument("--seed", type=int, default=DEFAULT_SEED)
+    sp.add_argument(
+        "--seed", type=int, default=None, help="the dataset's seed (default: the shipped one, toy.DEFAULT_SEED)"
+    )
     sp.add_argument("--write", action="store_true", help="write the files instead of checking them")
     sp.add_argument("--out", default=None, help="folder to write to or check (default: the shipped toy_data)")
     common(sp)

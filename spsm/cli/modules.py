@@ -9,21 +9,22 @@ from .common import add_device, check_positive, common, per_category
 
 def cmd_train(args) -> dict:
     """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ..device import resolve_device
     from ..train.config import SCHEDULES, TrainConfig, config_overrides
-    from ..train.workflow import module_names, train_category
-    from ..viz.still import plot_training_curves
 
     check_positive(
         epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
-    module_names(args.module)  # an unknown module fails before anything loads
-    resolve_device(args.device)  # so does a missing GPU
     if args.schedule not in SCHEDULES:
         raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
+    import matplotlib  # the heavy libraries load once the plain arguments are checked
+
+    matplotlib.use("Agg")
+    from ..device import resolve_device
+    from ..train.workflow import module_names, train_category
+    from ..viz.still import plot_training_curves
+
+    module_names(args.module)  # an unknown module fails before anything loads
+    resolve_device(args.device)  # so does a missing GPU
     overrides = {
         k: v
         for k, v in (
@@ -117,11 +118,11 @@ def train_with_recipe(args, overrides: dict) -> dict:
 
 def cmd_eval_modules(args) -> dict:
     """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
-    from ..train.workflow import evaluate_checkpoint
-
     check_positive(eval_steps=args.eval_steps)
     if args.how_decoys < 0:
         raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
+    from ..train.workflow import evaluate_checkpoint
+
     return per_category(
         args.category,
         lambda category: evaluate_checkpoint(

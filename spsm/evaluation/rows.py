@@ -1,14 +1,6 @@
 """Rows of Table 1 for generators: generate ``n`` shapes with a method, then score them (Sec. 7).
 
-Methods:
-
-    ours           the shipped where / what / how modules, symmetry re-ranking on
-    no-symmetry    the same without the symmetry re-ranking of Sec. 5
-    no-duplicate   the same, never two parts of one source shape attached to each other (Fig. 8d)
-    no-duplicate-anywhere  not in the paper: never two parts of one source shape anywhere in the shape
-    random         the what module replaced by a uniform choice among cliques with enough slots
-    consistent-edges  not in the paper: ours, with a part that joins G' at two or more slots taking the
-                   admissible edges that lay out best (``spsm/generate/consistency.py``)
+The methods are named sets of generation options (``spsm/generate/methods.py``).
 
 Fool (Sec. 7) needs a real-vs-generated classifier per category.  Ours is trained here, on the
 generated shapes being scored against as many shapes drawn from the category's train split (real);
@@ -29,10 +21,9 @@ from ..data.locate import data_dir
 from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
+from ..generate.methods import METHODS, method_options  # noqa: F401  (METHODS: benchmarks/table.py reads it here)
 from .classifiers import PointNetConfig, train_realism_classifiers
 from .table import evaluate_shapes
-
-METHODS = ("ours", "no-symmetry", "no-duplicate", "no-duplicate-anywhere", "random", "consistent-edges")
 
 REALISM = PointNetConfig(steps=200)
 """Not in the paper: each real-vs-generated PointNet trains for 200 optimisation steps of 32 clouds, however
@@ -46,20 +37,6 @@ REALISM_BALANCE = "counts"
 """Not in the paper: the real-vs-generated PointNet sees as many real shapes as generated ones
 (``train_realism_classifier``'s ``balance``); with every real shape and loss weights it calls even the
 dataset shapes of ``held_out_real_row`` real (Fool 0-29 on 64 shapes, against 47-74 with equal counts)."""
-
-
-def method_options(method: str) -> dict:
-    """Keyword options of ``GenerationModel.run`` that make up a method."""
-    if method not in METHODS:
-        raise SpsmError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}.")
-    return {
-        "ours": {},
-        "no-symmetry": {"symmetry": False},
-        "no-duplicate": {"duplicates": False},
-        "no-duplicate-anywhere": {"duplicates": False, "duplicate_scope": "anywhere"},
-        "random": {"retrieval": "random"},
-        "consistent-edges": {"consistent_edges": True},
-    }[method]
 
 
 def evaluate_method(
