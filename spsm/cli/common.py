@@ -44,11 +44,28 @@ def add_device(sp) -> None:
     )
 
 
+def shown(value, digits: int = 2):
+    """A value as the terminal shows it: floats rounded (the JSON keeps full precision)."""
+    if isinstance(value, float):
+        return round(value, digits)
+    if isinstance(value, dict):
+        return {k: shown(v, digits) for k, v in value.items()}
+    if isinstance(value, list):
+        return [shown(v, digits) for v in value]
+    return value
+
+
 def print_table(result: dict) -> None:
-    """Human-readable output: one line per category when the result maps categories to objects."""
-    if result and all(isinstance(v, dict) for v in result.values()):
+    """Human-readable output: a result's ``table`` as it is, else one line per category when the result maps
+    categories to objects, else one line per key; floats rounded."""
+    if isinstance(result.get("table"), str):
+        print(result["table"])
+        for k, v in result.items():
+            if k not in ("table", "variants", "differences"):
+                print(f"{k}: {shown(v)}")
+    elif result and all(isinstance(v, dict) for v in result.values()):
         for cat, obj in result.items():
-            print(f"{cat:8s} " + ", ".join(f"{k} {v}" for k, v in obj.items()))
+            print(f"{cat:8s} " + ", ".join(f"{k} {shown(v)}" for k, v in obj.items()))
     else:
         for k, v in result.items():
-            print(f"{k}: {v}")
+            print(f"{k}: {shown(v)}")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ..errors import SpsmError
 from ..generate.methods import method_options
-from .common import add_device, categories, check_positive, common, per_category
+from .common import add_device, categories, check_positive, common
 from .generation_options import add_generation_options, chosen
 
 
@@ -50,87 +50,91 @@ def _options(args) -> dict:
     return fields
 
 
-def _checkpoint(category: str, checkpoints):
-    """What ``load_pretrained`` loads: the shipped category, or its file under ``--checkpoints``."""
-    if checkpoints is None:
-        return category
-    from ..nn.checkpoint_path import checkpoint_path
-
-    return checkpoint_path(category, checkpoints)
-
-
 def cmd_generate(args) -> dict:
-    """Generate slot graphs (Sec. 5, supp. C), assemble them (Sec. 6), write graphs, meshes, a gallery."""
+    """Generate slot graphs (Sec. 5, supp. C), assemble them (Sec. 6), write graphs, meshes, a gallery, run.json."""
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
     if args.score and args.no_assemble:
         raise SpsmError("--score needs assembled shapes (Root and Stab test their meshes); drop --no-assemble.")
-    options = _options(args)
+    options, seeds, variants = _runs(args)
+    cats = categories(args.category, args.data)
     import matplotlib  # the heavy libraries load once the arguments are checked
 
     matplotlib.use("Agg")
-    from ..generate.to_folder import generate_to_folder
     from ..viz.still import gallery
+    from ..workflows.runs import generate_runs
 
-    score = None
-    if args.score:
-        from ..evaluation.rows import score_report
-        from ..evaluation.table import rounded
+    return generate_runs(
+        cats,
+        args.n,
+        seeds,
+        args.out,
+        variants,
+        argv=args.argv,
+        force=args.force,
+        score=args.score,
+        checkpoints=args.checkpoints,
+        data=args.data,
+        gallery=gallery,
+        progress=not args.quiet,
+        assemble=not args.no_assemble,
+        max_attempts=args.max_attempts,
+        device=args.device,
+        options=options,
+    )
 
-        full = args.score == "full"
-        score = lambda report: rounded(score_report(report, fd=full, fool=full, progress=not args.quiet), 2)  # noqa: E731
 
-    def run(category):
-        result = generate_to_folder(
-            category,
-            args.n,
-            args.seed,
-            args.out,
-            args.checkpoints,
-            args.data,
-            gallery,
-            progress=not args.quiet,
-            assemble=not args.no_assemble,
-            max_attempts=args.max_attempts,
-            device=args.device,
-            score=score,
-            **options,
-        )
-        return result
+def _runs(args, methods: bool = False):
+    """(options, seeds, variants) of a command that takes --seeds and --sweep, all checked before work."""
+    from ..workflows.variants import check_seeds, parse_sweep, variants
 
-    return per_category(args.category, run, data=args.data)
+    options = _options(args)
+    seeds = check_seeds(args.seeds, 0 if args.seed is None else args.seed, args.seed is not None)
+    sweep = parse_sweep(args.sweep, methods=methods)
+    if sweep is not None and sweep[0] in options:
+        raise SpsmError(f"--sweep {sweep[0]} and its own flag both set {sweep[0]}; give one of them.")
+    if sweep is not None and sweep[0] == "method" and args.method != "ours":
+        raise SpsmError("--sweep method and --method both set the method; give one of them.")
+    return options, seeds, variants(sweep)
 
 
 def cmd_evaluate(args) -> dict:
-    """A Table 1 row (Sec. 7): generate -n shapes with a method, score Root, Stab, Fool, FD, Parts, Novel."""
+    """Table 1 rows (Sec. 7): generate -n shapes with a method, score Root, Stab, Fool, FD, Parts, Novel."""
     if args.n <= 1:
         raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
     method_options(args.method)
-    options = _options(args)
-    from ..evaluation.rows import evaluate_method
-    from ..evaluation.table import rounded
-    from ..generate.model import load_pretrained
+    options, seeds, variants = _runs(args, methods=True)
+    cats = categories(args.category, args.data)
+    from ..workflows.runs import evaluate_runs
 
-    def run(category):
-        model = load_pretrained(
-            _checkpoint(category, args.checkpoints), category=category, data=args.data, device=args.device
-        )
-        row = evaluate_method(
-            category,
-            args.method,
-            args.n,
-            args.seed,
-            model=model,
-            fool=not args.no_fool,
-            progress=not args.quiet,
-            options=options,
-            max_attempts=args.max_attempts,
-        )
-        return rounded(row, 2)
+    return evaluate_runs(
+        cats,
+        args.method,
+        args.n,
+        seeds,
+        args.out,
+        variants,
+        argv=args.argv,
+        force=args.force,
+        checkpoints=args.checkpoints,
+        data=args.data,
+        fool=not args.no_fool,
+        progress=not args.quiet,
+        max_attempts=args.max_attempts,
+        device=args.device,
+        options=options,
+    )
 
-    return per_category(args.category, run, data=args.data)
+
+def cmd_compare(args) -> dict:
+    """Scored runs side by side, each figure's difference from the first with its 95 % interval."""
+    from ..workflows.compare import FORMATS, compare_runs
+
+    if args.format not in FORMATS:
+        raise SpsmError(f"--format must be one of {', '.join(FORMATS)}, got {args.format!r}.")
+    return compare_runs(args.runs, args.format)
 
 
 def add_demo(sub) -> None:
@@ -169,14 +173,49 @@ def _add_run_source(sp) -> None:
     )
 
 
+def _add_seeds_and_sweep(sp, what: str) -> None:
+    sp.add_argument("--seed", type=int, default=None, help="the run's seed (default 0)")
+    sp.add_argument(
+        "--seeds",
+        type=int,
+        nargs="+",
+        metavar="S",
+        default=None,
+        help="not in the paper: one run per seed, pooled into one row with 95%% intervals",
+    )
+    sp.add_argument(
+        "--sweep",
+        metavar="FIELD=A,B,C",
+        default=None,
+        help=f"not in the paper: one run per value of one {what} (e.g. nll_margin=10,30,60), in one table",
+    )
+    sp.add_argument(
+        "--force", action="store_true", help="remove the files of an earlier run in --out (listed in its run.json)"
+    )
+
+
+def add_compare(sub) -> None:
+    sp = sub.add_parser(
+        "compare", help="scored runs side by side: each figure's difference from the first with its 95%% interval"
+    )
+    sp.add_argument(
+        "runs", nargs="*", metavar="RUN", help="a run folder or its run.json, or a file of spsm evaluate --json"
+    )
+    sp.add_argument("--format", default="markdown", help="markdown (default) or csv")
+    common(sp)
+    sp.set_defaults(run=cmd_compare)
+
+
 def add_generate_and_evaluate(sub) -> None:
     sp = sub.add_parser(
         "generate", help="generate new shapes: where / what / how with supp. C's rejection rules, assembled"
     )
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")
-    sp.add_argument("--seed", type=int, default=0)
-    sp.add_argument("--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png")
+    _add_seeds_and_sweep(sp, "generation option")
+    sp.add_argument(
+        "--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png and run.json"
+    )
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
     sp.add_argument(
@@ -197,7 +236,10 @@ def add_generate_and_evaluate(sub) -> None:
     sp = sub.add_parser("evaluate", help="a Table 1 row: generate -n shapes, score Root, Stab, Fool, FD, Parts, Novel")
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=50, help="generated shapes to score (default 50)")
-    sp.add_argument("--seed", type=int, default=0)
+    _add_seeds_and_sweep(sp, "generation option or method")
+    sp.add_argument(
+        "--out", default="out/evaluate", help="folder for run.json and <category>/shapes.csv (default out/evaluate)"
+    )
     sp.add_argument(
         "--method",
         default="ours",

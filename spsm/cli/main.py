@@ -17,7 +17,7 @@ from ..errors import SpsmError
 from .common import print_table
 from .course import add_course
 from .data import add_data, add_graphs_and_toy_data, add_partnet
-from .generation import add_demo, add_generate_and_evaluate
+from .generation import add_compare, add_demo, add_generate_and_evaluate
 from .modules import add_modules
 
 
@@ -30,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
         add_demo,
         add_modules,
         add_generate_and_evaluate,
+        add_compare,
         add_graphs_and_toy_data,
         add_partnet,
         add_course,
@@ -41,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = ["spsm", *(sys.argv[1:] if argv is None else argv)]  # the command line, for the run's record
     start = time.perf_counter()
     try:
         result = args.run(args)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..data.locate import data_dir
+from ..data.locate import data_dir, find
 from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
@@ -50,13 +50,16 @@ def evaluate_method(
     balance: str = REALISM_BALANCE,
     options: dict | None = None,
     max_attempts: int | None = None,
+    details: bool = False,
+    report_out: list | None = None,
 ) -> dict:
     """Generate ``n`` shapes of ``category`` with ``method`` and return their Table 1 row.
 
     ``options``: ``GenerationOptions`` fields set on top of the method's (``nll_margin=30``, ...).
     The row has ``root, stab, fool, fd, parts, novel`` (0-100 where a share) and the generation
     figures ``attempts``, ``accepted``, ``rejected`` (reason -> count), ``generate_s``, and ``run``:
-    the options, checkpoint and data used (``generate/provenance.py``).
+    the options, checkpoint and data used (``generate/provenance.py``).  ``details`` as ``evaluate_shapes``
+    takes it; ``report_out``: a list the ``GenerationReport`` is appended to (for the run's files).
     """
     from ..generate.model import load_pretrained
 
@@ -66,9 +69,11 @@ def evaluate_method(
     t0 = time.perf_counter()
     report = model.run(n, seed, progress=progress, max_attempts=max_attempts, **fields)
     generate_s = time.perf_counter() - t0
+    if report_out is not None:
+        report_out.append(report)
     if not report.shapes:
         raise SpsmError(f"{category} / {method}: no attempt was accepted in {report.attempts}; nothing to score.")
-    row = score_report(report, fd=True, fool=fool, progress=progress, balance=balance)
+    row = score_report(report, fd=True, fool=fool, progress=progress, balance=balance, details=details)
     run = row.pop("run")  # last in the row, after the generation figures
     return {
         **row,
@@ -77,23 +82,38 @@ def evaluate_method(
         "attempts": report.attempts,
         "accepted": report.accepted,
         "rejected": report.rejected,
-        "generate_s": round(generate_s, 1),
+        "generate_s": generate_s,
         "run": run,
     }
 
 
 def score_report(
-    report, fd: bool = False, fool: bool = False, progress: bool = False, balance: str = REALISM_BALANCE
+    report,
+    fd: bool = False,
+    fool: bool = False,
+    progress: bool = False,
+    balance: str = REALISM_BALANCE,
+    details: bool = False,
 ) -> dict:
     """Table 1's columns for the shapes of a ``GenerationReport`` (``model.run``), against its own data.
 
     Root, Stab (each with its 95 % interval), Parts, Novel and multi-source always; ``fd=True`` adds FD
     (the shipped category PointNet's features: the toy four only) and ``fool=True`` Fool (trains
     ``REALISM_CLASSIFIERS`` realism PointNets on the data's train split against these shapes: minutes).
-    Novelty and the FD / Fool references are the report's own data folder's splits.
+    Novelty and the FD / Fool references are the report's own data folder's splits.  ``networks`` names the
+    PointNets behind FD (file and SHA-256) and Fool (trained here: their settings); ``details`` as
+    ``evaluate_shapes`` takes it.
+
+    ``report`` may also be a run's record (a row with its ``run``, as ``spsm evaluate --json`` prints it or a
+    run's ``run.json``): the run is made again from what the record says and scored as the record was.
     """
     from ..slots.cache import toy_graphs
 
+    if isinstance(report, dict):
+        from ..generate.from_record import report_from_record, scored_as
+
+        fd, fool = scored_as(report)
+        report = report_from_record(report, progress=progress)
     run = report.provenance
     category, data = run["category"], _data_folder(run)
     if not report.shapes:
@@ -115,8 +135,29 @@ def score_report(
         seed=run["seed"],
         progress=progress,
         fd=fd and category in CATEGORIES,
+        details=details,
     )
+    row["networks"] = networks_record(row["fd"] is not None, realism is not None, balance)
     return {**row, "run": run}
+
+
+def networks_record(fd: bool, fool: bool, balance: str = REALISM_BALANCE) -> dict:
+    """Which PointNets gave FD (the category classifier's file and SHA-256) and Fool (trained in the run)."""
+    from ..generate.provenance import file_sha256
+    from .classifiers import CATEGORY_CHECKPOINT
+
+    fd_file = find(CATEGORY_CHECKPOINT, what="category classifier") if fd else None
+    return {
+        "fd": None if fd_file is None else {"path": str(fd_file.resolve()), "sha256": file_sha256(fd_file)},
+        "fool": None
+        if not fool
+        else {
+            "trained": "in this run, on the data's train split against the scored shapes",
+            "classifiers": REALISM_CLASSIFIERS,
+            "config": REALISM.to_dict(),
+            "balance": balance,
+        },
+    }
 
 
 def _data_folder(run: dict):

@@ -53,6 +53,7 @@ def evaluate_shapes(
     seed: int = 0,
     progress: bool = False,
     fd: bool = True,
+    details: bool = False,
 ) -> dict:
     """The Table 1 row of ``shapes`` (generated or dataset shapes of ``category``).
 
@@ -63,7 +64,10 @@ def evaluate_shapes(
       trained on other generated shapes than these, or a list of them (``train_realism_classifiers``:
       ``fool`` is then their mean, ``fool_by_classifier`` each one's); without one ``fool`` is None;
     - ``fool_shapes``: the held-out dataset shapes Fool classifies (default: ``reference``);
-    - ``fd=False``: no Frechet distance (``fd`` is None; nor is the category PointNet loaded).
+    - ``fd=False``: no Frechet distance (``fd`` is None; nor is the category PointNet loaded);
+    - ``details=True``: also ``per_shape`` (each shape's name, sources, parts, Root, Stab and its failure) and,
+      with FD, ``fd_sets``: each scored shape's features and the reference set's feature mean and covariance, what
+      a bootstrap of FD over the shapes needs (``spsm.evaluation.compare``).
 
     Returns ``root, stab, fool, fd, parts, novel`` plus ``multi_source`` (% using parts of two or more
     source shapes), ``shapes``, ``stab_failures`` (reason -> count), ``seconds`` and ``intervals``: the
@@ -79,9 +83,10 @@ def evaluate_shapes(
     stabs = stability_checks(items, stability, root, rooted=[r.rooted for r in roots], progress=progress)
     if fd and len(items) > 1:
         classifier = load_category_classifier() if classifier is None else classifier
-        fd = frechet_distance(classifier.features(items, seed), classifier.features(ref, seed))
+        features, ref_features = classifier.features(items, seed), classifier.features(ref, seed)
+        fd = frechet_distance(features, ref_features)
     else:
-        fd = None
+        fd = features = None
     fool, fooled = None, ref if fool_shapes is None else as_eval_shapes(fool_shapes)
     judges = [realism] if isinstance(realism, Classifier) else list(realism or [])  # one classifier, or several
     fools = [judge.fool(fooled, seed) for judge in judges]
@@ -101,12 +106,31 @@ def evaluate_shapes(
         "seconds": round(time.perf_counter() - start, 1),
     }
     if len(fools) > 1:
-        row["fool_by_classifier"] = [round(f, 2) for f in fools]
+        row["fool_by_classifier"] = fools
     # Fool's share is over the held-out shapes, pooled over the classifiers; every other over the scored shapes
     trials = {"fool": len(fooled) * max(len(fools), 1)} if fooled is not None else {}
     row["intervals"] = {
         k: list(share_interval(row[k], trials.get(k, len(items)))) for k in SHARES if row[k] is not None
     }
+    row["trials"] = {k: trials.get(k, len(items)) for k in SHARES if row[k] is not None}
+    if details:
+        row["per_shape"] = [
+            {
+                "name": s.name,
+                "sources": sorted({src for src, _ in s.sources or ()}),
+                "parts": s.num_parts,
+                "root": bool(r.rooted),
+                "stab": bool(st.stable),
+                "failure": None if st.stable else st.reason,
+            }
+            for s, r, st in zip(items, roots, stabs)
+        ]
+        if features is not None:
+            row["fd_sets"] = {
+                "features": features.tolist(),
+                "reference_mean": ref_features.mean(0).tolist(),
+                "reference_cov": np.atleast_2d(np.cov(ref_features, rowvar=False)).tolist(),
+            }
     return row
 
 

@@ -214,7 +214,9 @@ class GenerationModel:
             t2 - t1,
             time.perf_counter() - t2 if assemble and graphs else None,
         )
-        report.provenance = run_provenance(self, options, seed, assembly if assemble else None)
+        report.provenance = run_provenance(
+            self, options, seed, assembly if assemble else None, n=n, max_attempts=max_attempts
+        )
         return report
 
     def generate(self, n: int = 8, seed: int = 0, options: GenerationOptions | None = None, **fields) -> list:

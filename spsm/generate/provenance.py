@@ -48,20 +48,51 @@ def checkpoint_record(model) -> dict:
     return {"path": str(Path(model.checkpoint).resolve()), "sha256": model._checkpoint_sha256}
 
 
-def data_record(data) -> dict:
-    """The data folder whose training graphs are the bank, and how it was chosen."""
+def data_record(data, category: str | None = None) -> dict:
+    """The data folder whose training graphs are the bank, how it was chosen, and with ``category`` the SHA-256
+    of the category's files in it (``graphs/<category>.npz``, ``<category>.npz``; None for a missing one)."""
     folder, how = data_dir(data)
-    return {"folder": str(Path(folder).resolve()), "chosen_by": how}
+    record = {"folder": str(Path(folder).resolve()), "chosen_by": how}
+    if category is not None:
+        record["files"] = {
+            name: file_sha256(folder / name) if (folder / name).exists() else None
+            for name in (f"graphs/{category}.npz", f"{category}.npz")
+        }
+    return record
 
 
-def run_provenance(model, options: GenerationOptions, seed: int, assembly) -> dict:
-    """The record of one run (see the module docstring)."""
+def versions() -> dict:
+    """The versions of spsm, torch, numpy and Python a run used (read from the installed metadata)."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    def installed(name):
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return None
+
+    return {
+        "spsm": __version__,
+        "torch": installed("torch"),
+        "numpy": installed("numpy"),
+        "python": platform.python_version(),
+    }
+
+
+def run_provenance(
+    model, options: GenerationOptions, seed: int, assembly, n: int | None = None, max_attempts: int | None = None
+) -> dict:
+    """The record of one run (see the module docstring): ``n`` asked for and the ``max_attempts`` it ran with."""
     return {
         "category": model.category,
         "seed": int(seed),
+        "n": None if n is None else int(n),
+        "max_attempts": None if max_attempts is None else int(max_attempts),
         "options": asdict(options),
         "assembly": None if assembly is None else asdict(assembly),
         "checkpoint": checkpoint_record(model),
-        "data": data_record(model.data),
+        "data": data_record(model.data, model.category),
         "spsm": __version__,
+        "versions": versions(),
     }
