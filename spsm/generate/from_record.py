@@ -14,27 +14,32 @@ from .provenance import file_sha256
 NEEDED = ("category", "seed", "n", "max_attempts", "options", "assembly", "checkpoint", "data")
 
 
+def row_of(record: dict) -> dict:
+    """The scored row of a record: a row itself, a ``generate --json`` summary's ``score``, or a run.json's
+    only row (a run.json of several rows is refused: pass the one meant)."""
+    if "variants" in record.get("record", {}):
+        rows = [r for v in record["record"]["variants"] for r in v["rows"].values()]
+        if len(rows) != 1:
+            raise SpsmError(
+                f"the run.json holds {len(rows)} rows; pass one of them (record['variants'][k]['rows'][category])."
+            )
+        return rows[0]
+    row = record.get("score", record) if "root" not in record else record
+    if not isinstance(row, dict) or "root" not in row:
+        raise SpsmError("the record holds no scored row (root, stab, ...); run with --score or evaluate.")
+    return row
+
+
 def run_of(record: dict) -> dict:
-    """The ``run`` part of a record (a row with ``run``, a run.json's ``record``, or the run itself)."""
-    for candidate in (record.get("record", {}).get("run"), record.get("run"), record):
-        if isinstance(candidate, dict) and "options" in candidate:
-            run = candidate
-            break
-    else:
-        raise SpsmError("the record names no generation run (no 'run' with its options); was it scored by spsm?")
+    """The ``run`` that made a record's row (``provenance.py``), checked for what making it again needs."""
+    row = row_of(record)
+    run = row.get("run", record if "options" in record else None)
+    if not isinstance(run, dict):
+        raise SpsmError("the row names no generation run (a pooled row of several seeds: pass one seed's row).")
     missing = [k for k in NEEDED if k not in run or (k in ("n", "assembly") and run[k] is None)]
     if missing:
         raise SpsmError(f"the record's run lacks {', '.join(missing)}: it cannot be made again.")
     return run
-
-
-def row_of(record: dict) -> dict:
-    """The scored row of a record: the row itself, a run.json's ``record.row``, or a summary's ``score``."""
-    inner = record.get("record", record)
-    row = inner.get("row", inner.get("score", inner))
-    if not isinstance(row, dict) or "root" not in row:
-        raise SpsmError("the record holds no scored row (root, stab, ...); run with --score or evaluate.")
-    return row
 
 
 def scored_as(record: dict) -> tuple[bool, bool]:

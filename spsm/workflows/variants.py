@@ -69,7 +69,7 @@ def variants(sweep: tuple[str, list] | None) -> list[Variant]:
     name, values = sweep
     out = []
     for v in values:
-        label = f"{name}={v}"
+        label = f"{name}={v:g}" if isinstance(v, float) else f"{name}={v}"
         if name == "method":
             out.append(Variant(label, label, {}, v))
         else:
