@@ -1,6 +1,7 @@
 """Your own shapes, end to end: a PartNet-layout folder -> spsm partnet -> graphs -> train -> generate -> evaluate,
 under a category name of the data's own ("bench"), with every input folder accounted for."""
 
+import hashlib
 import json
 
 import pytest
@@ -79,6 +80,16 @@ def test_an_own_category_trains_generates_and_evaluates(example, tmp_path):
         "train", "--category", "bench", "--data", str(data), "--out", str(data / "checkpoints"), *USABLE
     )
     assert trained["checkpoint"] == str(data / "checkpoints" / "bench" / "modules.pt")
+    record = trained["record"]  # what ran: the file written, its seed and data
+    assert (
+        record["checkpoint"]["sha256"]
+        == hashlib.sha256((data / "checkpoints" / "bench" / "modules.pt").read_bytes()).hexdigest()
+    )
+    assert record["seed"] == 0 and record["data"]["folder"] == str(data.resolve())
+    assert (
+        record["data"]["files"]["graphs/bench.npz"]
+        == hashlib.sha256((data / "graphs/bench.npz").read_bytes()).hexdigest()
+    )
     made_shapes = spsm_json(
         "generate",
         "--category",
@@ -97,8 +108,9 @@ def test_an_own_category_trains_generates_and_evaluates(example, tmp_path):
     assert made_shapes["checkpoint"]["path"] == trained["checkpoint"]
     assert made_shapes["category"] == "bench" and made_shapes["score"]["fd"] is None  # no PointNet for benches
     row = spsm_json(
-        "evaluate", "--category", "bench", "--data", str(data), "-n", "2", "--no-fool", "--max-attempts", "40"
-    )
+        "evaluate", "--category", "bench", "--data", str(data), "-n", "2", "--no-fool", "--max-attempts", "40",
+        "--out", str(tmp_path / "evaluate"),
+    )  # fmt: skip
     assert row["run"]["category"] == "bench" and row["shapes"] == 2 and row["fd"] is None
 
 

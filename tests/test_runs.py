@@ -144,7 +144,8 @@ def test_a_sweep_runs_each_value_into_one_table_and_compare_reads_it(tmp_path):
         (["generate", "--sweep", "nll_margin=30,60", "--nll-margin", "10"], "give one of them"),
         (["generate", "--sweep", "method=ours,random"], "for spsm evaluate"),
         (["evaluate", "--sweep", "method=ours,bogus"], "unknown method"),
-        (["compare", "one.json"], "two or more runs"),
+        (["compare"], "two or more runs"),
+        (["compare", "missing.json"], "does not exist"),
         (["compare", "a.json", "b.json", "--format", "xls"], "--format"),
     ],
 )
@@ -155,3 +156,13 @@ def test_bad_run_flags_are_refused_in_one_sentence(argv, words, tmp_path):
     assert out.returncode == 2, out.stderr
     assert words in out.stderr and len(out.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "o").exists()
+
+
+def test_eval_modules_records_the_checkpoint_hash_seed_and_data():
+    from spsm.generate.provenance import file_sha256
+
+    out = spsm_json("eval-modules", "--category", "lamp", "--eval-steps", "10", "--seed", "5")
+    record = out["record"]
+    assert record["checkpoint"] == {"path": out["checkpoint"], "sha256": file_sha256(out["checkpoint"])}
+    assert record["seed"] == 5 and record["eval_steps"] == 10 and record["argv"][:2] == ["spsm", "eval-modules"]
+    assert record["data"]["files"]["graphs/lamp.npz"] and record["versions"]["numpy"]

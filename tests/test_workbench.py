@@ -52,7 +52,18 @@ def test_evaluate_takes_a_checkpoint_file_and_records_it(tmp_path):
     shipped = checkpoint_path("lamp")
     copy = tmp_path / "mine.pt"
     copy.write_bytes(shipped.read_bytes())
-    row = spsm_json("evaluate", "--category", "lamp", "-n", "2", "--no-fool", "--checkpoints", str(copy))
+    row = spsm_json(
+        "evaluate",
+        "--category",
+        "lamp",
+        "-n",
+        "2",
+        "--no-fool",
+        "--checkpoints",
+        str(copy),
+        "--out",
+        str(tmp_path / "e"),
+    )
     assert row["run"]["checkpoint"]["path"] == str(copy.resolve())
     assert row["run"]["checkpoint"]["sha256"] == hashlib.sha256(shipped.read_bytes()).hexdigest()
     assert row["shapes"] == 2 and row["fd"] is not None and row["fool"] is None

@@ -46,23 +46,33 @@ def cmd_train(args) -> dict:
         )
     tc = None if args.schedule == "class" else TrainConfig(seed=args.seed, **overrides)
     workers = args.workers if args.workers is not None else (2 if args.schedule == "class" else 1)
+    from ..workflows.record import module_record
+
     return per_category(
         args.category,
-        lambda category: train_category(
+        lambda category: module_record(
+            train_category(
+                category,
+                args.out,
+                args.module,
+                tc,
+                update=args.update,
+                resume=args.resume,
+                eval_steps=args.eval_steps,
+                data=args.data,
+                progress=not args.quiet,
+                plot_curves=plot_training_curves,
+                schedule=args.schedule,
+                device=args.device,
+                workers=workers,
+                seed=args.seed,
+            ),
+            args.argv,
             category,
-            args.out,
-            args.module,
-            tc,
-            update=args.update,
-            resume=args.resume,
-            eval_steps=args.eval_steps,
-            data=args.data,
-            progress=not args.quiet,
-            plot_curves=plot_training_curves,
+            args.data,
+            args.seed,
             schedule=args.schedule,
-            device=args.device,
-            workers=workers,
-            seed=args.seed,
+            eval_steps=args.eval_steps,
         ),
         data=args.data,
     )
@@ -122,16 +132,25 @@ def cmd_eval_modules(args) -> dict:
     if args.how_decoys < 0:
         raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
     from ..train.workflow import evaluate_checkpoint
+    from ..workflows.record import module_record
 
     return per_category(
         args.category,
-        lambda category: evaluate_checkpoint(
+        lambda category: module_record(
+            evaluate_checkpoint(
+                category,
+                args.checkpoints,
+                args.eval_steps,
+                args.seed,
+                data=args.data,
+                device=args.device,
+                how_decoys=args.how_decoys,
+            ),
+            args.argv,
             category,
-            args.checkpoints,
-            args.eval_steps,
+            args.data,
             args.seed,
-            data=args.data,
-            device=args.device,
+            eval_steps=args.eval_steps,
             how_decoys=args.how_decoys,
         ),
         data=args.data,

@@ -69,9 +69,11 @@ def compare_runs(paths, fmt: str = "markdown") -> dict:
     """The runs of ``paths`` side by side: {"table": text, "runs": labels, "differences": {...}} (full precision)."""
     if fmt not in FORMATS:
         raise SpsmError(f"--format must be one of {', '.join(FORMATS)}, got {fmt!r}.")
-    if len(paths) < 2:
-        raise SpsmError(f"spsm compare needs two or more runs to compare, got {len(paths)}.")
+    if not paths:
+        raise SpsmError("spsm compare needs two or more runs to compare (run folders, run.json or JSON rows).")
     columns = [c for p in paths for c in read_runs(p)]
+    if len(columns) < 2:
+        raise SpsmError(f"spsm compare needs two or more runs to compare; {paths[0]} holds one.")
     labels = [label for label, _ in columns]
     if len(set(labels)) != len(labels):
         columns = [(f"{k + 1}: {label}", rows) for k, (label, rows) in enumerate(columns)]

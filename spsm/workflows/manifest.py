@@ -69,6 +69,7 @@ def write_manifest(folder, command: str, argv: list[str], files, record: dict) -
     """Write ``folder/run.json`` (atomically) listing ``files`` (paths inside ``folder``)."""
     folder = Path(folder)
     relative = sorted({str(Path(f).resolve().relative_to(folder.resolve())) for f in files if f is not None})
+    relative = [f for f in relative if f != MANIFEST]
     manifest = {"format": FORMAT, "command": command, "argv": list(argv), "files": relative, "record": record}
     with atomic_path(folder / MANIFEST, suffix=".json") as tmp:
         Path(tmp).write_text(json.dumps(manifest, indent=1) + "\n")

@@ -40,7 +40,13 @@ def _drive(command, argv, out, force, categories, seeds, variants, run_one) -> d
         by_seed, summaries = {}, {}
         for seed in seeds:
             for category in categories:
-                summary, row = run_one(category, seed, variant, _folder(out, variant, seed, seeds, category))
+                try:
+                    summary, row = run_one(category, seed, variant, _folder(out, variant, seed, seeds, category))
+                except BaseException as exc:  # what was written stays listed: --force can replace it
+                    if out.exists():
+                        record["stopped"] = f"{variant.label or 'run'} seed {seed} {category}: {exc!r}"
+                        write_manifest(out, command, argv, [p for p in out.rglob("*") if p.is_file()], record)
+                    raise
                 summaries.setdefault(seed, {})[category] = summary
                 if row is not None:
                     by_seed.setdefault(seed, {})[category] = row
