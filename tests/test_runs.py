@@ -4,6 +4,7 @@
 
 import csv
 import functools
+import json
 
 import pytest
 from helpers import spsm_json
@@ -166,3 +167,14 @@ def test_eval_modules_records_the_checkpoint_hash_seed_and_data():
     assert record["checkpoint"] == {"path": out["checkpoint"], "sha256": file_sha256(out["checkpoint"])}
     assert record["seed"] == 5 and record["eval_steps"] == 10 and record["argv"][:2] == ["spsm", "eval-modules"]
     assert record["data"]["files"]["graphs/lamp.npz"] and record["versions"]["numpy"]
+
+
+def test_compare_reads_a_saved_evaluate_json_beside_its_run_folder(scored, tmp_path):
+    _, _, ev, row = scored
+    saved = tmp_path / "row.json"
+    saved.write_text(json.dumps(row))
+    out = spsm_json("compare", str(ev), str(saved))
+    diffs = out["differences"]["table"]
+    assert all(d["value"] == 0 for key, d0 in diffs.items() if key != "fool" for d in d0.values())
+    assert diffs["stab"]["row"]["interval"][0] < 0 < diffs["stab"]["row"]["interval"][1]
+    assert diffs["fd"]["row"]["interval"] is None and "per-shape" in diffs["fd"]["row"]["how"]
