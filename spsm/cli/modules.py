@@ -9,21 +9,22 @@ from .common import add_device, check_positive, common, per_category
 
 def cmd_train(args) -> dict:
     """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ..device import resolve_device
     from ..train.config import SCHEDULES, TrainConfig, config_overrides
-    from ..train.workflow import module_names, train_category
-    from ..viz.still import plot_training_curves
 
     check_positive(
         epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
-    module_names(args.module)  # an unknown module fails before anything loads
-    resolve_device(args.device)  # so does a missing GPU
     if args.schedule not in SCHEDULES:
         raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
+    import matplotlib  # the heavy libraries load once the plain arguments are checked
+
+    matplotlib.use("Agg")
+    from ..device import resolve_device
+    from ..train.workflow import module_names, train_category
+    from ..viz.still import plot_training_curves
+
+    module_names(args.module)  # an unknown module fails before anything loads
+    resolve_device(args.device)  # so does a missing GPU
     overrides = {
         k: v
         for k, v in (
@@ -45,23 +46,33 @@ def cmd_train(args) -> dict:
         )
     tc = None if args.schedule == "class" else TrainConfig(seed=args.seed, **overrides)
     workers = args.workers if args.workers is not None else (2 if args.schedule == "class" else 1)
+    from ..workflows.record import module_record
+
     return per_category(
         args.category,
-        lambda category: train_category(
+        lambda category: module_record(
+            train_category(
+                category,
+                args.out,
+                args.module,
+                tc,
+                update=args.update,
+                resume=args.resume,
+                eval_steps=args.eval_steps,
+                data=args.data,
+                progress=not args.quiet,
+                plot_curves=plot_training_curves,
+                schedule=args.schedule,
+                device=args.device,
+                workers=workers,
+                seed=args.seed,
+            ),
+            args.argv,
             category,
-            args.out,
-            args.module,
-            tc,
-            update=args.update,
-            resume=args.resume,
-            eval_steps=args.eval_steps,
-            data=args.data,
-            progress=not args.quiet,
-            plot_curves=plot_training_curves,
+            args.data,
+            args.seed,
             schedule=args.schedule,
-            device=args.device,
-            workers=workers,
-            seed=args.seed,
+            eval_steps=args.eval_steps,
         ),
         data=args.data,
     )
@@ -117,20 +128,29 @@ def train_with_recipe(args, overrides: dict) -> dict:
 
 def cmd_eval_modules(args) -> dict:
     """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
-    from ..train.workflow import evaluate_checkpoint
-
     check_positive(eval_steps=args.eval_steps)
     if args.how_decoys < 0:
         raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
+    from ..train.workflow import evaluate_checkpoint
+    from ..workflows.record import module_record
+
     return per_category(
         args.category,
-        lambda category: evaluate_checkpoint(
+        lambda category: module_record(
+            evaluate_checkpoint(
+                category,
+                args.checkpoints,
+                args.eval_steps,
+                args.seed,
+                data=args.data,
+                device=args.device,
+                how_decoys=args.how_decoys,
+            ),
+            args.argv,
             category,
-            args.checkpoints,
-            args.eval_steps,
+            args.data,
             args.seed,
-            data=args.data,
-            device=args.device,
+            eval_steps=args.eval_steps,
             how_decoys=args.how_decoys,
         ),
         data=args.data,
