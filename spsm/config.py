@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
+from .domains import FLAG, check_domains, choice, number, positive, whole, within
+
 SLOT_CUTS = ("tau", "official")
 
 
@@ -74,81 +76,84 @@ class AssemblyConfig:
 
     # Sec. 6: "we optimize for translation only for the first 1000 iterations, and then alternate
     # between translation and scaling every 50 iterations for the next 500 iterations."
-    translation_iterations: int = 1000
-    alternating_iterations: int = 500
-    alternate_every: int = 50
+    translation_iterations: int = within(1000, whole(0))
+    alternating_iterations: int = within(500, whole(0))
+    alternate_every: int = within(50, whole(1))
     # Sec. 6 says "we minimize this objective using gradient descent"; Adam is our choice (the official
     # code's too).  The official code's rate is 0.005, dropped to 0.001 at iteration 1000; ours stays
     # 0.005 throughout (see ``keep_best``).
-    learning_rate: float = 0.005
+    learning_rate: float = within(0.005, positive())
     # Not in the paper (Sec. 6 says nothing about the initial poses): "slots", the default, is a
     # least-squares start from the slot centroids (forgets the world pose but is not blind); the
     # official code's random start ("random") falls into local minima at 1-2 %.
-    init: str = "slots"
+    init: str = within("slots", choice("slots", "random"))
     # Not in the paper: the slot start matches the centroids of each slot's contact core, the points
     # whose d_o lies in the lowest 30 % of the slot's range.  Whole-slot centroids are biased by
     # the margin band (a leg's slot reaches down its side): 4-5 % off on the toy data, the core ~1 %.
-    start_core_share: float = 0.3
+    start_core_share: float = within(0.3, number(0, 1, open_low=True))
     # The official code's random start: part offsets drawn from N(0, 0.2^2) per axis.
-    random_offset_std: float = 0.2
+    random_offset_std: float = within(0.2, number(0))
     # The official code computes 100 * sum (1 - s)^4 but never adds it to the loss; without it,
     # parts with a free end change length by 27-100 % at no cost, so we add it.
-    scale_prior_weight: float = 100.0
+    scale_prior_weight: float = within(100.0, number(0))
     # The official code makes up to five attempts, retrying only after an error; we retry runs whose
     # loss stays up.
-    restarts: int = 4
+    restarts: int = within(4, whole(0))
     # Not in the paper: a run counts as stuck when its RMS residual per slot point is above this
     # (shapes are about unit size; sampling noise of a true fit is far below it).
-    restart_rms: float = 1e-3
+    restart_rms: float = within(1e-3, number(0))
     # Not in the paper: restarts of the slot start jitter it by N(0, this^2) per axis.
-    restart_jitter: float = 0.02
+    restart_jitter: float = within(0.02, number(0))
     # Not in the paper: the nearest neighbours q of the min are searched again when some part has
     # moved by more than ``rematch_shift`` (a sixth of the slot point spacing at 3000 points per
     # part) since the last search, and at least every ``rematch_every`` iterations.  In between,
     # the matched pairs are kept (as in ICP).  rematch_every = 1 is the objective exactly as
     # written, at every iteration; benchmarks/assembly.py measures both.
-    rematch_every: int = 50
-    rematch_shift: float = 0.002
+    rematch_every: int = within(50, whole(1))
+    rematch_shift: float = within(0.002, number(0))
     # ... but not more often than every ``rematch_gap`` iterations: a part that cannot settle (a
     # mixed-source graph) would otherwise force a full search at every step.
-    rematch_gap: int = 5
+    rematch_gap: int = within(5, whole(1))
     # Not in the paper: how the min over q is searched, "tree" (scipy k-d trees, fastest on CPU) or
     # "blocks" (padded batched torch products, runs on any torch device); both are exact.
-    matcher: str = "tree"
+    matcher: str = within("tree", choice("tree", "blocks"))
     # Not in the paper, off by default: stop a phase early when the loss fell by less than this
     # share over the last ``alternate_every`` iterations (a faster option).
-    early_stop_tol: float | None = None
+    early_stop_tol: float | None = within(None, positive(none=True))
     # Not in the paper: scales are kept above this so that no part collapses or flips.
-    min_scale: float = 0.05
+    min_scale: float = within(0.05, positive())
     # Not in the paper: return the lowest-loss pose of the run (or the last, if lower).  At a constant
     # learning rate Adam passes through the minimum (on the toy shapes, the source pose to a loss
     # of 1e-13) and then keeps stepping about it, so the last iterate is a draw from a band one to
     # two orders of magnitude wide (benchmarks/assembly.py); the lowest one is what the run found.
-    keep_best: bool = True
+    keep_best: bool = within(True, FLAG)
     # Not in the paper: "adam" runs Adam on the paper's schedule above; "gauss-newton" minimises the
     # same objective (and prior) with damped Gauss-Newton steps on nearest neighbours searched again
     # at every step, translations first, then translations and scales (``assembly/gauss_newton.py``);
     # a faster option, see ``FAST_ASSEMBLY``.
-    solver: str = "adam"
+    solver: str = within("adam", choice("adam", "gauss-newton"))
     # Gauss-Newton only: at most this many accepted steps per phase; a phase ends when a step lowers
     # the loss by less than ``gn_tol`` of it, or no damping makes it go down.
-    gn_iterations: int = 50
-    gn_tol: float = 1e-4
+    gn_iterations: int = within(50, whole(1))
+    gn_tol: float = within(1e-4, number(0))
     # Gauss-Newton only: ... or once the RMS residual per slot point is below this (a fit exact to
     # about a millionth of the shape's size; float64 rounding alone leaves ~1e-8).
-    gn_stop_rms: float = 1e-6
+    gn_stop_rms: float = within(1e-6, number(0))
     # Gauss-Newton only: starting damping lambda (Levenberg-Marquardt, times diag H + gn_ridge).
-    gn_damping: float = 1e-3
-    gn_ridge: float = 1e-6
+    gn_damping: float = within(1e-3, number(0))
+    gn_ridge: float = within(1e-6, number(0))
     # Gauss-Newton only: after a step that lowers the loss, try it 2, 4, ... 2^this times as long and
     # keep the longest that still lowers it.  A part with one long contact strip (a door on its
     # hinge) otherwise slides into place by a millimetre per step (storage-test-0029: 34 steps -> 16).
-    gn_extrapolate: int = 3
+    gn_extrapolate: int = within(3, whole(0))
     # Gauss-Newton only: the first rounds sum over an even spread of at most this many points of
     # each slot (the nearest partner point is still searched among all the partner's points); the
     # last rounds use every point.  None: all points throughout.  On the test split 64 took the
     # median storage shape from 0.29 s to 0.07 s with the same shapes in place.
-    coarse_points_per_slot: int | None = 64
+    coarse_points_per_slot: int | None = within(64, whole(1, none=True))
+
+    def __post_init__(self):
+        check_domains(self)  # every field's domain, stated beside it
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -13,15 +13,17 @@ from .generation_options import add_generation_options, chosen
 
 def cmd_demo(args) -> dict:
     """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``)."""
+    if args.per_category <= 0:
+        raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
+    check_positive(max_attempts=args.max_attempts)
+    options = _options(args)
+    _writable(args.out)
     import matplotlib
 
     matplotlib.use("Agg")
     from ..viz.still import gallery
     from ..workflows.demo import run_demo
 
-    if args.per_category <= 0:
-        raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
-    check_positive(max_attempts=args.max_attempts)
     result = run_demo(
         categories(args.category),
         args.per_category,
@@ -32,7 +34,7 @@ def cmd_demo(args) -> dict:
         progress=not args.quiet,
         device=args.device,
         workers=args.workers,
-        **_options(args),
+        **options,
     )
     for line in result["summary"]:
         print(line)
@@ -40,12 +42,25 @@ def cmd_demo(args) -> dict:
 
 
 def _options(args) -> dict:
-    """The generation options the command line set, checked before anything loads."""
+    """The generation options the command line set, checked before anything loads; ``--assembly`` pairs
+    go in as ``assembly``, the changes to the generation's assembly settings."""
     from ..generate.provenance import generation_options
 
     fields = chosen(args)
     generation_options(**fields)  # one sentence for a bad value, now
+    if args.assembly_pairs:
+        from ..config import AssemblyConfig
+        from ..domains import read_pairs
+
+        fields["assembly"] = read_pairs(args.assembly_pairs, AssemblyConfig, "--assembly")
     return fields
+
+
+def _writable(out) -> None:
+    """An output folder that cannot be written is refused before any work."""
+    from ..workflows.writable import check_writable
+
+    check_writable(out)
 
 
 def _checkpoint(category: str, checkpoints):
@@ -59,18 +74,19 @@ def _checkpoint(category: str, checkpoints):
 
 def cmd_generate(args) -> dict:
     """Generate slot graphs (Sec. 5, supp. C), assemble them (Sec. 6), write graphs, meshes, a gallery."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ..generate.to_folder import generate_to_folder
-    from ..viz.still import gallery
-
     if args.n <= 0:
         raise SpsmError(f"-n must be a positive number of shapes, got {args.n}.")
     check_positive(max_attempts=args.max_attempts)
     if args.score and args.no_assemble:
         raise SpsmError("--score needs assembled shapes (Root and Stab test their meshes); drop --no-assemble.")
     options = _options(args)
+    _writable(args.out)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..generate.to_folder import generate_to_folder
+    from ..viz.still import gallery
+
     score = None
     if args.score:
         from ..evaluation.rows import score_report
@@ -102,15 +118,15 @@ def cmd_generate(args) -> dict:
 
 def cmd_evaluate(args) -> dict:
     """A Table 1 row (Sec. 7): generate -n shapes with a method, score Root, Stab, Fool, FD, Parts, Novel."""
+    if args.n <= 1:
+        raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
+    check_positive(max_attempts=args.max_attempts)
+    options = _options(args)
     from ..evaluation.rows import evaluate_method, method_options
     from ..evaluation.table import rounded
     from ..generate.model import load_pretrained
 
-    if args.n <= 1:
-        raise SpsmError(f"-n must be at least 2 shapes (FD compares two sets), got {args.n}.")
     method_options(args.method)  # an unknown method fails before anything loads
-    check_positive(max_attempts=args.max_attempts)
-    options = _options(args)
 
     def run(category):
         model = load_pretrained(

@@ -113,6 +113,15 @@ def add_generation_options(sp) -> None:
         type=int,
         help=f"rule 4: more parts than this rejects the graph (default {rules.MAX_PARTS})",
     )
+    sp.add_argument(
+        "--assembly",
+        dest="assembly_pairs",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="any AssemblyConfig field of the Sec. 6 optimizer, e.g. --assembly solver=gauss-newton (repeatable; "
+        "spsm.config.AssemblyConfig lists them with their domains)",
+    )
 
 
 def chosen(args) -> dict:

@@ -9,32 +9,29 @@ from .common import add_device, check_positive, common, per_category
 
 def cmd_train(args) -> dict:
     """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ..device import resolve_device
-    from ..train.config import SCHEDULES, TrainConfig, config_overrides
-    from ..train.workflow import module_names, train_category
-    from ..viz.still import plot_training_curves
+    from ..train.config import SCHEDULES, TrainConfig, flag_overrides
+    from ..workflows.writable import check_writable
 
     check_positive(
         epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
-    module_names(args.module)  # an unknown module fails before anything loads
-    resolve_device(args.device)  # so does a missing GPU
+    own = {"epochs": "--epochs", "steps_per_epoch": "--steps", "val_steps": "--val-steps", "lr": "--lr"}
+    overrides = flag_overrides(
+        {k: (f, getattr(args, f[2:].replace("-", "_"))) for k, f in own.items()}, args.set, args.seed
+    )
     if args.schedule not in SCHEDULES:
         raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
-    overrides = {
-        k: v
-        for k, v in (
-            ("epochs", args.epochs),
-            ("steps_per_epoch", args.steps),
-            ("val_steps", args.val_steps),
-            ("lr", args.lr),
-        )
-        if v is not None
-    }
-    overrides.update(config_overrides(args.set))
+    check_writable(args.out)  # before any training: a run that cannot be saved is refused now
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..device import resolve_device
+    from ..train.workflow import module_names, train_category
+    from ..viz.still import plot_training_curves
+
+    module_names(args.module)  # an unknown module fails before anything loads
+    resolve_device(args.device)  # so does a missing GPU
     if args.recipe is not None:
         return train_with_recipe(args, overrides)
     if args.schedule == "class" and overrides:
@@ -117,11 +114,11 @@ def train_with_recipe(args, overrides: dict) -> dict:
 
 def cmd_eval_modules(args) -> dict:
     """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
-    from ..train.workflow import evaluate_checkpoint
-
     check_positive(eval_steps=args.eval_steps)
     if args.how_decoys < 0:
         raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
+    from ..train.workflow import evaluate_checkpoint
+
     return per_category(
         args.category,
         lambda category: evaluate_checkpoint(

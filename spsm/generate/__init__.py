@@ -8,10 +8,29 @@ what -> how until complete), ``driver`` (attempts in lockstep batches), ``source
 meshes for assembly), ``model`` (``load_pretrained`` and ``generate``), ``output`` (files).
 """
 
-from .loop import GenerationOptions
-from .model import GeneratedShape, GenerationModel, GenerationReport, PretrainedMissing, load_pretrained
-from .outliers import OutlierModel, graph_features
-from .trace import Trace
+import importlib
+
+_LAZY = {  # public name -> the submodule that defines it, imported when first used (PEP 562), so that the
+    # light submodules (``options``, ``rules``) load without torch
+    "GenerationOptions": ".options",
+    "GeneratedShape": ".model",
+    "GenerationModel": ".model",
+    "GenerationReport": ".model",
+    "PretrainedMissing": ".model",
+    "load_pretrained": ".model",
+    "OutlierModel": ".outliers",
+    "graph_features": ".outliers",
+    "Trace": ".trace",
+}
+
+
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "GenerationOptions",

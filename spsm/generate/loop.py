@@ -28,10 +28,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..nn.how import one_to_one
-from ..nn.how_decoys import TEST_DECOYS
 from . import rules
 from .build import GraphBuilder
 from .consistency import consistent_assignment
+from .options import GenerationOptions
 from .symmetry import TIER_OTHER, TIER_SIBLING_GROUP, ApproxSymmetry, group_tiers, targets_and_siblings
 from .trace import TRACE_TOP, TRACE_TRIED, CandidateTrace, StepTrace, Trace, WherePick
 
@@ -42,54 +42,6 @@ HOW_CHUNK = 16
 """Not in the paper: candidates the how module scores in its first query of a step (MAP usually keeps
 the first); each further query of the same step scores twice as many, up to ``HOW_CHUNK_MAX``."""
 HOW_CHUNK_MAX = 512
-
-
-DUPLICATE_SCOPES = ("attached", "anywhere")
-WIDE_WINDOWS = ("all", "symmetric")
-
-
-@dataclass(frozen=True)
-class GenerationOptions:
-    sample: bool = False  # sample the modules instead of MAP (Sec. 5: "support random sampling")
-    symmetry: bool = True  # re-rank by symmetry (Sec. 5); --no-symmetry switches it off
-    duplicates: bool = True  # False (--no-duplicate): no two parts of one source shape ... (duplicate_scope)
-    duplicate_scope: str = "attached"  # ... attached to each other (Fig. 8d, the paper's); "anywhere" in the
-    # shape: not in the paper, stricter (--no-duplicate-anywhere)
-    how_decoys: int = TEST_DECOYS  # not in the paper: unattached slots the how module sees highlighted beside
-    # V_target at test time, as in its training (spsm/nn/how_decoys.py, the official code's 1); 0: V_target alone
-    wide_window: str = "all"  # rule 3's margin of 100 "for parts involved in symmetry" (supp. C): "all"
-    # widens it for every candidate once the target slots are involved in symmetry; "symmetric" (the
-    # official code's reading) only for candidates that rank as symmetric (tiers 0-2 of symmetry.py)
-    retrieval: str = "what"  # "random": Table 1's baseline, the what module replaced by a uniform
-    # order over the bank (rule 2 then keeps the first with enough slots)
-    consistent_edges: bool = False  # not in the paper: a multi-slot join takes the admissible assignment
-    # that lays out best (consistency.py); --consistent-edges
-    sibling_copies: bool = False  # not in the paper: the copies of a sibling's source symmetry group
-    # (tier 0 of symmetry.py) are tried first even when their NLL lies beyond rule 3's margin; --sibling-copies
-    # supp. C's thresholds (rules.py), the paper's numbers by default, settable for ablations
-    where_continue_min: float = rules.WHERE_CONTINUE_MIN  # rule 1: p_continue below it, nothing chosen: reject
-    edge_threshold_offset: float = rules.EDGE_THRESHOLD_OFFSET  # rule 2: 1 / (max(|V|+1, |C|) + offset)
-    nll_margin: float = rules.NLL_MARGIN  # rule 3: the NLL window above the best candidate ...
-    nll_margin_symmetry: float = rules.NLL_MARGIN_SYMMETRY  # ... and its width where symmetry is involved
-    max_parts: int = rules.MAX_PARTS  # rule 4: more parts than this rejects the graph
-
-    def __post_init__(self):
-        if self.retrieval not in ("what", "random"):
-            raise ValueError(f"retrieval must be 'what' or 'random', got {self.retrieval!r}.")
-        if self.duplicate_scope not in DUPLICATE_SCOPES:
-            raise ValueError(
-                f"duplicate_scope must be one of {', '.join(DUPLICATE_SCOPES)}, got {self.duplicate_scope!r}."
-            )
-        if isinstance(self.how_decoys, bool) or not isinstance(self.how_decoys, int) or self.how_decoys < 0:
-            raise ValueError(f"how_decoys must be a whole number >= 0, got {self.how_decoys!r}.")
-        if self.wide_window not in WIDE_WINDOWS:
-            raise ValueError(f"wide_window must be one of {', '.join(WIDE_WINDOWS)}, got {self.wide_window!r}.")
-        for name in ("where_continue_min", "edge_threshold_offset", "nll_margin", "nll_margin_symmetry"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:
-                raise ValueError(f"{name} must be a number >= 0, got {value!r}.")
-        if isinstance(self.max_parts, bool) or not isinstance(self.max_parts, int) or self.max_parts < 1:
-            raise ValueError(f"max_parts must be a whole number >= 1, got {self.max_parts!r}.")
 
 
 @dataclass

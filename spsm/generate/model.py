@@ -169,7 +169,8 @@ class GenerationModel:
         its fields on top (``sample=True``, ``symmetry=False``, ``nll_margin=30``, ...).
         ``start``: a bank entry or (training shape name, part index) to start every attempt from
         (default: a random part per attempt).  ``wave``: attempts per lockstep batch.  ``assembly``: the
-        Sec. 6 optimizer's configuration (default ``ASSEMBLY``, Adam on the paper's schedule, one attempt);
+        Sec. 6 optimizer's configuration (default ``ASSEMBLY``, Adam on the paper's schedule, one attempt; a dict:
+        changes to ``ASSEMBLY``);
         ``spsm.FAST_ASSEMBLY`` minimises the same objective with Gauss-Newton steps, many times faster; pass it as
         ``spsm.FAST_ASSEMBLY.replace(restarts=0)``: a generated graph never passes the restart test (``ASSEMBLY``).
         """
@@ -177,6 +178,8 @@ class GenerationModel:
             raise SpsmError(f"generate needs a positive number of shapes, got n={n!r}.")
         max_attempts = max_attempts or MAX_ATTEMPTS_PER_SHAPE * int(n)
         options = generation_options(options, **fields)
+        if isinstance(assembly, dict):  # changes to ASSEMBLY (``spsm generate --assembly FIELD=VALUE``)
+            assembly = ASSEMBLY.replace(**assembly)
         assembly = ASSEMBLY if assembly is None else assembly
         accepted, rejected_traces, reasons = [], [], Counter()
         done = 0

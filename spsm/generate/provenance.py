@@ -14,7 +14,7 @@ from pathlib import Path
 from .._version import __version__
 from ..data.locate import data_dir
 from ..errors import SpsmError
-from .loop import GenerationOptions
+from .options import GenerationOptions
 
 
 def generation_options(options: GenerationOptions | None = None, **changes) -> GenerationOptions:

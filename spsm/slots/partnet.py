@@ -86,6 +86,7 @@ def convert_partnet(
     jobs = jobs[:limit]
     records, split_of, names, parents = [], [], [], {}
     rejected, skipped = Counter(), Counter()
+    rejected_folders = []  # each rejected folder by name, with its reason and sentence
     inconsistent_kept = 0
     for anno_id, split in tqdm(jobs, desc=f"PartNet {pn}", disable=not progress):
         try:
@@ -94,6 +95,8 @@ def convert_partnet(
             extract_slot_graph(shape, config)  # floating geometry, disconnected (supp. A)
         except (ShapeRejected, PartNetError) as exc:
             (skipped if exc.reason in SKIPPED else rejected)[exc.reason] += 1
+            if exc.reason not in SKIPPED:
+                rejected_folders.append({"folder": anno_id, "reason": exc.reason, "message": str(exc)})
             continue
         records.append(_record(shape))
         split_of.append(SPLITS.index(split))
@@ -105,6 +108,7 @@ def convert_partnet(
         "shapes": len(records),
         "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
         "rejected": dict(sorted(rejected.items())),
+        "rejected_folders": rejected_folders,
         "skipped": dict(sorted(skipped.items())),
         "not_in_any_split": unlisted,
         "folders_read": len(jobs),

@@ -7,73 +7,95 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
+from ..domains import FLAG, check_domains, choice, domains, positive, share, whole, within
+
 
 @dataclass(frozen=True)
 class TrainConfig:
-    batch_size: int = 32  # supp. D
-    negatives: int = 32  # supp. D: negatives "from 32 randomly selected slot graphs" per step ...
+    batch_size: int = within(32, whole(1))  # supp. D
+    negatives: int = within(32, whole(1))  # supp. D: negatives "from 32 randomly selected slot graphs" per step ...
     # ... "graphs": every clique of 32 random slot graphs, as the official code's loader reads it (on toy chairs
     # 600 steps: Avg Rank 93.2 against 88.2, at 1.7x the CPU time; experiments/what_negatives.py); "cliques":
     # 32 random cliques (not in the paper)
-    negatives_from: str = "graphs"
-    lr: float = 1e-3  # not in the paper (Adam's usual rate)
-    epochs: int = 15  # toy scale: ours
-    steps_per_epoch: int = 100  # toy scale: ours
-    lr_floor: float = 0.05  # ours: cosine decay of the rate to lr_floor * lr over the run (1.0 = constant)
-    val_steps: int = 100  # teacher-forcing steps scored after each epoch
-    semi_hard: str = "all"  # ours: average over every semi-hard negative; supp. B takes "one" per step
-    grad_clip: float = 5.0  # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
-    how_extra_slots: int = 2  # Sec. 5 augments V_target with random unattached slots: how many is ours
+    negatives_from: str = within("graphs", choice("graphs", "cliques"))
+    lr: float = within(1e-3, positive())  # not in the paper (Adam's usual rate)
+    epochs: int = within(15, whole(1))  # toy scale: ours
+    steps_per_epoch: int = within(100, whole(1))  # toy scale: ours
+    lr_floor: float = within(
+        0.05, share()
+    )  # ours: cosine decay of the rate to lr_floor * lr over the run (1.0 = constant)
+    val_steps: int = within(100, whole(1))  # teacher-forcing steps scored after each epoch
+    semi_hard: str = within(
+        "all", choice("all", "one", "mean")
+    )  # ours: average over every semi-hard negative; supp. B takes "one" per step
+    grad_clip: float = within(
+        5.0, positive()
+    )  # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
+    how_extra_slots: int = within(
+        2, whole(0)
+    )  # Sec. 5 augments V_target with random unattached slots: how many is ours
     # not in the paper: "one" scores one random prefix of V_target's order per where step, weighted by
     # |V_target| + 1 (an unbiased estimate of the full loss at one encoder pass per step, WhereModule.loss)
-    where_prefixes: str = "all"
+    where_prefixes: str = within("all", choice("all", "one"))
     # not in the paper: the what loss also counts the other steps' target cliques as negatives (WhatModule.loss)
-    what_in_batch: bool = False
+    what_in_batch: bool = within(False, FLAG)
     # not in the paper: per what step, this many extra negatives with the target's part label (WhatModule.loss)
-    what_same_label: int = 0
+    what_same_label: int = within(0, whole(0))
     # ours: validate after epoch val_from, val_from + 1, ..., and always after the last (0 = every epoch)
-    val_from: int = 0
+    val_from: int = within(0, whole(0))
     # ours: the weights a run returns, its "best" validated epoch's (spsm train) or its "last" (a lesson's short
     # run: 30 validation steps barely move in a few dozen steps, so choosing by them picks an epoch by chance)
-    keep: str = "best"
-    seed: int = 0
+    keep: str = within("best", choice("best", "last"))
+    seed: int = within(0, whole(0))
 
     def __post_init__(self):
-        if self.negatives_from not in ("cliques", "graphs"):
-            raise ValueError(f"negatives_from must be 'cliques' or 'graphs', got {self.negatives_from!r}.")
-        if self.keep not in ("best", "last"):
-            raise ValueError(f"keep must be 'best' or 'last', got {self.keep!r}.")
+        check_domains(self)  # every field's domain, stated beside it
 
     def to_dict(self) -> dict:
         return asdict(self)
 
 
 def config_overrides(pairs, base: TrainConfig | None = None) -> dict:
-    """``key=value`` strings (``spsm train --set``) as TrainConfig fields, each value read with the type of
-    the field's default; an unknown key or a value of the wrong kind is refused in one sentence."""
+    """``key=value`` strings (``spsm train --set``) as TrainConfig fields, each read and checked by the field's
+    stated domain; an unknown key, a key given twice or a value outside its domain is refused in one sentence."""
+    from ..domains import read_pairs
     from ..errors import SpsmError
 
-    base = base or TrainConfig()
-    known = list(asdict(base))
-    out = {}
-    for pair in pairs or ():
-        key, sep, value = pair.partition("=")
-        if not sep or key not in known:
-            raise SpsmError(f"--set {pair!r}: expected FIELD=VALUE with a TrainConfig field: {', '.join(known)}.")
-        kind = type(getattr(base, key))
-        try:
-            if kind is bool:
-                if value.lower() not in ("true", "false", "1", "0", "yes", "no"):
-                    raise ValueError(value)
-                out[key] = value.lower() in ("true", "1", "yes")
-            else:
-                out[key] = kind(value)
-        except ValueError:
-            raise SpsmError(f"--set {pair!r}: {key} takes a {kind.__name__}, got {value!r}.") from None
+    out = read_pairs(pairs, TrainConfig, "--set")
     try:
-        replace(base, **out)  # the config's own checks (negatives_from, keep, ...)
+        replace(base or TrainConfig(), **out)  # the config's own checks
     except ValueError as exc:
         raise SpsmError(f"--set: {exc}") from None
+    return out
+
+
+def flag_overrides(flags: dict, pairs, seed: int = 0) -> dict:
+    """TrainConfig fields of the command line: ``flags`` {field: (flag, value or None)} (``--epochs 3``) and
+    ``pairs`` (``--set FIELD=VALUE``), each value checked by its field's domain.  A field set by both routes
+    (``--epochs 3 --set epochs=1``), ``--set seed`` (the seed has ``--seed``) or a bad ``seed`` is refused
+    in one sentence, before any work."""
+    from ..errors import SpsmError
+
+    known = domains(TrainConfig)
+    if not known["seed"].admits(seed):
+        raise SpsmError(f"--seed must be {known['seed'].describe()}, got {seed!r}.")
+    out = {}
+    for key, (flag, value) in flags.items():
+        if value is not None and not known[key].admits(value):
+            raise SpsmError(f"{flag} must be {known[key].describe()}, got {value!r}.")
+        if value is not None:
+            out[key] = value
+    pairs = list(pairs or ())
+    set_keys = [pair.partition("=")[0] for pair in pairs]
+    if "seed" in set_keys:
+        raise SpsmError("the seed is given with --seed; drop --set seed.")
+    for key in set_keys:
+        if key in out:
+            raise SpsmError(
+                f"{key} is given twice, by {flags[key][0]} {out[key]} and --set {pairs[set_keys.index(key)]}; "
+                "give it once."
+            )
+    out.update(config_overrides(pairs, TrainConfig(seed=seed)))
     return out
 
 
