@@ -271,5 +271,5 @@ def load_pretrained(category_or_path, category: str | None = None, data=None, de
             hint = f" (categories: {', '.join(CATEGORIES)})" if path.suffix == "" else ""
             raise PretrainedMissing(f"checkpoint {path} does not exist{hint}.")
         category = _category_of(path, category)
-    modules, _, metrics = load_modules(path, device=device)
+    modules, _, metrics = load_modules(path, device=device, category=category)
     return GenerationModel(modules, category, data=data, checkpoint=path, metrics=metrics, device=device)

@@ -69,6 +69,17 @@ def load_checkpoint(path, map_location="cpu") -> dict:
     return payload
 
 
+def check_made_for(payload: dict, category: str, path) -> None:
+    """Refuse, in one sentence naming both, a checkpoint whose recorded category is not ``category``
+    (a file that records none, written before checkpoints did, is taken at its word)."""
+    made = (payload.get("extra", {}).get("identity") or {}).get("category")
+    if made is not None and made != category:
+        raise CheckpointError(
+            f"checkpoint {path} was trained for {made!r}, not {category!r}; give a {category} checkpoint "
+            f"(or --category {made})."
+        )
+
+
 def restore(module: torch.nn.Module, state: dict, path, name: str) -> None:
     """Load a state dict (stored in fp16 or fp32) into ``module``, naming the mismatch if any."""
     try:

@@ -8,11 +8,8 @@ and the loss curves.  ``evaluate_checkpoint`` scores a checkpoint on the same st
 
 from __future__ import annotations
 
-import multiprocessing
 import shutil
-import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import torch
@@ -21,25 +18,21 @@ from tqdm.auto import tqdm
 from ..data.toy import SPLITS
 from ..device import resolve_device
 from ..errors import SpsmError, UnknownNameError
-from ..metrics.edge_symmetry import symmetric_edge_scores
-from ..metrics.modules import predicted_edges
-from ..metrics.protocol import EVAL_SEED, EVAL_STEPS, test_steps
-from ..nn.build import MODULES, build_module
+from ..metrics.protocol import EVAL_STEPS
+from ..nn.build import MODULES
 from ..nn.checkpoint import CheckpointError, PretrainedMissing, load_checkpoint, round_to_stored
 from ..nn.checkpoint_path import checkpoint_path
 from ..nn.config import ModelConfig
-from ..nn.modules_io import load_modules, save_modules
+from ..nn.modules_io import load_modules
 from ..slots.cache import toy_graphs
+from .chains import stderr_lines, train_chain, train_parallel
+from .checkpoint_scores import evaluate_checkpoint, module_metrics
 from .config import SCHEDULES, TrainConfig, class_schedule
-from .loop import METRIC, bank_of, score_module, train_module
+from .loop import train_module
 from .recipes import module_chains, recipe_runs
+from .saving import checkpoint_identity, save_trained
 
-
-def module_metrics(modules: dict, graphs, n: int = EVAL_STEPS, seed: int = EVAL_SEED) -> dict:
-    """Sec. 7 module metrics (0-100, two decimals) of ``modules`` on the protocol's test steps of ``graphs``."""
-    steps = test_steps(graphs, n, seed)
-    bank = bank_of(graphs) if "what" in modules else None
-    return {METRIC[name]: round(score_module(name, m, steps, bank), 2) for name, m in modules.items()}
+__all__ = ["check_splits", "evaluate_checkpoint", "module_metrics", "module_names", "train_category", "train_recipe"]
 
 
 def module_names(module: str) -> list[str]:
@@ -97,64 +90,6 @@ def module_configs(names: list[str], tc: TrainConfig | None, schedule: str | Non
         table = class_schedule(seed)
         return {n: table[n] for n in names}
     raise UnknownNameError(f"unknown schedule {schedule!r}; choose one of {', '.join(SCHEDULES)}.")
-
-
-def train_chain(name: str, train, val, mc: ModelConfig, configs, device="cpu", report=None):
-    """One module through a chain of runs (one ``TrainConfig`` each): each run after the first continues from
-    the weights the one before it stored (rounded to fp16 as the checkpoint kept them).
-    (module, History of every run).  ``report(line)``: called with one line per validated epoch and after each run."""
-    module, histories = None, []
-    for k, tc in enumerate(configs):
-        if k:
-            round_to_stored(module)
-        module, hist = train_module(name, train, val, mc, tc, False, device, start_from=module, report=report)
-        histories.append(hist)
-        if report is not None:
-            best = max(hist.val) if hist.val else float("nan")
-            report(f"{name}: run {k + 1} of {len(configs)} done, best validation {best:.2f}, {hist.seconds:.0f} s")
-    return module, histories
-
-
-def stderr_lines(category: str):
-    """A ``report`` for ``train_chain``: each line on stderr, after the category's name."""
-    return lambda line: print(f"{category} {line}", file=sys.stderr, flush=True)
-
-
-def _chain_in_worker(name, category, data, mc_dict, tc_dicts, device, threads, progress=False):
-    """One module's chain trained in a worker process: its state dict and Histories.  ``progress``: one line
-    on stderr per validated epoch and per finished run (bars from two processes would garble each other; a chain
-    can run for an hour)."""
-    torch.set_num_threads(threads)
-    train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
-    report = stderr_lines(category) if progress else None
-    configs = [TrainConfig(**d) for d in tc_dicts]
-    module, histories = train_chain(name, train, val, ModelConfig.from_dict(mc_dict), configs, device, report)
-    return {k: v.cpu() for k, v in module.state_dict().items()}, histories
-
-
-def _train_parallel(chains: dict, category, data, mc, device, workers, threads, progress=False):
-    """Train each module's chain of TrainConfigs in ``workers`` processes, the longest first (each worker takes
-    the next when free): ({name: module in eval mode}, {name: [History per run]})."""
-    ctx = multiprocessing.get_context("spawn")
-    cost = {n: COST[n] * sum(tc.epochs * tc.steps_per_epoch for tc in chain) for n, chain in chains.items()}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futures = {}
-        for n in sorted(chains, key=lambda n: -cost[n]):
-            runs = [tc.to_dict() for tc in chains[n]]
-            futures[n] = pool.submit(_chain_in_worker, n, category, data, mc.to_dict(), runs, device, threads, progress)
-        results = {n: f.result() for n, f in futures.items()}
-    modules, histories = {}, {}
-    for n in chains:
-        state, histories[n] = results[n]
-        modules[n] = build_module(n, mc).to(device)
-        modules[n].load_state_dict(state)
-        modules[n].eval()
-    return modules, histories
-
-
-COST = {"where": 1.0, "what": 1.3, "how": 0.8}
-"""Relative seconds per step of the modules at batch 32 (toy chairs, one thread): the parallel run starts the
-longest module first."""
 
 
 def recipe_of(schedule, configs: dict, histories: dict, resume: bool, workers: int, threads: int) -> dict:
@@ -217,7 +152,7 @@ def train_category(
     if update or resume:
         # read the checkpoint before any training: a run that cannot merge fails at once
         kept_from = merge_base(category, folder / "modules.pt", resume or data is not None)
-        kept, old_mc, _ = load_modules(kept_from, device=device)
+        kept, old_mc, _ = load_modules(kept_from, device=device, category=category)
         kept_recipe = load_checkpoint(kept_from).get("extra", {}).get("recipe", {})
         if old_mc != mc:
             raise CheckpointError(
@@ -230,7 +165,7 @@ def train_category(
     modules, histories = dict(kept), {}
     if workers > 1:
         chains = {n: [configs[n]] for n in names}
-        trained, runs = _train_parallel(chains, category, data, mc, device, workers, threads, progress)
+        trained, runs = train_parallel(chains, category, data, mc, device, workers, threads, progress)
         modules.update(trained)
         histories = {n: h[-1] for n, h in runs.items()}
     else:
@@ -257,18 +192,20 @@ def train_category(
     for name in names:
         round_to_stored(modules[name])  # the metrics below then describe the fp16 file
     recipe = {**kept_recipe, **recipe_of(schedule, configs, histories, resume, workers, threads)}
+    identity = checkpoint_identity(category, data, seed if tc is None else tc.seed)
+    save = lambda metrics: save_trained(folder / "modules.pt", category, modules, mc, metrics, recipe, identity)  # noqa: E731
     try:
         test = toy_graphs(category, "test", root=data)
         # the protocol's test steps whatever seed trained: the stored metrics are comparable across checkpoints,
         # also for one continued with --resume --seed 1
         metrics = module_metrics(modules, test, eval_steps)
     except Exception as exc:  # the training is not lost: the modules are written first
-        path = save_modules(folder / "modules.pt", modules, mc, {}, recipe=recipe)
+        path = save({})
         raise SpsmError(
             f"the modules trained, but scoring them on the test split failed ({type(exc).__name__}: {exc}); "
             f"they are saved without metrics in {path}."
         ) from exc
-    path = save_modules(folder / "modules.pt", modules, mc, metrics, recipe=recipe)
+    path = save(metrics)
     curves = folder / curves_name(names, update or resume, resume) if plot_curves is not None else None
     if curves is not None:
         plot_curves(histories, path=curves)
@@ -319,7 +256,7 @@ def train_recipe(
     threads = 1 if workers > 1 else torch.get_num_threads()
     start_wall = time.perf_counter()
     if workers > 1:
-        modules, histories = _train_parallel(configs, category, data, ModelConfig(), device, workers, threads, progress)
+        modules, histories = train_parallel(configs, category, data, ModelConfig(), device, workers, threads, progress)
     else:
         train, val = (toy_graphs(category, s, root=data) for s in ("train", "val"))
         report = stderr_lines(category) if progress else None
@@ -342,7 +279,10 @@ def train_recipe(
         }
         for n in MODULES
     }
-    path = save_modules(Path(out) / category / "modules.pt", modules, ModelConfig(), metrics, recipe=stored)
+    identity = checkpoint_identity(category, data, seed=None)  # each run of the recipe names its own seed
+    path = save_trained(
+        Path(out) / category / "modules.pt", category, modules, ModelConfig(), metrics, stored, identity
+    )
     curves = path.parent / f"curves_recipe_{recipe}.png" if plot_curves is not None else None
     if curves is not None:
         plot_curves({n: h[-1] for n, h in histories.items()}, path=curves)  # the last run of each chain
@@ -356,68 +296,4 @@ def train_recipe(
         "workers": workers,
         "checkpoint": str(path),
         "curves": None if curves is None else str(curves),
-    }
-
-
-def recipe_of_file(category: str, path) -> dict | str:
-    """The recipe of a checkpoint that stores none: the shipped file's runs (``spsm.train.recipes.SHIPPED``,
-    written down before checkpoints stored them), else "not recorded"."""
-    if Path(path).resolve() != checkpoint_path(category, None).resolve():
-        return "not recorded in this checkpoint"
-    chains = module_chains(recipe_runs("shipped", category))
-    return {
-        n: {"recipe": "shipped", "runs": [r.command(category) for r in runs], "stored": "not in the file"}
-        for n, runs in chains.items()
-    }
-
-
-TRAINED = Path("out/checkpoints")
-"""Where ``spsm train`` writes by default; ``evaluate_checkpoint`` prefers it to the shipped checkpoints."""
-
-
-def evaluate_checkpoint(
-    category: str,
-    checkpoints=None,
-    eval_steps: int = EVAL_STEPS,
-    seed: int = EVAL_SEED,
-    data=None,
-    device="cpu",
-    how_decoys: int = 0,
-) -> dict:
-    """Module metrics of a category's checkpoint on the protocol's test steps, and which checkpoint it was.
-
-    ``checkpoints``: a folder (``spsm.nn.checkpoint_path`` rule); by default ``out/checkpoints`` if it
-    holds this category (what ``spsm train`` wrote), else the shipped checkpoints.  Beside ``edge_acc``:
-    ``edge_acc_lookalike`` (a look-alike step's answer counted as right) and ``edge_ceiling`` (no model's
-    exact Edge Acc averages above it), both not in the paper (``spsm.metrics.edge_symmetry``); and the
-    checkpoint's ``recipe`` (how each module was trained, when the file records it).  ``how_decoys``: the
-    how module sees that many unattached slots highlighted beside V_target (not in the paper,
-    ``spsm.nn.how_decoys``); its three edge figures are then of those inputs.
-    """
-    if checkpoints is None and (TRAINED / category / "modules.pt").exists():
-        checkpoints = TRAINED
-    path = checkpoint_path(category, checkpoints)
-    modules, _, _ = load_modules(path, device=device)
-    test = toy_graphs(category, "test", root=data)
-    # the how module is scored once, below: its exact Edge Acc comes with the look-alike figures
-    metrics = module_metrics({k: m for k, m in modules.items() if k != "how"}, test, eval_steps, seed)
-    if "how" in modules:
-        steps = test_steps(test, eval_steps, seed)
-        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps, how_decoys), digits=2)
-        metrics["edge_acc"] = scores["edge_acc"]
-        metrics["how_decoys"] = how_decoys
-        metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]
-        metrics["edge_ceiling"] = scores["exact_ceiling"]
-    recipe = load_checkpoint(path).get("extra", {}).get("recipe") or recipe_of_file(category, path)
-    missing = [n for n in ("where", "what", "how") if n not in modules]
-    return {
-        **metrics,
-        # a file written by `spsm train --module what` holds that module alone: say so, not only by absence
-        "missing_modules": missing,
-        "note": None
-        if not missing
-        else f"{path} holds no {', '.join(missing)} module; merge one in with `spsm train --update`.",
-        "checkpoint": str(path),
-        "checkpoints": "shipped" if checkpoints is None else str(checkpoints),
-        "recipe": recipe,
     }
