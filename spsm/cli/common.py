@@ -8,8 +8,10 @@ from ..errors import SpsmError
 
 def categories(name: str, data=None) -> list[str]:
     """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
+    from ..data.locate import check_data_folder
     from ..data.toy_io import check_category_in, data_categories
 
+    check_data_folder(data)  # a missing --data folder is named as such, not as a missing file in it
     if name == "all":
         found = list(CATEGORIES) if data is None else data_categories(data)
         if not found:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import sys
+
 from ..data.toy import DEFAULT_SEED
 from ..errors import SpsmError
-from .common import categories, common, per_category
+from ..workflows.writable import check_writable
+from .common import categories, check_positive, common, per_category
 
 
 def cmd_data(args) -> dict:
@@ -16,6 +19,7 @@ def cmd_data(args) -> dict:
     check_split(args.split)
     if args.limit is not None and args.limit <= 0:
         raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    check_positive(points=args.points)
     config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
 
     def run(category):
@@ -31,6 +35,8 @@ def cmd_toy_data(args) -> dict:
     from ..data.toy_io import regenerate_category
 
     out = data_dir(args.out)[0]
+    if args.write:
+        check_writable(out)
     return {
         category: regenerate_category(category, out, args.seed, args.write, progress=not args.quiet)
         for category in categories(args.category)
@@ -39,8 +45,11 @@ def cmd_toy_data(args) -> dict:
 
 def cmd_graphs(args) -> dict:
     """Extract every toy shape and write the slot-graph files the networks train on."""
+    from ..data.locate import check_data_folder, data_dir
     from ..slots.cache import write_toy_graphs
 
+    check_data_folder(args.data)
+    check_writable(data_dir(args.data)[0] / "graphs", "--data")
     return {
         c: {"written": str(write_toy_graphs(c, root=args.data, progress=not args.quiet))}
         for c in categories(args.category, args.data)
@@ -60,6 +69,7 @@ def cmd_partnet(args) -> dict:
         raise SpsmError(f"spsm partnet needs {', '.join(missing)} (or --example DIR to write a small PartNet).")
     if args.limit is not None and args.limit <= 0:
         raise SpsmError(f"--limit must be a positive number of shapes, got {args.limit}.")
+    check_positive(points=args.points)
     config = ExtractionConfig(points_per_part=args.points) if args.points else ExtractionConfig()
     return convert_partnet(
         args.root,
@@ -70,16 +80,16 @@ def cmd_partnet(args) -> dict:
         limit=args.limit,
         progress=not args.quiet,
         name=args.name,
+        report=(lambda line: print(line, file=sys.stderr)) if args.verbose else None,
     )
 
 
 def write_partnet_example(folder) -> dict:
     """``spsm partnet --example DIR``: the small PartNet of ``spsm.data.partnet_example``, refused over files."""
-    from pathlib import Path
 
     from ..data.partnet_example import write_example
 
-    folder = Path(folder)
+    folder = check_writable(folder, "--example")
     if folder.exists() and any(folder.iterdir()):
         raise SpsmError(f"--example {folder}: the folder is not empty; name a new one.")
     counts = write_example(folder)
@@ -142,5 +152,6 @@ def add_partnet(sub) -> None:
     )
     sp.add_argument("--limit", type=int, default=None, help="only the first N shape folders")
     sp.add_argument("--points", type=int, default=None, help="points per part for the filters (default: 3000)")
+    sp.add_argument("--verbose", action="store_true", help="a line on stderr per rejected folder, with its reason")
     common(sp)
     sp.set_defaults(run=cmd_partnet)

@@ -96,6 +96,11 @@ def cmd_generate(args) -> dict:
         score = lambda report: rounded(score_report(report, fd=full, fool=full, progress=not args.quiet), 2)  # noqa: E731
 
     def run(category):
+        if args.score:  # an empty split a score reads is named before the generation
+            from ..evaluation.splits import check_scoring_splits
+
+            full = args.score == "full"
+            check_scoring_splits(category, args.data, fd=full, fool=full, command="generate --score")
         result = generate_to_folder(
             category,
             args.n,
@@ -123,12 +128,14 @@ def cmd_evaluate(args) -> dict:
     check_positive(max_attempts=args.max_attempts)
     options = _options(args)
     from ..evaluation.rows import evaluate_method, method_options
+    from ..evaluation.splits import check_scoring_splits
     from ..evaluation.table import rounded
     from ..generate.model import load_pretrained
 
     method_options(args.method)  # an unknown method fails before anything loads
 
     def run(category):
+        check_scoring_splits(category, args.data, fd=True, fool=not args.no_fool)  # before any generation
         model = load_pretrained(
             _checkpoint(category, args.checkpoints), category=category, data=args.data, device=args.device
         )

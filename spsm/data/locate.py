@@ -53,6 +53,20 @@ def data_dir(data=None) -> tuple[Path, str]:
     return packaged_data(), "the packaged data"
 
 
+def check_data_folder(data, flag: str = "--data") -> None:
+    """Refuse, naming it as such, a given data folder that does not exist or is a file (before anything is
+    looked for in it: a missing folder is not a missing checkpoint)."""
+    if data is None:
+        return
+    from ..errors import SpsmError
+
+    folder = Path(data)
+    if not folder.exists():
+        raise SpsmError(f"{flag} {folder}: the data folder does not exist.")
+    if not folder.is_dir():
+        raise SpsmError(f"{flag} {folder} is a file, not a data folder.")
+
+
 def data_path(relative, data=None) -> Path:
     """The path of ``relative`` in the chosen data folder (which need not exist: files to write)."""
     return data_dir(data)[0] / relative

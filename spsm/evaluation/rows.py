@@ -30,6 +30,7 @@ from ..data.toy import CATEGORIES
 from ..data.toy_io import check_category, load_toy
 from ..errors import SpsmError
 from .classifiers import PointNetConfig, train_realism_classifiers
+from .splits import check_scoring_splits
 from .table import evaluate_shapes
 
 METHODS = ("ours", "no-symmetry", "no-duplicate", "no-duplicate-anywhere", "random", "consistent-edges")
@@ -86,6 +87,7 @@ def evaluate_method(
     check_category(category)
     fields = {**method_options(method), **(options or {})}
     model = load_pretrained(category) if model is None else model
+    check_scoring_splits(category, model.data, fd=True, fool=fool)  # before the minutes of generation
     t0 = time.perf_counter()
     report = model.run(n, seed, progress=progress, max_attempts=max_attempts, **fields)
     generate_s = time.perf_counter() - t0

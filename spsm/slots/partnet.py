@@ -58,6 +58,7 @@ def convert_partnet(
     limit: int | None = None,
     progress: bool = True,
     name: str | None = None,
+    report=None,
 ) -> dict:
     """Convert the PartNet shapes of one category under ``root`` to ``out/<name>.npz``.
 
@@ -65,7 +66,8 @@ def convert_partnet(
     shape of the category goes to train.  ``name``: the category's name in spsm (default chair,
     table, storage or lamp; ``bench`` for benches modelled with PartNet's chair hierarchy).
     Returns the counts: every folder under ``root`` is kept (shapes per split), rejected (by reason:
-    supp. A filters and unreadable folders), skipped (another category) or in no split list.
+    supp. A filters and unreadable folders; ``rejected_folders`` names each with its reason and sentence),
+    skipped (another category) or in no split list.  ``report(line)``: called with a line per rejected folder.
     """
     pn, ours, _ = partnet_category(category)
     ours = check_category(name) if name is not None else ours
@@ -97,6 +99,8 @@ def convert_partnet(
             (skipped if exc.reason in SKIPPED else rejected)[exc.reason] += 1
             if exc.reason not in SKIPPED:
                 rejected_folders.append({"folder": anno_id, "reason": exc.reason, "message": str(exc)})
+                if report is not None:
+                    report(f"rejected {anno_id} ({exc.reason}): {exc}")
             continue
         records.append(_record(shape))
         split_of.append(SPLITS.index(split))
