@@ -169,8 +169,8 @@ def test_fast_solver_trajectory_and_errors(graphs):
     a = spsm.assemble(graphs["lamp-1"], config=spsm.FAST_ASSEMBLY, trajectory=True)
     assert a.trajectory[0][0] == 0 and len(a.trajectory) == len(a.loss_curve)  # one frame per step
     np.testing.assert_allclose(a.trajectory[-1][1], a.translations)
-    with pytest.raises(ValueError, match="unknown assembly solver"):
-        spsm.assemble(graphs["lamp-1"], config=spsm.AssemblyConfig(solver="sgd"))
+    with pytest.raises(ValueError, match="solver must be one of adam, gauss-newton, got 'sgd'"):
+        spsm.AssemblyConfig(solver="sgd")  # refused when made, before any assembly
 
 
 def test_random_start_is_the_papers_and_worse(graphs):

@@ -37,7 +37,7 @@ def test_random_retrieval_differs_from_the_what_module(table_model):
 
 
 def test_an_unknown_retrieval_is_refused(table_model):
-    with pytest.raises(SpsmError, match="retrieval must be 'what' or 'random'"):
+    with pytest.raises(SpsmError, match="retrieval must be one of what, random"):
         table_model.run(2, retrieval="nearest")
     with pytest.raises(ValueError, match="retrieval must be"):
         GenerationOptions(retrieval="nearest")

@@ -157,9 +157,9 @@ def test_set_takes_any_train_config_field_and_refuses_others():
         SpsmError, match=r"--set 'batchsize=8': expected FIELD=VALUE with a TrainConfig field: batch_size"
     ):
         config_overrides(["batchsize=8"])
-    with pytest.raises(SpsmError, match="batch_size takes a int, got 'eight'"):
+    with pytest.raises(SpsmError, match="batch_size must be a whole number >= 1, got 'eight'"):
         config_overrides(["batch_size=eight"])
-    with pytest.raises(SpsmError, match="keep must be 'best' or 'last'"):
+    with pytest.raises(SpsmError, match="keep must be one of best, last"):
         config_overrides(["keep=first"])
 
 
