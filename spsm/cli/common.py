@@ -2,8 +2,20 @@
 
 from __future__ import annotations
 
+import argparse
+import sys
+
 from ..data.toy import CATEGORIES
 from ..errors import SpsmError
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose refusals are one line, as every other refusal of spsm (exit 2): the usage is
+    left to ``--help``.  Subparsers are made of the same class."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message} (see {self.prog} --help).", file=sys.stderr)
+        raise SystemExit(2)
 
 
 def categories(name: str, data=None) -> list[str]:

@@ -14,7 +14,7 @@ import time
 
 from .._version import __version__
 from ..errors import SpsmError
-from .common import print_table
+from .common import OneLineParser, print_table
 from .course import add_course
 from .data import add_data, add_graphs_and_toy_data, add_partnet
 from .generation import add_demo, add_generate_and_evaluate
@@ -22,7 +22,7 @@ from .modules import add_modules
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
+    p = OneLineParser(prog="spsm", description="The Shape Part Slot Machine on toy data (CPU).")
     p.add_argument("--version", action="version", version=f"spsm {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in (
