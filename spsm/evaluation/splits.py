@@ -20,7 +20,7 @@ def check_scoring_splits(category: str, data=None, fd: bool = True, fool: bool =
     for split, readers in needs.items():
         if readers and counts[split] == 0:
             held = ", ".join(f"{s} {k}" for s, k in counts.items())
-            hint = " or pass --no-fool" if readers == ["Fool"] else ""
+            hint = " or pass --no-fool" if readers == ["Fool"] and command == "evaluate" else ""
             raise SpsmError(
                 f"{category}: the {split} split of the data holds no shape (shapes per split: {held}); "
                 f"{command} needs it for {' and '.join(readers)} (convert shapes into it{hint})."
