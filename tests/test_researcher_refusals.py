@@ -193,3 +193,8 @@ def test_the_converter_names_each_rejected_folder_with_its_reason(tmp_path, caps
     assert named == {"2002": "bad-mesh", "2003": "malformed-json"}, result["rejected_folders"]
     lines = captured.err.strip().splitlines()
     assert [line.split()[1] for line in lines] == ["2002", "2003"] and "(bad-mesh)" in lines[0]
+
+
+@pytest.mark.parametrize("command", ["train", "generate", "evaluate", "demo", "eval-modules"])
+def test_a_negative_seed_is_refused_by_every_command(command, capsys, no_work):
+    assert "a seed is a whole number >= 0, got '-1'" in refusal([command, "--seed=-1"], capsys)

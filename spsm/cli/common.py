@@ -39,6 +39,17 @@ def per_category(name: str, run, data=None) -> dict:
     return results if name == "all" else results[cats[0]]
 
 
+def seed_number(text: str) -> int:
+    """``--seed``'s type: a whole number >= 0 (numpy's generators take no other), refused as argparse refuses."""
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {text!r}")
+    return seed
+
+
 def check_positive(**counts) -> None:
     for name, value in counts.items():
         if value is not None and value <= 0:

@@ -7,7 +7,7 @@ test-time generation), and every JSON they print records the options, checkpoint
 from __future__ import annotations
 
 from ..errors import SpsmError
-from .common import add_device, categories, check_positive, common, per_category
+from .common import add_device, categories, check_positive, common, per_category, seed_number
 from .generation_options import add_generation_options, chosen
 
 
@@ -166,7 +166,7 @@ def add_demo(sub) -> None:
         help="attempts per category before showing what was accepted (default 40)",
     )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument(
         "--workers",
         type=int,
@@ -197,7 +197,7 @@ def add_generate_and_evaluate(sub) -> None:
     )
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=8, help="accepted shapes per category (default 8)")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument("--out", default="out/generate", help="folder for <category>/*.json, *.glb, gallery.png")
     sp.add_argument("--no-assemble", action="store_true", help="slot graphs only, no Sec. 6 assembly or meshes")
     sp.add_argument("--max-attempts", type=int, default=None, help="give up after this many attempts (default 25 n)")
@@ -219,7 +219,7 @@ def add_generate_and_evaluate(sub) -> None:
     sp = sub.add_parser("evaluate", help="a Table 1 row: generate -n shapes, score Root, Stab, Fool, FD, Parts, Novel")
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
     sp.add_argument("-n", "--n", type=int, default=50, help="generated shapes to score (default 50)")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument(
         "--method",
         default="ours",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..errors import SpsmError
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS
-from .common import add_device, check_positive, common, per_category
+from .common import add_device, check_positive, common, per_category, seed_number
 
 
 def cmd_train(args) -> dict:
@@ -168,7 +168,7 @@ def add_modules(sub) -> None:
         "else 1; not in the paper)",
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
     sp.add_argument(
         "--update",
@@ -205,7 +205,10 @@ def add_modules(sub) -> None:
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS)
     sp.add_argument(
-        "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
+        "--seed",
+        type=seed_number,
+        default=EVAL_SEED,
+        help="test steps of seed SEED + 2 (default: those spsm train scores)",
     )
     sp.add_argument(
         "--how-decoys",
