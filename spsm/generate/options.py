@@ -39,10 +39,10 @@ class GenerationOptions:
     # supp. C's thresholds (rules.py), the paper's numbers by default, settable for ablations
     where_continue_min: float = within(rules.WHERE_CONTINUE_MIN, number(0, 1))  # rule 1: p_continue below it,
     # nothing chosen: reject (a probability: above 1 every attempt stops)
-    edge_threshold_offset: float = within(rules.EDGE_THRESHOLD_OFFSET, number(0))  # rule 2: 1 / (max(|V|+1,
-    # |C|) + offset)
+    # rule 2: an edge below 1 / (max(|V|+1, |C|) + offset) rejects its candidate
+    edge_threshold_offset: float = within(rules.EDGE_THRESHOLD_OFFSET, number(0))
     nll_margin: float = within(rules.NLL_MARGIN, number(0))  # rule 3: the NLL window above the best candidate ...
-    nll_margin_symmetry: float = within(rules.NLL_MARGIN_SYMMETRY, number(0))  # ... its width where symmetry is
+    nll_margin_symmetry: float = within(rules.NLL_MARGIN_SYMMETRY, number(0))  # ... where symmetry is involved
     max_parts: int = within(rules.MAX_PARTS, whole(1))  # rule 4: more parts than this rejects the graph
 
     def __post_init__(self):

@@ -21,19 +21,16 @@ class TrainConfig:
     lr: float = within(1e-3, positive())  # not in the paper (Adam's usual rate)
     epochs: int = within(15, whole(1))  # toy scale: ours
     steps_per_epoch: int = within(100, whole(1))  # toy scale: ours
-    lr_floor: float = within(
-        0.05, share()
-    )  # ours: cosine decay of the rate to lr_floor * lr over the run (1.0 = constant)
+    # ours: cosine decay of the rate to lr_floor * lr over the run (1.0 = constant)
+    lr_floor: float = within(0.05, share())
     val_steps: int = within(100, whole(1))  # teacher-forcing steps scored after each epoch
-    semi_hard: str = within(
-        "all", choice("all", "one", "mean")
-    )  # ours: average over every semi-hard negative; supp. B takes "one" per step
-    grad_clip: float = within(
-        5.0, positive()
-    )  # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
-    how_extra_slots: int = within(
-        2, whole(0)
-    )  # Sec. 5 augments V_target with random unattached slots: how many is ours
+    # ours: "all" averages over every semi-hard negative; supp. B takes "one" per step; "mean" (ours, for scoring)
+    # averages every negative's loss
+    semi_hard: str = within("all", choice("all", "one", "mean"))
+    # ours: gradient-norm clipping (lr 2e-3 diverged without it on toy chairs)
+    grad_clip: float = within(5.0, positive())
+    # Sec. 5 augments V_target with random unattached slots: how many is ours
+    how_extra_slots: int = within(2, whole(0))
     # not in the paper: "one" scores one random prefix of V_target's order per where step, weighted by
     # |V_target| + 1 (an unbiased estimate of the full loss at one encoder pass per step, WhereModule.loss)
     where_prefixes: str = within("all", choice("all", "one"))
