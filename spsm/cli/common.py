@@ -2,14 +2,28 @@
 
 from __future__ import annotations
 
+import argparse
+import sys
+
 from ..errors import SpsmError
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose refusals are one line, as every other refusal of spsm (exit 2): the usage is
+    left to ``--help``.  Subparsers are made of the same class."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message} (see {self.prog} --help).", file=sys.stderr)
+        raise SystemExit(2)
 
 
 def categories(name: str, data=None) -> list[str]:
     """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
+    from ..data.locate import check_data_folder
     from ..data.toy import CATEGORIES
     from ..data.toy_io import check_category_in, data_categories
 
+    check_data_folder(data)  # a missing --data folder is named as such, not as a missing file in it
     if name == "all":
         found = list(CATEGORIES) if data is None else data_categories(data)
         if not found:
@@ -23,6 +37,17 @@ def per_category(name: str, run, data=None) -> dict:
     cats = categories(name, data)
     results = {c: run(c) for c in cats}
     return results if name == "all" else results[cats[0]]
+
+
+def seed_number(text: str) -> int:
+    """``--seed``'s type: a whole number >= 0 (numpy's generators take no other), refused as argparse refuses."""
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {text!r}")
+    return seed
 
 
 def check_positive(**counts) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ..errors import SpsmError
 from ..generate.methods import method_options
-from .common import add_device, categories, check_positive, common
+from .common import add_device, categories, check_positive, common, seed_number
 from .generation_options import add_generation_options, chosen
 
 
@@ -18,6 +18,7 @@ def cmd_demo(args) -> dict:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     check_positive(max_attempts=args.max_attempts)
     options, cats = _options(args), categories(args.category)
+    _writable(args.out)
     import matplotlib  # the heavy libraries load once the arguments are checked
 
     matplotlib.use("Agg")
@@ -42,12 +43,33 @@ def cmd_demo(args) -> dict:
 
 
 def _options(args) -> dict:
-    """The generation options the command line set, checked before anything loads."""
+    """The generation options the command line set, checked before anything loads; ``--assembly`` pairs
+    go in as ``assembly``, the changes to the generation's assembly settings."""
     from ..generate.provenance import generation_options
 
     fields = chosen(args)
     generation_options(**fields)  # one sentence for a bad value, now
+    if args.assembly_pairs:
+        from ..config import AssemblyConfig
+        from ..domains import read_pairs
+
+        fields["assembly"] = read_pairs(args.assembly_pairs, AssemblyConfig, "--assembly")
     return fields
+
+
+def _writable(out) -> None:
+    """An output folder that cannot be written is refused before any work."""
+    from ..workflows.writable import check_writable
+
+    check_writable(out)
+
+
+def _scoring_splits(cats, data, command: str, fd: bool, fool: bool) -> None:
+    """An empty split that a score reads is named, with what reads it, before any generation."""
+    from ..evaluation.splits import check_scoring_splits
+
+    for category in cats:
+        check_scoring_splits(category, data, fd=fd, fool=fool, command=command)
 
 
 def cmd_generate(args) -> dict:
@@ -59,6 +81,10 @@ def cmd_generate(args) -> dict:
         raise SpsmError("--score needs assembled shapes (Root and Stab test their meshes); drop --no-assemble.")
     options, seeds, variants = _runs(args)
     cats = categories(args.category, args.data)
+    if args.score:
+        full = args.score == "full"
+        _scoring_splits(cats, args.data, "generate --score", fd=full, fool=full)
+    _writable(args.out)
     import matplotlib  # the heavy libraries load once the arguments are checked
 
     matplotlib.use("Agg")
@@ -107,6 +133,8 @@ def cmd_evaluate(args) -> dict:
     method_options(args.method)
     options, seeds, variants = _runs(args, methods=True)
     cats = categories(args.category, args.data)
+    _scoring_splits(cats, args.data, "evaluate", fd=True, fool=not args.no_fool)
+    _writable(args.out)
     from ..workflows.runs import evaluate_runs
 
     return evaluate_runs(
@@ -148,7 +176,7 @@ def add_demo(sub) -> None:
         help="attempts per category before showing what was accepted (default 40)",
     )
     sp.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument(
         "--workers",
         type=int,
@@ -174,10 +202,10 @@ def _add_run_source(sp) -> None:
 
 
 def _add_seeds_and_sweep(sp, what: str) -> None:
-    sp.add_argument("--seed", type=int, default=None, help="the run's seed (default 0)")
+    sp.add_argument("--seed", type=seed_number, default=None, help="the run's seed (default 0)")
     sp.add_argument(
         "--seeds",
-        type=int,
+        type=seed_number,
         nargs="+",
         metavar="S",
         default=None,

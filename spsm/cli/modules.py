@@ -4,18 +4,24 @@ from __future__ import annotations
 
 from ..errors import SpsmError
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS
-from .common import add_device, check_positive, common, per_category
+from .common import add_device, check_positive, common, per_category, seed_number
 
 
 def cmd_train(args) -> dict:
     """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
-    from ..train.config import SCHEDULES, TrainConfig, config_overrides
+    from ..train.config import SCHEDULES, TrainConfig, flag_overrides
+    from ..workflows.writable import check_writable
 
     check_positive(
         epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
+    own = {"epochs": "--epochs", "steps_per_epoch": "--steps", "val_steps": "--val-steps", "lr": "--lr"}
+    overrides = flag_overrides(
+        {k: (f, getattr(args, f[2:].replace("-", "_"))) for k, f in own.items()}, args.set, args.seed
+    )
     if args.schedule not in SCHEDULES:
         raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
+    check_writable(args.out)  # before any training: a run that cannot be saved is refused now
     import matplotlib  # the heavy libraries load once the plain arguments are checked
 
     matplotlib.use("Agg")
@@ -25,17 +31,6 @@ def cmd_train(args) -> dict:
 
     module_names(args.module)  # an unknown module fails before anything loads
     resolve_device(args.device)  # so does a missing GPU
-    overrides = {
-        k: v
-        for k, v in (
-            ("epochs", args.epochs),
-            ("steps_per_epoch", args.steps),
-            ("val_steps", args.val_steps),
-            ("lr", args.lr),
-        )
-        if v is not None
-    }
-    overrides.update(config_overrides(args.set))
     if args.recipe is not None:
         return train_with_recipe(args, overrides)
     if args.schedule == "class" and overrides:
@@ -191,7 +186,7 @@ def add_modules(sub) -> None:
         "else 1; not in the paper)",
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
     sp.add_argument(
         "--update",
@@ -228,7 +223,10 @@ def add_modules(sub) -> None:
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS)
     sp.add_argument(
-        "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
+        "--seed",
+        type=seed_number,
+        default=EVAL_SEED,
+        help="test steps of seed SEED + 2 (default: those spsm train scores)",
     )
     sp.add_argument(
         "--how-decoys",

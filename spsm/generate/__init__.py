@@ -12,7 +12,7 @@ import importlib
 
 _LAZY = {  # public name -> the submodule that defines it, imported when first used (PEP 562), so that the
     # light submodules (``options``, ``rules``) load without torch
-    "GenerationOptions": ".loop",
+    "GenerationOptions": ".options",
     "GeneratedShape": ".model",
     "GenerationModel": ".model",
     "GenerationReport": ".model",

@@ -58,6 +58,7 @@ def convert_partnet(
     limit: int | None = None,
     progress: bool = True,
     name: str | None = None,
+    report=None,
 ) -> dict:
     """Convert the PartNet shapes of one category under ``root`` to ``out/<name>.npz``.
 
@@ -65,7 +66,8 @@ def convert_partnet(
     shape of the category goes to train.  ``name``: the category's name in spsm (default chair,
     table, storage or lamp; ``bench`` for benches modelled with PartNet's chair hierarchy).
     Returns the counts: every folder under ``root`` is kept (shapes per split), rejected (by reason:
-    supp. A filters and unreadable folders), skipped (another category) or in no split list.
+    supp. A filters and unreadable folders; ``rejected_folders`` names each with its reason and sentence),
+    skipped (another category) or in no split list.  ``report(line)``: called with a line per rejected folder.
     """
     pn, ours, _ = partnet_category(category)
     ours = check_category(name) if name is not None else ours
@@ -86,6 +88,7 @@ def convert_partnet(
     jobs = jobs[:limit]
     records, split_of, names, parents = [], [], [], {}
     rejected, skipped = Counter(), Counter()
+    rejected_folders = []  # each rejected folder by name, with its reason and sentence
     inconsistent_kept = 0
     for anno_id, split in tqdm(jobs, desc=f"PartNet {pn}", disable=not progress):
         try:
@@ -94,6 +97,10 @@ def convert_partnet(
             extract_slot_graph(shape, config)  # floating geometry, disconnected (supp. A)
         except (ShapeRejected, PartNetError) as exc:
             (skipped if exc.reason in SKIPPED else rejected)[exc.reason] += 1
+            if exc.reason not in SKIPPED:
+                rejected_folders.append({"folder": anno_id, "reason": exc.reason, "message": str(exc)})
+                if report is not None:
+                    report(f"rejected {anno_id} ({exc.reason}): {exc}")
             continue
         records.append(_record(shape))
         split_of.append(SPLITS.index(split))
@@ -105,6 +112,7 @@ def convert_partnet(
         "shapes": len(records),
         "splits": {s: split_of.count(i) for i, s in enumerate(SPLITS)},
         "rejected": dict(sorted(rejected.items())),
+        "rejected_folders": rejected_folders,
         "skipped": dict(sorted(skipped.items())),
         "not_in_any_split": unlisted,
         "folders_read": len(jobs),
