@@ -9,34 +9,45 @@ from __future__ import annotations
 from ..errors import SpsmError
 from .common import add_device, categories, check_positive, common, per_category
 from .generation_options import add_generation_options, chosen
+from .reports import say_demo
 
 
 def cmd_demo(args) -> dict:
-    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``)."""
-    import matplotlib
+    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``).
 
-    matplotlib.use("Agg")
-    from ..viz.still import gallery
+    Returns the run's manifest, also written to ``<out>/run.json`` (``workflows/manifest.py``)."""
+    import time
+
     from ..workflows.demo import run_demo
+    from ..workflows.manifest import write_manifest
 
+    start = time.perf_counter()
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     check_positive(max_attempts=args.max_attempts)
-    result = run_demo(
+    record = run_demo(
         categories(args.category),
         args.per_category,
         args.seed,
         args.out,
-        gallery,
         max_attempts=args.max_attempts,
         progress=not args.quiet,
         device=args.device,
         workers=args.workers,
         **_options(args),
     )
-    for line in result["summary"]:
-        print(line)
-    return result
+    record["seconds"] = time.perf_counter() - start
+    return write_manifest(args.out, "demo", args.argv, demo_files(record), record)
+
+
+def demo_files(record: dict) -> list[str]:
+    """Every file a demo run wrote: per category its graphs, meshes and pictures, then the two pictures."""
+    files = []
+    for c in record["categories"].values():
+        for shape in c["shapes"]:
+            files += [shape["graph"], shape["mesh"]]
+        files += [c["pictures"][k] for k in ("gallery", "sources") if k in c["pictures"]]
+    return [*files, record["gallery"], record["sources"]]
 
 
 def _options(args) -> dict:
@@ -153,7 +164,7 @@ def add_demo(sub) -> None:
     add_generation_options(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_demo)
+    sp.set_defaults(run=cmd_demo, say=say_demo)
 
 
 def _add_run_source(sp) -> None:

@@ -1,6 +1,7 @@
 """The ``spsm`` command line.
 
-Every command takes ``--json`` and then prints one JSON object last.  Bad input raises an
+Every command takes ``--json`` and then prints one JSON object last; without it a command prints a
+table, or (``say=`` in its parser's defaults, ``reports.py``) a few sentences.  Bad input raises an
 ``SpsmError``; it is printed as one sentence, without a traceback, and the exit code is 2.
 Each group of commands lives in its own file: ``data.py``, ``generation.py``, ``modules.py``, ``course.py``.
 """
@@ -41,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)  # what a run's record says it was called with
     start = time.perf_counter()
     try:
         result = args.run(args)
@@ -50,10 +52,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"spsm {args.command}: interrupted", file=sys.stderr)
         return 130
-    if args.command == "demo":
-        result["seconds"] = round(time.perf_counter() - start, 2)
     if args.json:
         print(json.dumps(result, sort_keys=False))
+    elif getattr(args, "say", None) is not None:  # a command with sentences for a person
+        for line in args.say(result):
+            print(line)
     else:
         print_table(result)
         print(f"({time.perf_counter() - start:.1f} s)")

@@ -112,29 +112,74 @@ def plot_slot_graph(
     return fig, ax
 
 
-def gallery(items, ncols=4, titles=None, draw=None, path=None, size=2.6, dpi=110, suptitle=None, **kwargs):
+def gallery(items, ncols=4, titles=None, draw=None, path=None, size=2.6, dpi=110, suptitle=None, marks=None, **kwargs):
     """Several shapes or slot graphs in one figure, one 3D axes each; returns the figure.
 
     ``draw(item, ax=..., title=..., **kwargs)`` defaults to ``plot_slot_graph`` for objects with
-    slots and ``plot_shape`` otherwise.  With ``path`` the figure is also saved as a PNG, atomically.
+    slots and ``plot_shape`` otherwise.  ``marks``: one ``spsm.viz.marks.shape_mark`` per item (or None
+    for an unmarked one); each is drawn as a frame and a symbol in the verdict's colour and a caption
+    (artist gids ``frame:k``, ``verdict:k``, ``caption:k``).  With ``path`` the figure is also saved as a
+    PNG, atomically.
     """
     items = list(items)
     if not items:
         raise ValueError("gallery() needs at least one shape or slot graph.")
+    if marks is not None and len(marks) != len(items):
+        raise ValueError(f"gallery() got {len(marks)} marks for {len(items)} shapes.")
     ncols = max(1, min(ncols, len(items)))
     nrows = -(-len(items) // ncols)
     fig = plt.figure(figsize=(size * ncols, size * nrows))
+    axes = []
     for k, item in enumerate(items):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d", computed_zorder=False)
         fn = draw or (plot_slot_graph if hasattr(item, "slot_part") else plot_shape)
         title = None if titles is None else titles[k]
         fn(item, ax=ax, title=title, **kwargs)
+        axes.append(ax)
     if suptitle:
         fig.suptitle(suptitle)
     # leave room above the first row for its (possibly multi-line) titles: ~0.2 inch a line
     lines = max([str(t).count("\n") + 1 for t in titles] if titles else [1]) + (1 if suptitle else 0)
     top = 1 - min(0.3, (0.2 * lines + 0.05) / (size * nrows))
     fig.subplots_adjust(left=0, right=1, bottom=0, top=top, wspace=0, hspace=0.08 * lines)
+    for k, (ax, mark) in enumerate(zip(axes, marks or [None] * len(axes))):
+        if mark is not None:
+            draw_mark(fig, ax, mark, k)
     if path is not None:
         save_png(fig, path, dpi=dpi)
     return fig
+
+
+def draw_mark(fig, ax, mark: dict, k: int = 0) -> None:
+    """A shape's mark (``spsm.viz.marks``): a frame round its tile, its symbol top left, its caption below."""
+    from matplotlib.patches import Rectangle
+
+    from ..marks import mark_caption
+
+    box = ax.get_position()
+    inset = 0.004
+    frame = Rectangle(
+        (box.x0 + inset, box.y0 + inset),
+        box.width - 2 * inset,
+        box.height - 2 * inset,
+        transform=fig.transFigure,
+        fill=False,
+        edgecolor=mark["colour"],
+        linewidth=2.0,
+        gid=f"frame:{k}",
+    )
+    fig.add_artist(frame)
+    ax.text2D(
+        0.05, 0.93, mark["symbol"], transform=ax.transAxes, color=mark["colour"], fontsize=18,
+        fontweight="bold", va="top", gid=f"verdict:{k}",
+    )  # fmt: skip
+    ax.text2D(
+        0.5, 0.03, mark_caption(mark), transform=ax.transAxes, color=mix(mark_rgb(mark), BLACK, 0.3),
+        fontsize=7.5, ha="center", va="bottom", gid=f"caption:{k}",
+    )  # fmt: skip
+
+
+def mark_rgb(mark: dict):
+    from ..palette import hex_to_rgb
+
+    return hex_to_rgb(mark["colour"])
