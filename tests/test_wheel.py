@@ -119,7 +119,7 @@ def test_demo_and_eval_modules_run_from_the_wheel(scratch):
             -1
         ]
     )
-    assert demo["shapes"] == 1 and (scratch[2] / "out" / "demo" / "gallery.png").is_file()
+    assert demo["record"]["shapes"] == 1 and (scratch[2] / "out" / "demo" / "gallery.png").is_file()
     evaluated = json.loads(
         _run(scratch, "spsm", "eval-modules", "--category", "lamp", "--json", "--quiet").splitlines()[-1]
     )
