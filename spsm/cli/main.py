@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -63,5 +64,17 @@ def main(argv=None) -> int:
     return 0
 
 
+def run() -> None:
+    """The console script and ``python -m spsm``: ``main``, then exit without unloading the interpreter.
+
+    Every file is written and closed when ``main`` returns; unloading torch, scikit-learn and matplotlib
+    module by module would take most of a second more (``benchmarks/demo.py`` measures it).
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()

@@ -55,17 +55,19 @@ def demo_category(
     """
     import time
 
+    import torch
+
     from ..viz.marks import graph_mark
     from .demo_pictures import draw_category
     from .variety import variety
 
-    start = time.perf_counter()
+    clock = [time.perf_counter()]
     if threads is not None:
-        import torch
-
         torch.set_num_threads(int(threads))
     model = load_pretrained(category, device=device)
+    clock.append(time.perf_counter())
     report = model.run(per_category, seed, progress=progress, **options)
+    clock.append(time.perf_counter())
     folder = out / category
     files = write_generated(report.shapes, folder, category, provenance=report.provenance)
     record = {
@@ -84,11 +86,23 @@ def demo_category(
         marks = [graph_mark(s.graph, v["verdict"]) for s, v in zip(report.shapes, verdicts)]
         for v, mark, graph, mesh in zip(verdicts, marks, files["graphs"], files["meshes"]):
             record["shapes"].append({**v, "mark": mark, "graph": graph, "mesh": mesh})
+        clock.append(time.perf_counter())
         record["variety"] = variety([s.assembled for s in report.shapes], category)
+        clock.append(time.perf_counter())
         names = {name for name, _ in report.shapes[0].graph.part_sources}
         training = {name: model.sources.shape(name) for name in names}
         record["pictures"] = draw_category(category, report.shapes, marks, training, folder)
-    record["seconds"] = time.perf_counter() - start
+        clock.append(time.perf_counter())
+    # where the category's time went (this process, wall): loading, the run (``summary``'s split), the rest
+    phases = ["load", "run", "write_and_verdicts", "variety", "pictures"]
+    record["seconds"] = {
+        "total": clock[-1] - clock[0],
+        **{p: b - a for p, a, b in zip(phases, clock, clock[1:])},
+        "generation": report.seconds_generation,
+        "hydration": report.seconds_hydration,
+        "assembly": report.seconds_assembly,
+        "torch_threads": torch.get_num_threads(),
+    }
     return record
 
 

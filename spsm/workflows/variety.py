@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-TRAINING_SHAPES = 12  # the first shapes of the train split, so the median costs about 0.1 s
-POINTS = 512  # surface samples per shape
+TRAINING_SHAPES = 10  # the first shapes of the train split (45 pairs), so the median costs a few tens of ms
+POINTS = 256  # surface samples per shape
 
 
 def _pair_median(d: np.ndarray) -> float:

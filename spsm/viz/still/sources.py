@@ -37,10 +37,10 @@ def plot_sources(rows, path=None, size=2.2, dpi=100, max_sources: int = MAX_SOUR
             shape = training[name]
             used = {i for n, i in sources if n == name}
             colour = colours[[n for n, _ in sources].index(name)]
-            part_colours = [colour if i in used else UNUSED_GREY for i in range(shape.num_parts)]
-            alphas = [0.65 if i in used else 0.12 for i in range(shape.num_parts)]
             ax = fig.add_subplot(len(rows), ncols, r * ncols + 2 + c, projection="3d", computed_zorder=False)
-            draw_meshes(ax, [p.mesh for p in shape.parts], colours=part_colours, alphas=alphas)
+            rest = [p.mesh for i, p in enumerate(shape.parts) if i not in used]
+            draw_meshes(ax, rest, colours=[UNUSED_GREY] * len(rest), alpha=0.12, outline=False)  # context only
+            draw_meshes(ax, [shape.parts[i].mesh for i in sorted(used)], colours=[colour] * len(used), alpha=0.65)
             labels = ", ".join(sorted({shape.parts[i].label for i in used}))
             finish_axes(ax, bounds_of([p.mesh for p in shape.parts]), title=f"{name}\n{labels}")
             ax.title.set_fontsize(7)
