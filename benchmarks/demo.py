@@ -1,6 +1,12 @@
 """The main job's time and where it goes, printed as one JSON object.
 
     .venv/bin/python benchmarks/demo.py [--repeats 3] [--rows] [--out]
+    .venv/bin/python benchmarks/demo.py --against ../old-checkout [--repeats 3]   # side by side
+
+``--against DIR`` times ``spsm demo`` of this checkout and of the checkout at DIR (run with this venv and
+``PYTHONPATH=DIR``, so only spsm's own code differs) in alternation, fresh processes, ``--repeats`` runs
+each after one warm-up each, and gives both medians, their ratio, and ``/proc/loadavg`` beside every run:
+on a shared machine the ratio of one series holds better than two figures of different days.
 
 Each figure is the median of ``--repeats`` runs in fresh processes (one warm-up first), so that imports and file
 caches count as a user meets them:
@@ -16,12 +22,14 @@ caches count as a user meets them:
   ``spsm.FAST_ASSEMBLY`` (Gauss-Newton, not in the paper);
 - with ``--rows``: a Table 1 row's time per category, ``spsm evaluate --category C -n 32`` wall clock (one run each).
 
-Run it on a quiet machine: the figures double beside another CPU job.
+Run it on a quiet machine: the figures double beside another CPU job.  Every result records the machine
+(``machine``: CPU model, family, cores, clock, AVX-512 flags, torch and BLAS threads) and the load average.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -30,6 +38,7 @@ import time
 from pathlib import Path
 
 from _common import finish, parser
+from _machine import load_average, machine
 
 from spsm.data.toy import CATEGORIES
 
@@ -80,14 +89,50 @@ def _python(code: str):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def _wall(*args, out: bool = True) -> float:
-    """Wall seconds of ``spsm *args`` (writing into a scratch folder when ``out``)."""
-    spsm_cli = Path(sys.executable).with_name("spsm")
+def _wall(*args, out: bool = True, checkout=None) -> float:
+    """Wall seconds of ``spsm *args`` (writing into a scratch folder when ``out``); with ``checkout`` the
+    spsm of that folder runs (``python -m spsm`` with ``PYTHONPATH``)."""
+    env = dict(os.environ)
+    if checkout is None:
+        command = [str(Path(sys.executable).with_name("spsm"))]
+    else:
+        command = [sys.executable, "-m", "spsm"]
+        env["PYTHONPATH"] = str(Path(checkout).resolve())
     with tempfile.TemporaryDirectory() as scratch:
         start = time.perf_counter()
         where = ["--out", scratch] if out else []
-        subprocess.run([str(spsm_cli), *args, *where, "--json", "--quiet"], capture_output=True, check=True)
+        subprocess.run([*command, *args, *where, "--json", "--quiet"], capture_output=True, check=True, env=env)
         return time.perf_counter() - start
+
+
+def _imported_from(checkout) -> str:
+    """The folder ``import spsm`` finds with ``PYTHONPATH=checkout`` (None: this checkout)."""
+    env = dict(os.environ, PYTHONPATH=str(Path(checkout).resolve())) if checkout else None
+    code = "import spsm, pathlib; print(pathlib.Path(spsm.__file__).parent.parent)"
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env).stdout.strip()
+
+
+def side_by_side(against, runs: int, args=("demo",)) -> dict:
+    """``spsm *args`` of this checkout and of ``against``, alternating, ``runs`` each after a warm-up each."""
+    here, there = _imported_from(None), _imported_from(against)
+    if here == there:
+        raise SystemExit(f"--against {against}: both runs would import spsm from {here}.")
+    series = {"new": [], "old": []}
+    for k in range(runs + 1):
+        for name, checkout in (("new", None), ("old", against)):
+            before = load_average()
+            seconds = _wall(*args, checkout=checkout)
+            if k:  # the first pair warms file caches and compiled bytecode
+                series[name].append({"seconds": seconds, "loadavg_before": before, "loadavg_after": load_average()})
+    medians = {name: statistics.median(r["seconds"] for r in rs) for name, rs in series.items()}
+    return {
+        "command": ["spsm", *args],
+        "new_checkout": here,
+        "old_checkout": there,
+        "median_s": medians,
+        "speed_up": medians["old"] / medians["new"],
+        "runs": series,
+    }
 
 
 def median_of(runs: int, measure):
@@ -103,9 +148,15 @@ def main() -> None:
     p = parser(__doc__, __file__)
     p.add_argument("--repeats", type=int, default=3, help="runs per figure after one warm-up (default 3)")
     p.add_argument("--rows", action="store_true", help="also time `spsm evaluate -n 32` per category (one run each)")
+    p.add_argument("--against", metavar="DIR", help="time `spsm demo` here and in the checkout DIR, alternating")
     args = p.parse_args()
     r = args.repeats
+    if args.against:
+        finish({"machine": machine(), "side_by_side": side_by_side(args.against, r), "repeats": r}, args.out)
+        return
     result = {
+        "machine": machine(),
+        "loadavg_before": load_average(),
         "import_spsm_s": median_of(r, lambda: _python(IMPORT)),
         "import_for_loading_s": median_of(r, lambda: _python(HEAVY)),
         "load_pretrained_s": {c: median_of(r, lambda c=c: _python(LOAD_PARTS.format(c=c))) for c in CATEGORIES},
@@ -118,6 +169,7 @@ def main() -> None:
             for solver, a in (("paper_adam", "None"), ("gauss_newton", "spsm.FAST_ASSEMBLY.replace(restarts=0)"))
         },
         "repeats": r,
+        "loadavg_after": load_average(),
     }
     if args.rows:
         result["table1_row_s"] = {
