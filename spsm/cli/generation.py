@@ -9,7 +9,7 @@ from __future__ import annotations
 from ..errors import SpsmError
 from .common import add_device, categories, check_positive, common, per_category
 from .generation_options import add_generation_options, chosen
-from .reports import say_demo
+from .reports import say_demo, say_evaluate, say_generate
 
 
 def cmd_demo(args) -> dict:
@@ -89,6 +89,11 @@ def cmd_generate(args) -> dict:
 
         full = args.score == "full"
         score = lambda report: rounded(score_report(report, fd=full, fool=full, progress=not args.quiet), 2)  # noqa: E731
+    verdicts = None
+    if args.score:  # the gallery marks each shape's Root / Stab verdict too
+        from ..workflows.demo import shape_verdicts
+
+        verdicts = lambda shapes: [v["verdict"] for v in shape_verdicts([(None, s) for s in shapes])]  # noqa: E731
 
     def run(category):
         result = generate_to_folder(
@@ -104,6 +109,7 @@ def cmd_generate(args) -> dict:
             max_attempts=args.max_attempts,
             device=args.device,
             score=score,
+            verdicts=verdicts,
             **options,
         )
         return result
@@ -202,7 +208,7 @@ def add_generate_and_evaluate(sub) -> None:
     _add_run_source(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_generate)
+    sp.set_defaults(run=cmd_generate, say=say_generate)
 
     sp = sub.add_parser("evaluate", help="a Table 1 row: generate -n shapes, score Root, Stab, Fool, FD, Parts, Novel")
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
@@ -220,4 +226,4 @@ def add_generate_and_evaluate(sub) -> None:
     _add_run_source(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_evaluate)
+    sp.set_defaults(run=cmd_evaluate, say=say_evaluate)

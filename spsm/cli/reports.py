@@ -32,10 +32,67 @@ def say_demo(manifest: dict) -> list[str]:
         if v.get("near_identical"):
             notes.append(
                 f"{category}: the {len(c['shapes'])} shapes shown are near-identical (chamfer {v['shown']:.3f} between "
-                f"them, {v['training']:.3f} between training shapes): the toy data's variety, not a failure"
+                f"them, below the {v['training']:.3f} between training shapes; toy_data/README.md says why)"
             )
     lines += notes
     lines.append(f"pictures: {out / record['gallery']} (verdicts), {out / record['sources']} (parts' sources)")
     lines.append(f"record:   {out / 'run.json'}")
     lines.append(f"{record['seconds']:.1f} s")
+    return lines
+
+
+def _by_category(result: dict) -> dict:
+    """``{category: record}`` for a one-category result (it has ``shapes`` or ``root``) and for ``all``."""
+    if "shapes" in result or "root" in result:
+        name = result.get("category") or result.get("run", {}).get("category") or "shapes"
+        return {name: result}
+    return result
+
+
+def _rejected(rejected: dict) -> str:
+    return ", ".join(f"{n} {reason}" for reason, n in sorted(rejected.items(), key=lambda kv: -kv[1])) or "none"
+
+
+TABLE1 = (("root", "Root"), ("stab", "Stab"), ("fool", "Fool"), ("fd", "FD"), ("parts", "Parts"), ("novel", "Novel"))
+
+
+def table1_lines(rows: dict) -> list[str]:
+    """Table 1's columns (shares with their 95 % interval) as an aligned table, one row per category."""
+    from ..evaluation.table import cell
+
+    header = ["category", *(name for _, name in TABLE1)]
+    body = [[category, *(cell(row, key) for key, _ in TABLE1)] for category, row in rows.items()]
+    widths = [max(len(r[k]) for r in [header, *body]) for k in range(len(header))]
+    return ["  ".join(f"{v:<{w}}" for v, w in zip(r, widths)).rstrip() for r in [header, *body]]
+
+
+def say_generate(result: dict) -> list[str]:
+    """Per category the shapes made, from how many attempts, where; with ``--score`` Table 1's columns."""
+    lines, scored = [], {}
+    for category, r in _by_category(result).items():
+        lines.append(
+            f"{category}: {r['shapes']} shapes from {r['attempts']} attempts "
+            f"(rejected: {_rejected(r.get('rejected', {}))}); in {r['out']}/"
+            + (f", gallery {r['gallery']}" if r.get("gallery") else "")
+        )
+        if r.get("note"):
+            lines.append(f"  {r['note']}")
+        if r.get("score"):
+            scored[category] = r["score"]
+    if scored:
+        lines += table1_lines(scored)
+    lines.append("the whole record: --json")
+    return lines
+
+
+def say_evaluate(result: dict) -> list[str]:
+    """Table 1's row per category, then what was generated for it."""
+    rows = _by_category(result)
+    lines = table1_lines(rows)
+    for category, r in rows.items():
+        lines.append(
+            f"{category}: {r.get('shapes', '?')} shapes of {r.get('method', '?')} from {r['attempts']} attempts "
+            f"(rejected: {_rejected(r.get('rejected', {}))}), generated in {r.get('generate_s', 0):.1f} s"
+        )
+    lines.append("the whole record: --json")
     return lines

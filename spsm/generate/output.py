@@ -103,7 +103,13 @@ def read_generated(path) -> SlotGraph:
 
 
 def write_generated(
-    shapes, out, category: str = "", gallery=None, gallery_title: str | None = None, provenance: dict | None = None
+    shapes,
+    out,
+    category: str = "",
+    gallery=None,
+    gallery_title: str | None = None,
+    provenance: dict | None = None,
+    verdicts=None,
 ) -> dict:
     """Write each shape's JSON and (if assembled) .glb, atomically; returns the paths.
 
@@ -112,7 +118,8 @@ def write_generated(
 
     ``gallery``: a drawing function with ``spsm.viz.still.gallery``'s signature; when given, one
     ``gallery.png`` of the shapes is drawn too.  It is passed in (the command line passes it) so that
-    generation never imports the picture layer.
+    generation never imports the picture layer.  Each shape is marked with its part and source counts and,
+    given ``verdicts`` (one Root / Stab verdict per shape, ``spsm.workflows.demo.VERDICTS``' values), its verdict.
     """
     out = Path(out)
     files = {"graphs": [], "meshes": [], "gallery": None}
@@ -127,8 +134,13 @@ def write_generated(
         import matplotlib.pyplot as plt
 
         items = [s.assembled if s.assembled is not None else s.graph for s in shapes]
-        titles = [f"{s.name}\n{s.graph.num_parts} parts" for s in shapes]
-        fig = gallery(items, ncols=4, titles=titles, path=out / "gallery.png", suptitle=gallery_title)
+        said = list(verdicts) if verdicts is not None else [None] * len(shapes)
+        marks = [
+            {"verdict": v, "parts": s.graph.num_parts, "sources": len({n for n, _ in s.graph.part_sources})}
+            for s, v in zip(shapes, said)
+        ]
+        titles = [s.name for s in shapes]
+        fig = gallery(items, ncols=4, titles=titles, path=out / "gallery.png", suptitle=gallery_title, marks=marks)
         plt.close(fig)
         files["gallery"] = str(out / "gallery.png")
     return files

@@ -20,6 +20,7 @@ def generate_to_folder(
     progress: bool = True,
     device="auto",
     score=None,
+    verdicts=None,
     **options,
 ) -> dict:
     """Generate ``n`` accepted shapes (``GenerationModel.run`` options), write them to ``<out>/<category>/``.
@@ -27,14 +28,19 @@ def generate_to_folder(
     ``checkpoints``: a checkpoint file or a folder (``spsm.nn.checkpoint_path`` rule), default the shipped
     checkpoints; ``data``: the folder whose training graphs are the bank; ``gallery`` as ``write_generated``
     takes it.  ``score``: a scoring function of the report (``spsm.score_report``), passed in so that
-    generation never imports evaluation; its result is the summary's ``score``.
+    generation never imports evaluation; its result is the summary's ``score``.  ``verdicts``: a function of
+    the report's shapes giving each one's Root / Stab verdict for the gallery's marks (passed in likewise).
     Returns the run's summary with the folder, the gallery and the number of shapes.
     """
     source = category if checkpoints is None else checkpoint_path(category, checkpoints)
     model = load_pretrained(source, category=category, data=data, device=device)
     report = model.run(n, seed, progress=progress, **options)
     folder = Path(out) / category
-    files = write_generated(report.shapes, folder, category, gallery=gallery, provenance=report.provenance)
+    assembled = report.shapes and all(s.assembled is not None for s in report.shapes)
+    said = verdicts(report.shapes) if verdicts is not None and assembled else None
+    files = write_generated(
+        report.shapes, folder, category, gallery=gallery, provenance=report.provenance, verdicts=said
+    )
     summary = {**report.summary(), "out": str(folder), "gallery": files["gallery"]}
     if score is not None and report.shapes:
         row = score(report)

@@ -117,9 +117,9 @@ def gallery(items, ncols=4, titles=None, draw=None, path=None, size=2.6, dpi=110
 
     ``draw(item, ax=..., title=..., **kwargs)`` defaults to ``plot_slot_graph`` for objects with
     slots and ``plot_shape`` otherwise.  ``marks``: one ``spsm.viz.marks.shape_mark`` per item (or None
-    for an unmarked one); each is drawn as a frame and a symbol in the verdict's colour and a caption
-    (artist gids ``frame:k``, ``verdict:k``, ``caption:k``).  With ``path`` the figure is also saved as a
-    PNG, atomically.
+    for an unmarked one; a dict with just ``verdict``, ``parts`` and ``sources`` will do), each drawn as
+    a frame and a symbol in the verdict's colour and a caption (artist gids ``frame:k``, ``verdict:k``,
+    ``caption:k``).  With ``path`` the figure is also saved as a PNG, atomically.
     """
     items = list(items)
     if not items:
@@ -154,8 +154,9 @@ def draw_mark(fig, ax, mark: dict, k: int = 0) -> None:
     """A shape's mark (``spsm.viz.marks``): a frame round its tile, its symbol top left, its caption below."""
     from matplotlib.patches import Rectangle
 
-    from ..marks import mark_caption
+    from ..marks import mark_caption, shape_mark
 
+    mark = shape_mark(mark["verdict"], mark["parts"], mark["sources"])  # symbol and colour from the verdict
     box = ax.get_position()
     inset = 0.004
     frame = Rectangle(
