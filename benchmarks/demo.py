@@ -101,7 +101,9 @@ def _wall(*args, out: bool = True, checkout=None) -> float:
     with tempfile.TemporaryDirectory() as scratch:
         start = time.perf_counter()
         where = ["--out", scratch] if out else []
-        subprocess.run([*command, *args, *where, "--json", "--quiet"], capture_output=True, check=True, env=env)
+        # cwd: the scratch folder, so that a checkout in the current folder does not shadow PYTHONPATH
+        run = [*command, *args, *where, "--json", "--quiet"]
+        subprocess.run(run, capture_output=True, check=True, env=env, cwd=scratch)
         return time.perf_counter() - start
 
 
@@ -109,7 +111,9 @@ def _imported_from(checkout) -> str:
     """The folder ``import spsm`` finds with ``PYTHONPATH=checkout`` (None: this checkout)."""
     env = dict(os.environ, PYTHONPATH=str(Path(checkout).resolve())) if checkout else None
     code = "import spsm, pathlib; print(pathlib.Path(spsm.__file__).parent.parent)"
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env).stdout.strip()
+    with tempfile.TemporaryDirectory() as scratch:
+        run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=scratch)
+    return run.stdout.strip()
 
 
 def side_by_side(against, runs: int, args=("demo",)) -> dict:
