@@ -10,36 +10,53 @@ from ..errors import SpsmError
 from ..generate.methods import method_options
 from .common import add_device, categories, check_positive, common, seed_number
 from .generation_options import add_generation_options, chosen
+from .reports import say_demo, say_evaluate, say_generate
 
 
 def cmd_demo(args) -> dict:
-    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``)."""
+    """The main job: new shapes from the shipped checkpoints, assembled, exported, drawn (``workflows/demo.py``).
+
+    Returns the run's manifest, also written to ``<out>/run.json`` (``workflows/manifest.py``); an earlier demo's
+    files in the folder are replaced, any other run's are refused."""
+    import time
+
+    start = time.perf_counter()
     if args.per_category <= 0:
         raise SpsmError(f"--per-category must be a positive number of shapes, got {args.per_category}.")
     check_positive(max_attempts=args.max_attempts)
     options, cats = _options(args), categories(args.category)
     _writable(args.out)
-    import matplotlib  # the heavy libraries load once the arguments are checked
+    from ..workflows.manifest import claim_folder, read_manifest, relative, write_manifest
 
-    matplotlib.use("Agg")
-    from ..viz.still import gallery
+    claim_folder(args.out, replaces="demo")
     from ..workflows.demo import run_demo
 
-    result = run_demo(
+    record = run_demo(
         cats,
         args.per_category,
         args.seed,
         args.out,
-        gallery,
         max_attempts=args.max_attempts,
         progress=not args.quiet,
         device=args.device,
         workers=args.workers,
         **options,
     )
-    for line in result["summary"]:
-        print(line)
-    return result
+    record["seconds"] = time.perf_counter() - start
+    from pathlib import Path
+
+    path = write_manifest(args.out, "demo", args.argv, demo_files(record), relative(record, Path(args.out)))
+    return read_manifest(path)
+
+
+def demo_files(record: dict) -> list[str]:
+    """Every file a demo run wrote: per category its graphs, meshes and pictures, then the two pictures."""
+    files = []
+    for c in record["categories"].values():
+        for shape in c["shapes"]:
+            files += [shape["graph"], shape["mesh"]]
+        files += [c["pictures"][k] for k in ("gallery", "sources") if k in c["pictures"]]
+    return [*files, record["gallery"], record["sources"]]
 
 
 def _options(args) -> dict:
@@ -186,7 +203,7 @@ def add_demo(sub) -> None:
     add_generation_options(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_demo)
+    sp.set_defaults(run=cmd_demo, say=say_demo)
 
 
 def _add_run_source(sp) -> None:
@@ -259,7 +276,7 @@ def add_generate_and_evaluate(sub) -> None:
     _add_run_source(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_generate)
+    sp.set_defaults(run=cmd_generate, say=say_generate)
 
     sp = sub.add_parser("evaluate", help="a Table 1 row: generate -n shapes, score Root, Stab, Fool, FD, Parts, Novel")
     sp.add_argument("--category", default="chair", help="chair (default), table, storage, lamp, all, or one of --data")
@@ -280,4 +297,4 @@ def add_generate_and_evaluate(sub) -> None:
     _add_run_source(sp)
     add_device(sp)
     common(sp)
-    sp.set_defaults(run=cmd_evaluate)
+    sp.set_defaults(run=cmd_evaluate, say=say_evaluate)

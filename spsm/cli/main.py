@@ -1,6 +1,7 @@
 """The ``spsm`` command line.
 
-Every command takes ``--json`` and then prints one JSON object last.  Bad input raises an
+Every command takes ``--json`` and then prints one JSON object last; without it a command prints a
+table, or (``say=`` in its parser's defaults, ``reports.py``) a few sentences.  Bad input raises an
 ``SpsmError``; it is printed as one sentence, without a traceback, and the exit code is 2.
 Each group of commands lives in its own file: ``data.py``, ``generation.py``, ``modules.py``, ``course.py``.
 """
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -52,15 +54,28 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"spsm {args.command}: interrupted", file=sys.stderr)
         return 130
-    if args.command == "demo":
-        result["seconds"] = round(time.perf_counter() - start, 2)
     if args.json:
         print(json.dumps(result, sort_keys=False))
+    elif getattr(args, "say", None) is not None:  # a command with sentences for a person
+        for line in args.say(result):
+            print(line)
     else:
         print_table(result)
         print(f"({time.perf_counter() - start:.1f} s)")
     return 0
 
 
+def run() -> None:
+    """The console script and ``python -m spsm``: ``main``, then exit without unloading the interpreter.
+
+    Every file is written and closed when ``main`` returns; unloading torch, scikit-learn and matplotlib
+    module by module would take most of a second more (``benchmarks/demo.py`` measures it).
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()

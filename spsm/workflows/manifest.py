@@ -29,9 +29,11 @@ def _present(folder: Path) -> list[Path]:
     return sorted(p for p in folder.rglob("*") if p.is_file()) if folder.is_dir() else []
 
 
-def claim_folder(folder, force: bool = False) -> Path:
+def claim_folder(folder, force: bool = False, replaces: str | None = None) -> Path:
     """Make sure a run may write into ``folder``: empty, absent, or (with ``force``) holding an earlier run's
-    files, which are then removed.  Refused in one sentence otherwise, before any work."""
+    files, which are then removed.  Refused in one sentence otherwise, before any work.  ``replaces``: a command
+    whose own earlier run the folder may hold and that is replaced without ``force`` (``spsm demo`` into its
+    default folder, again and again)."""
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise SpsmError(f"--out {folder} is a file, not a folder.")
@@ -45,6 +47,7 @@ def claim_folder(folder, force: bool = False) -> Path:
             f"name a new folder or empty it."
         )
     earlier = read_manifest(manifest)
+    force = force or (replaces is not None and earlier["command"] == replaces)
     if not force:
         raise SpsmError(
             f"--out {folder} holds the files of an earlier `spsm {earlier['command']}` run; name a new folder, "
@@ -63,6 +66,18 @@ def claim_folder(folder, force: bool = False) -> Path:
         if not any(sub.iterdir()):
             sub.rmdir()
     return folder
+
+
+def relative(value, out: Path):
+    """``value`` with every string that is a path inside ``out`` made relative to it (dicts and lists walked), so
+    that a record still reads right in a folder moved elsewhere."""
+    if isinstance(value, dict):
+        return {k: relative(v, out) for k, v in value.items()}
+    if isinstance(value, list):
+        return [relative(v, out) for v in value]
+    if isinstance(value, str) and value.startswith(str(out) + "/"):
+        return str(Path(value).relative_to(out))
+    return value
 
 
 def write_manifest(folder, command: str, argv: list[str], files, record: dict) -> Path:

@@ -70,6 +70,13 @@ def _drive(command, argv, out, force, categories, seeds, variants, run_one) -> d
     return {"table": table, "run_json": str(manifest), "variants": shown}
 
 
+def _verdicts(shapes) -> list[str]:
+    """Each assembled shape's Root / Stab verdict, for the gallery's marks."""
+    from .demo import shape_verdicts
+
+    return [v["verdict"] for v in shape_verdicts([(None, s) for s in shapes])]
+
+
 def generate_runs(
     categories, n, seeds, out, variants, *, argv, force=False, score=None, checkpoints=None, data=None, gallery=None,
     progress=True, assemble=True, max_attempts=None, device="auto", options=None,
@@ -91,7 +98,7 @@ def generate_runs(
         summary = generate_to_folder(
             category, n, seed, folder.parent, checkpoints, data, gallery, progress=progress, assemble=assemble,
             max_attempts=max_attempts, device=device, score=scorer if score else None,
-            **{**(options or {}), **variant.options},
+            verdicts=_verdicts if score else None, **{**(options or {}), **variant.options},
         )  # fmt: skip
         return summary, kept[0] if kept else None
 
