@@ -41,7 +41,11 @@ def test_demo_generates_assembles_writes_and_records(tmp_path):
     run = _demo(out, "--category", "lamp", "--per-category", "2")
     assert run.returncode == 0, run.stderr
     manifest = json.loads((out / "run.json").read_text())
-    assert manifest["command"] == "demo" and manifest["argv"][:2] == ["spsm", "demo"] and "--per-category" in manifest["argv"]
+    assert (
+        manifest["command"] == "demo"
+        and manifest["argv"][:2] == ["spsm", "demo"]
+        and "--per-category" in manifest["argv"]
+    )
     record = manifest["record"]
     lamp = record["categories"]["lamp"]
     assert record["shapes"] == 2 and (out / "gallery.png").stat().st_size > 10_000

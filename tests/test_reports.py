@@ -23,12 +23,12 @@ def test_generate_prints_its_shapes_and_score_as_sentences_and_a_table(tmp_path,
     assert header[:3] == ["category", "Root", "Stab"]
     assert row.startswith("lamp") and cell(record["score"], "stab") in row and cell(record["score"], "root") in row
     assert not any("{" in line or "[" in line.split("(")[0] for line in lines)
-    assert main([*argv, "--quiet"]) == 0  # the same run, printed for a person
+    assert main([*argv, "--quiet", "--force"]) == 0  # the same run again into its folder, printed for a person
     assert capsys.readouterr().out.strip().splitlines() == lines
 
 
-def test_evaluate_prints_table1_then_what_was_generated(capsys):
-    record = _record(capsys, ["evaluate", "--category", "lamp", "-n", "2", "--no-fool"])
+def test_evaluate_prints_table1_then_what_was_generated(tmp_path, capsys):
+    record = _record(capsys, ["evaluate", "--category", "lamp", "-n", "2", "--no-fool", "--out", str(tmp_path)])
     lines = say_evaluate(record)
     assert lines[:2] == table1_lines({"lamp": record})
     assert lines[0].split()[1] == "Root" and lines[1].split()[0] == "lamp"

@@ -43,6 +43,9 @@ def test_train_writes_a_safe_checkpoint_that_eval_reproduces(tmp_path):
     recipe = evaluated.pop("recipe")
     lookalike, ceiling = evaluated.pop("edge_acc_lookalike"), evaluated.pop("edge_ceiling")
     assert evaluated.pop("how_decoys") == 0  # V_target alone highlighted
+    said = evaluated.pop("record")  # what ran: the checkpoint file and its hash, the seed, the data
+    assert said["checkpoint"]["path"] == trained["checkpoint"] and len(said["checkpoint"]["sha256"]) == 64
+    assert said["seed"] == 0 and said["category"] == "lamp" and said["argv"][:2] == ["spsm", "eval-modules"]
     assert evaluated == {
         **{k: trained[k] for k in ("attach_acc", "avg_rank", "edge_acc")},
         "missing_modules": [],
