@@ -358,7 +358,7 @@ def test_generation_options_reach_generation_from_generate_evaluate_and_demo(mon
     for argv in (
         ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "g"), "--quiet", *flags],
         ["demo", "--category", "lamp", "--per-category", "1", "--out", str(tmp_path / "d"), "--quiet", *flags],
-        ["evaluate", "--category", "lamp", "-n", "2", "--quiet", *flags],
+        ["evaluate", "--category", "lamp", "-n", "2", "--out", str(tmp_path / "e"), "--quiet", *flags],
         ["generate", "--category", "lamp", "-n", "1", "--out", str(tmp_path / "p"), "--quiet"],
     ):
         with pytest.raises(Stop):
