@@ -133,7 +133,7 @@ def test_update_into_a_new_folder_keeps_the_shipped_modules_beside_the_new_one(t
     )
     shipped = torch.load(checkpoint_path("lamp"), weights_only=True)["states"]
     merged = torch.load(trained["checkpoint"], weights_only=True)["states"]
-    assert trained["kept_modules_from"] == str(tmp_path / "lamp" / "modules.pt")
+    assert trained["kept_modules_from"] == str(checkpoint_path("lamp"))  # the shipped file, not the new folder
     for name in ("what", "how"):  # the shipped modules, bit for bit
         assert all(torch.equal(merged[name][k], shipped[name][k]) for k in shipped[name])
     assert any(not torch.equal(merged["where"][k], shipped["where"][k]) for k in shipped["where"])

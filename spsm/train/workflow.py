@@ -59,19 +59,20 @@ def check_splits(category: str, data=None) -> None:
         )
 
 
-def merge_base(category: str, target: Path, own: bool) -> Path:
-    """The checkpoint ``--update`` / ``--resume`` merges into: ``target`` if it exists; for ``--update`` of
-    the shipped data into a new folder, a copy of the category's shipped checkpoint (its other modules are
-    kept: one retrained module beside the shipped others).  ``own``: --resume, or the user's own data."""
+def merge_base(category: str, target: Path, own: bool) -> tuple[Path, Path]:
+    """(the checkpoint ``--update`` / ``--resume`` merges into, the file its kept modules come from): ``target``
+    if it exists; for ``--update`` of the shipped data into a new folder, a copy of the category's shipped
+    checkpoint (its other modules are kept: one retrained module beside the shipped others), which the kept
+    modules then come from.  ``own``: --resume, or the user's own data."""
     if target.exists() or own:
-        return target
+        return target, target
     try:
         shipped = checkpoint_path(category)
     except PretrainedMissing:
-        return target  # load_modules names the missing file
+        return target, target  # load_modules names the missing file
     target.parent.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(shipped, target)
-    return target
+    return target, shipped
 
 
 def curves_name(names: list[str], merged: bool, resume: bool) -> str:
@@ -151,9 +152,9 @@ def train_category(
     kept, kept_recipe, kept_from = {}, {}, None
     if update or resume:
         # read the checkpoint before any training: a run that cannot merge fails at once
-        kept_from = merge_base(category, folder / "modules.pt", resume or data is not None)
-        kept, old_mc, _ = load_modules(kept_from, device=device, category=category)
-        kept_recipe = load_checkpoint(kept_from).get("extra", {}).get("recipe", {})
+        merged_into, kept_from = merge_base(category, folder / "modules.pt", resume or data is not None)
+        kept, old_mc, _ = load_modules(merged_into, device=device, category=category)
+        kept_recipe = load_checkpoint(merged_into).get("extra", {}).get("recipe", {})
         if old_mc != mc:
             raise CheckpointError(
                 f"checkpoint {folder / 'modules.pt'} has another model configuration; "
