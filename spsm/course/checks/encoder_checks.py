@@ -4,7 +4,9 @@ The shipped chair where module's encoder (ten rounds, one highlight bit, Sec. 4.
 into the student's class, and both run on the same batch of the toy chairs' partial graphs, some slots
 highlighted as the where module highlights its chosen ones.  The probes follow the lesson's order: one message
 per edge, their sum per node, the update, the gated terms and their sums, then the whole ``forward``; last the
-gradient that training sends back through it.
+gradient that training sends back through it: after each method's values, the gradient of a fixed linear function
+of its outputs with respect to its inputs and every parameter, and last that of ``forward``'s outputs with respect
+to every parameter of the encoder.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 import torch
 
-from .values import gradient
+from .gradients import loss_gradients, method_gradients, projection
 
 
 def encoder_batch(steps, seed: int):
@@ -32,17 +34,6 @@ def encoder_batch(steps, seed: int):
     return batch, batch.x[:, -1] > 0
 
 
-def projection_loss(outputs, seed: int) -> torch.Tensor:
-    """A fixed random linear function of the encoder's three outputs: its gradient is the one any loss of the
-    where, what or how module sends back through the encoder, up to the weights of that loss."""
-    g = torch.Generator().manual_seed(seed)
-    total = 0.0
-    for out in outputs:
-        weights = torch.randn(out.shape, generator=g, dtype=out.dtype)
-        total = total + (out * weights).sum()
-    return total
-
-
 def encoder_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
     """(what is compared, a thunk computing it with module ``m``), in the order a student writes the methods.
 
@@ -58,13 +49,45 @@ def encoder_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
             ref[t] = m.f_msg[t](msg)
         summed = torch.zeros_like(h0).index_add(0, edges[1][0], ref[1])
     kinds = {0: "part edges (round 1)", 1: "contact edges (round 2)"}
+
+    def grads(words, method, inputs):
+        return lambda: method_gradients(f"a fixed linear function of {words}", method, inputs, m, seed)
+
     for t in (0, 1):
         yield f"the messages (message) over the {kinds[t]}", lambda t=t: m.message(t, h0, h0, edges[t])
+        yield (
+            f"message's gradients over the {kinds[t]}",
+            grads(
+                f"the messages over the {kinds[t]}",
+                lambda h, h0_, t=t: m.message(t, h, h0_, edges[t]),
+                [("the node states h", h0), ("the initial states h0", h0)],
+            ),
+        )
     yield "the sum of the messages at each node (aggregate)", lambda: m.aggregate(ref[1], edges[1], batch.num_nodes)
+    yield (
+        "aggregate's gradients",
+        grads(
+            "the sums at each node",
+            lambda x: m.aggregate(x, edges[1], batch.num_nodes),
+            [("the messages", ref[1])],
+        ),
+    )
     yield "the node states after round 2 (update)", lambda: m.update(1, h0, summed, h0)
+    yield (
+        "update's gradients",
+        grads(
+            "the node states after round 2 (update)",
+            lambda h, s_, h0_: m.update(1, h, s_, h0_),
+            [("the node states h", h0), ("the summed messages m", summed), ("the initial states h0", h0)],
+        ),
+    )
     last = m.rounds // 2
     for k in (0, last):
         yield f"the gated terms of readout {k} (gated)", lambda k=k: m.gated(k, h0)
+        yield (
+            f"gated's gradients for readout {k}",
+            grads(f"the gated terms of readout {k}", lambda h, k=k: m.gated(k, h), [("the node states h", h0)]),
+        )
     with torch.no_grad():
         z = m.f_project[0](h0) * torch.sigmoid(m.f_gate[0](h0))
     yield "the graph readout of the gated terms (readout)", lambda: m.readout(z, batch.graph, batch.num_graphs)
@@ -72,12 +95,18 @@ def encoder_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
         "the readout over the highlighted slots only (readout with a mask)",
         lambda: m.readout(z, batch.graph, batch.num_graphs, subset),
     )
+    for mask, words in ((None, "the graph readout"), (subset, "the readout over the highlighted slots")):
+        yield (
+            f"readout's gradients ({words})",
+            grads(words, lambda z_, mask=mask: m.readout(z_, batch.graph, batch.num_graphs, mask), [("z", z)]),
+        )
     names = ("node features h_u", "graph features h_G", "readout over the highlighted slots")
     for j, name in enumerate(names):
         yield f"forward's {name}", lambda j=j: m(batch, subset)[j]
     yield "forward's graph features without a subset", lambda: m(batch)[1]
-    for parameter in ("f_msg.0.0.weight", "f_update.9.0.weight", "f_gate.0.0.weight", "f_init.0.weight"):
-        yield (
-            f"the gradient of a fixed linear function of forward's outputs for {parameter}",
-            lambda p=parameter: gradient(projection_loss(m(batch, subset), seed), m, p),
-        )
+    yield (
+        "forward's gradients",
+        lambda: loss_gradients(
+            "a fixed linear function of forward's three outputs", m, lambda: projection(m(batch, subset), seed)
+        ),
+    )

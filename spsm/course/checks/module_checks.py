@@ -6,8 +6,8 @@ equations.  ``check("where-module", MyWhere)`` then
 1. builds the student's class with the shipped checkpoint's configuration and loads the shipped weights
    into it (the parameter names are the scaffold's, so they must load);
 2. runs the student's module and the package's on the same seeded test steps of the toy chairs and compares
-   every probe in order (forward values, the loss, its gradient, the test-time choice), naming the first
-   that differs;
+   every probe in order (each method's values and then its gradients, the loss and its gradient with respect
+   to every parameter and every output of the encoders, the test-time choice), naming the first that differs;
 
 and ``train_live(name, module_class=MyWhere)`` trains it from the same seed as the package's (notebooks 03-05
 print both runs' metrics side by side).
@@ -15,18 +15,21 @@ print both runs' metrics side by side).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+import functools
 
 import numpy as np
 import torch
 
-from .encoder_checks import encoder_probes
+from .gradients import Gradients, gradient_difference
+from .hints import ask_for_hint
 from .kinds import ModuleExercise
-from .values import NoGradient, gradient, tensor_difference
+from .module_probes import PROBES
+from .values import NoGradient, tensor_difference
 
 PROBE_STEPS = 12  # seeded test steps per check: a few seconds, and multi-slot targets among them
 
 
+@functools.lru_cache(maxsize=2)
 def _chair_setup(seed: int):
     from ...metrics.protocol import test_steps
     from ...nn.checkpoint_path import checkpoint_path
@@ -47,108 +50,6 @@ def _chair_setup(seed: int):
         + [multi[2 + int(i)] for i in rng.choice(len(multi) - 2, 2, replace=False)]
     )
     return modules, mc, chosen, bank_of(graphs)
-
-
-# ------------------------------------------------------------------------------ probes: (name, thunk) in order
-def _factor_inputs(seed: int):
-    """Seeded logits for ``factor_nll`` alone, far from a trained module's (p_continue near 1 would hide a
-    forgotten -log p_continue): (continue logit, candidates' logits, target) per case."""
-    g = torch.Generator().manual_seed(seed)
-    cases = []
-    for n in (1, 3, 5):
-        cont, logits = torch.randn((), generator=g) * 2, torch.randn(n, generator=g) * 2
-        cases += [(cont, logits, None), (cont, logits, n - 1)]
-    return cases
-
-
-def _where_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
-    for j, (cont, logits, target) in enumerate(_factor_inputs(seed)):
-        kind = "the stop, -log(1 - p_continue)" if target is None else f"a pick (target {target} of {len(logits)})"
-        yield (
-            f"factor_nll for {kind} on seeded logits (case {j + 1}: cont = {float(cont):.2f})",
-            lambda c=cont, x=logits, t=target: m.factor_nll(c.clone(), x.clone(), t),
-        )
-    everyone = (
-        [s.graph for s in steps],
-        [s.partial_slots for s in steps],
-        [[{int(v): i for i, v in enumerate(s.partial_slots)}[int(s.target_slots[0])]] for s in steps],
-    )
-    batch = lambda: m.score(*everyone)  # noqa: E731  (every graph in one batch: per-graph indexing shows)
-    together = f"of all {len(steps)} test steps in one batch, one slot chosen"
-    yield f"the continue logits (heads) {together}", lambda: batch()[0]
-    yield f"the next logits (heads) {together}", lambda: batch()[1]
-    for k, s in enumerate(steps):
-        local = {int(v): i for i, v in enumerate(s.partial_slots)}
-        for i in range(len(s.target_slots) + 1):
-            chosen = [local[int(v)] for v in s.target_slots[:i]]
-            out = lambda s=s, chosen=chosen: m.score([s.graph], [s.partial_slots], [chosen])  # noqa: E731
-            yield f"the continue logit (heads) on test step {k} with {i} target slot(s) chosen", lambda o=out: o()[0]
-            yield f"the next logits (heads) on test step {k} with {i} target slot(s) chosen", lambda o=out: o()[1]
-    yield "the loss over every factor (factor_nll)", lambda: m.loss(steps, np.random.default_rng(seed), "all")
-    yield "the loss from one factor per step", lambda: m.loss(steps, np.random.default_rng(seed), "one")
-    yield (
-        "the loss's gradient for f_next's first layer",
-        lambda: gradient(m.loss(steps, np.random.default_rng(seed), "all"), m, "f_next.0.weight"),
-    )
-    for k, s in enumerate(steps):
-        yield (
-            f"the MAP selection on test step {k}, given its first target slot",
-            lambda s=s: torch.tensor(sorted(m.select(s.graph, s.partial_slots, s.unattached(), s.target_slots[0])[0])),
-        )
-
-
-def _what_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
-    names = ("log pi", "mu", "log sigma")
-    for j, name in enumerate(names):
-        yield f"the mixture's {name} (mixture_head) on the {len(steps)} test steps", lambda j=j: m.mixture(steps)[j]
-    sub = bank[:200]
-
-    def bank_nll(k):
-        mix = m.mixture(steps[k : k + 1])
-        x = m.embed(sub)
-        return m.nll(tuple(t.expand(len(sub), *t.shape[1:]) for t in mix), x)
-
-    for k in range(min(3, len(steps))):
-        yield f"the bank NLL l(X_C) of 200 cliques under test step {k}'s mixture (nll)", lambda k=k: bank_nll(k)
-    loss = lambda use: m.loss(steps, bank, np.random.default_rng(seed), 32, use)  # noqa: E731
-    yield "the triplet loss over the semi-hard negatives (negatives_loss, use='all')", lambda: loss("all")
-    yield "the triplet loss over every negative (negatives_loss, use='mean')", lambda: loss("mean")
-    yield "the loss's gradient for the MDN's last layer", lambda: gradient(loss("all"), m, "mdn.5.weight")
-
-
-def _how_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
-    for k, s in enumerate(steps):
-        clique = s.graph.clique(s.target_part)
-        yield (
-            f"the pair logits (edge_logits) on test step {k}",
-            lambda s=s, c=clique: m.pair_logits([s.graph], [s.partial_slots], [s.target_slots], [c])[0],
-        )
-    loss = lambda: m.loss(steps, np.random.default_rng(seed), 2)  # noqa: E731
-    yield "the loss (edge_loss) with two extra unattached slots per step", loss
-    yield "the loss's gradient for f_edge's first layer", lambda: gradient(loss(), m, "f_edge.0.weight")
-    yield from _how_assign_probes(m, steps, bank, seed)
-    for k, s in enumerate(steps):
-        clique = s.graph.clique(s.target_part)
-        yield (
-            f"the MAP edges (assign) on test step {k}",
-            lambda s=s, c=clique: torch.tensor(sorted(m.attach(s.graph, s.partial_slots, s.target_slots, c)[0])),
-        )
-
-
-def _how_assign_probes(m, steps, bank, seed) -> Iterator[tuple[str, Callable]]:
-    """``assign`` on matrices where the sum of p and the sum of log p, or greedy rows, choose differently."""
-    rng = np.random.default_rng(seed)
-    mats = [np.array([[0.9, 0.1], [0.8, 0.01]]), np.array([[0.5, 0.45, 0.05], [0.5, 0.05, 0.45]])]
-    mats += [rng.uniform(0.01, 1.0, (r, r + int(rng.integers(0, 2)))) for r in (2, 3, 3, 4)]
-    for p in mats:
-        shown = np.array2string(p, precision=2, separator=", ").replace("\n", "")
-        yield (
-            f"the MAP edges (assign) on the matrix {shown}",
-            lambda p=p: torch.tensor(sorted((int(a), int(b)) for a, b in m.assign(p))),
-        )
-
-
-PROBES = {"encoder": encoder_probes, "where": _where_probes, "what": _what_probes, "how": _how_probes}
 
 
 def package_class(module: str) -> type:
@@ -179,7 +80,8 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
 
     scaffold = SCAFFOLDS[ex.module]
     if not isinstance(answer, type):
-        say(f"{ex.id} — check takes your class itself (e.g. MyWhere), not {type(answer).__name__}.")
+        mine = f"My{ex.module.capitalize()}"
+        say(f"{ex.id} — check takes your class itself (e.g. {mine}), not an object of {type(answer).__name__}.")
         return False
     if not issubclass(answer, scaffold):
         base = scaffold.__name__
@@ -187,7 +89,7 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
         return False
     for hook in HOOKS[ex.module]:
         if getattr(answer, hook) in (getattr(scaffold, hook), getattr(package_class(ex.module), hook)):
-            say(f"{ex.id} — your class does not write {hook} yet.\nHint: {ex.hint}")
+            say(f"{ex.id} — your class does not write {hook} yet{ask_for_hint(ex.id)}.")
             return False
     modules, mc, steps, bank = _chair_setup(seed)
     reference = shipped_part(modules, ex.module)
@@ -211,16 +113,24 @@ def check_module(ex: ModuleExercise, answer, seed: int = 0, say=print) -> bool:
         want = want_thunk()
         try:
             got = thunk()
-        except NoGradient:
-            say(f"{ex.id} — your loss carries no gradient (numpy, .item() or .detach() inside it?): {name}.")
+        except NoGradient as cut:
+            what = str(cut) or name
+            cut = "(.detach(), .item() or numpy inside it?)"
+            say(f"{ex.id} — {what} carries no gradient at all {cut}{ask_for_hint(ex.id)}.")
             return False
         except Exception as exc:  # the student's code: report it, never raise
-            say(f"{ex.id} — your module raised {type(exc).__name__} on {name}: {exc}\nHint: {ex.hint}")
+            say(f"{ex.id} — your module raised {type(exc).__name__} on {name}: {exc}{ask_for_hint(ex.id)}.")
             return False
-        why = tensor_difference(got, want)
-        if why is not None:
-            say(f"{ex.id} — {name} differs: {why}.\nHint: {ex.hint}")
-            return False
+        if isinstance(want, Gradients):
+            why = gradient_difference(got, want) if isinstance(got, Gradients) else f"{name}: not computed"
+            if why is not None:
+                say(f"{ex.id} — {why}{ask_for_hint(ex.id)}.")
+                return False
+        else:
+            why = tensor_difference(got, want)
+            if why is not None:
+                say(f"{ex.id} — {name} differs: {why}{ask_for_hint(ex.id)}.")
+                return False
         count += 1
     say(
         f"{ex.id} — your module agrees with spsm's on all {count} probes ({len(steps)} seeded test steps of the toy "

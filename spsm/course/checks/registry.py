@@ -23,6 +23,7 @@ from .assembly_loop import ASSEMBLY_LOOP
 from .attempt_loop import ATTEMPT_LOOP
 from .function_exercises import EXERCISES
 from .generation_step import GENERATION_STEP
+from .hints import ask_for_hint
 from .kinds import Exercise, ExerciseInfo
 from .module_checks import MODULE_EXERCISES, check_module
 from .training_step import TRAINING_STEP
@@ -81,7 +82,7 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
     ex = exercise(exercise_id)
     say = print if verbose else (lambda *a: None)
     if answer is None:
-        say(f"{exercise_id} — not answered yet. Task: {ex.task}\nHint: {ex.hint}")
+        say(f"{exercise_id} — not answered yet. Task: {ex.task}{ask_for_hint(exercise_id)}.")
         return False
     if ex.scope == "module":
         return bool(check_module(ex, answer, seed, say))
@@ -89,9 +90,12 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
         if not callable(answer):
             say(f"{exercise_id} — check takes your function itself, not {kind_of(answer)}: pass its name.")
             return False
-        ok = bool(ex.replay(answer, seed, say))
-        if not ok:
-            say(f"Hint: {ex.hint}")
+        said: list[str] = []
+        ok = bool(ex.replay(answer, seed, said.append))
+        if not ok and said:  # the replay's sentence, then how to ask for a hint
+            said[-1] = said[-1].rstrip(".") + ask_for_hint(exercise_id) + "."
+        for line in said:
+            say(line)
         return ok
     if not callable(answer):
         say(
@@ -114,7 +118,8 @@ def check(exercise_id: str, answer, seed: int = 0, verbose: bool = True) -> bool
             shown += [f"yours:  {describe(got)}", f"spsm's: {describe(want)}"]
         if why is not None:
             shown.append(f"rebuild it with {rebuild.format(k=k)}")
-            say(f"{exercise_id} — case {k} of {len(cases)}{why}\n" + "\n".join(shown) + f"\nHint: {ex.hint}")
+            first = f"{exercise_id} — case {k} of {len(cases)}{why}".rstrip(".") + ask_for_hint(exercise_id) + "."
+            say(first + "\n" + "\n".join(shown))
             return False
     say(f"{exercise_id} — all {len(cases)} cases agree with spsm.")
     return True
