@@ -370,7 +370,8 @@ def test_a_correct_answer_passes_in_any_container(exercise_id, i, capsys):
 def test_a_plausible_wrong_answer_is_rejected_with_its_inputs(exercise_id, slip, capsys):
     assert check(exercise_id, WRONG[exercise_id][slip]) is False
     out = capsys.readouterr().out
-    assert "differs" in out.splitlines()[0] and "inputs:" in out and "Hint:" in out
+    first = out.splitlines()[0]
+    assert "differs" in first and f"spsm.course.hint({exercise_id!r}, 1)" in first and "inputs:" in out
 
 
 def test_the_sum_of_p_fails_on_the_first_case_and_says_so(capsys):

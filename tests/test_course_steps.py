@@ -213,8 +213,9 @@ def test_a_right_generation_step_passes(capsys, right):
 def test_a_generation_slip_fails_with_a_sentence(capsys, slip):
     assert check("generation-step", generation_slip(**slip)) is False
     out = capsys.readouterr().out
-    sentence, hint = out.rstrip("\n").split("\n")  # one sentence, then the exercise's hint
-    assert sentence.startswith("generation-step — ") and "step" in sentence and hint.startswith("Hint: "), out
+    (sentence,) = out.rstrip("\n").split("\n")  # one sentence, ending with how to ask for a hint
+    assert sentence.startswith("generation-step — ") and "step" in sentence, out
+    assert sentence.endswith("— spsm.course.hint('generation-step', 1) gives a hint."), out
 
 
 def test_wrong_generation_forms_get_a_sentence(capsys):
