@@ -271,14 +271,25 @@ def optimize_with_phase(graph, t0, config):  # the package's schedule functions,
 
 
 def assembly_slip(
-    no_schedule=False, scale_first=False, no_prior=False, match_once=False, no_zero=False, no_clamp=False
+    no_schedule=False,
+    scale_first=False,
+    no_prior=False,
+    match_once=False,
+    no_zero=False,
+    no_clamp=False,
+    one_adam=False,
+    turns_swapped=False,
+    double_lr=False,
 ):
     from spsm.assembly.objective import reference_matches, reference_objective, scale_prior
     from spsm.assembly.schedule import phase, total_iterations
 
     def loop(graph, t0, config):
         t, s = t0.clone().requires_grad_(), torch.ones_like(t0).requires_grad_()
-        adam_t, adam_s = torch.optim.Adam([t], config.learning_rate), torch.optim.Adam([s], config.learning_rate)
+        lr = config.learning_rate * (2 if double_lr else 1)
+        adam_t, adam_s = torch.optim.Adam([t], lr), torch.optim.Adam([s], lr)
+        if one_adam:  # one optimiser over both, stepped at every iteration
+            adam_t = adam_s = torch.optim.Adam([t, s], config.learning_rate)
         matches = None
         for it in range(total_iterations(config)):
             if matches is None or not match_once:
@@ -287,6 +298,8 @@ def assembly_slip(
             if not no_prior:
                 loss = loss + scale_prior(s, config.scale_prior_weight).sum()
             translating = phase(it, config) == "translation"
+            if turns_swapped and it >= config.translation_iterations:  # the turns translation first
+                translating = not translating
             if no_schedule or (scale_first and translating):
                 moving = [adam_t, adam_s]
             else:
@@ -309,11 +322,25 @@ def test_a_right_assembly_loop_passes(capsys, right):
     assert check("assembly-loop", right) is True, capsys.readouterr().out
 
 
-@pytest.mark.parametrize("slip", ["no_schedule", "scale_first", "no_prior", "match_once", "no_zero", "no_clamp"])
-def test_an_assembly_slip_fails_with_a_sentence(capsys, slip):
+ASSEMBLY_SLIPS = {  # each slip, and what its message must name
+    "no_schedule": "stepped the scales too",  # both optimisers stepped at every iteration
+    "scale_first": "(a translation step): your loop stepped the scales too",
+    "one_adam": "one optimiser holds both t and s",
+    "no_prior": "prior: your loss has no scale_prior",
+    "match_once": "matching: at iteration 1 your objective used matches searched at iteration 0",
+    "no_zero": "iteration 1 (a translation step): the gradient of the translations",
+    "no_clamp": "clamp: after iteration",
+    "turns_swapped": "iteration 60 (a scale step): your loop stepped the translations too",
+    "double_lr": "iteration 0 (a translation step): from spsm's pose your step leads to other translations",
+}
+
+
+@pytest.mark.parametrize("slip", list(ASSEMBLY_SLIPS))
+def test_an_assembly_slip_fails_naming_where(capsys, slip):
     assert check("assembly-loop", assembly_slip(**{slip: True})) is False
     out = capsys.readouterr().out
-    assert out.startswith("assembly-loop — on table-test-") and "differ from spsm's" in out, out
+    assert out.startswith("assembly-loop — on table-test-") and ASSEMBLY_SLIPS[slip] in out, out
+    assert out.rstrip().endswith("spsm.course.hint('assembly-loop', 1) gives a hint."), out
 
 
 def test_wrong_assembly_forms_get_a_sentence(capsys):

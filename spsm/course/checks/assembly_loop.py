@@ -1,5 +1,6 @@
 """Step exercise of notebook 07: the assembly optimizer's loop (Sec. 6), replayed beside ``reference_optimize``
-from the same random start, and the final poses compared in float64.
+from the same random start: both runs traced (``assembly_trace.py``) and compared iteration by iteration, the first
+iteration and phase where they part named, then the final poses compared in float64.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from dataclasses import replace
 import numpy as np
 import torch
 
+from .assembly_trace import first_divergence, traced
 from .kinds import StepExercise
 from .values import Refused, kind_of, tensor_difference
 
@@ -47,13 +49,15 @@ def _table_graph(index: int):
 
 @functools.lru_cache(maxsize=8)
 def _reference_assembly(index: int, seed: int, changes: tuple):
+    from ...assembly import reference
     from ...assembly.reference import reference_optimize
     from ...assembly.starts import start
 
     graph, config = _table_graph(index), replace(assembly_check_config(), **dict(changes))
     t0 = start(graph, "random", 0, seed, config)
-    t, s, _ = reference_optimize(graph, t0, config)
-    return t0, torch.as_tensor(t), torch.as_tensor(s)
+    with traced([reference.__dict__]) as trace:
+        t, s, _ = reference_optimize(graph, t0, config)
+    return t0, torch.as_tensor(t), torch.as_tensor(s), trace
 
 
 def _as_pose(value, name: str):
@@ -73,10 +77,12 @@ def _replay_assembly_loop(answer, seed: int, say) -> bool:
     for index, changes in ASSEMBLY_GRAPHS:
         graph = _table_graph(index)
         config = replace(assembly_check_config(), **changes)
-        t0, want_t, want_s = _reference_assembly(index, seed, tuple(sorted(changes.items())))
+        t0, want_t, want_s, want_trace = _reference_assembly(index, seed, tuple(sorted(changes.items())))
         case = f"{graph.name} (random start of seed {seed}{''.join(f', {k} = {v}' for k, v in changes.items())})"
         try:
-            got = answer(graph, torch.tensor(t0, dtype=torch.float64), config)
+            spaces, cells = [getattr(answer, "__globals__", {})], getattr(answer, "__closure__", None) or ()
+            with traced(spaces, cells) as trace:
+                got = answer(graph, torch.tensor(t0, dtype=torch.float64), config)
         except Exception as exc:  # the student's code: report it, never raise
             say(f"{ex_id} — your loop raised {type(exc).__name__} on {case}: {exc}")
             return False
@@ -86,6 +92,10 @@ def _replay_assembly_loop(answer, seed: int, say) -> bool:
             t, s = _as_pose(got[0], "translations"), _as_pose(got[1], "scales")
         except Refused as refused:
             say(f"{ex_id} — on {case} your loop returned {refused}.")
+            return False
+        why = first_divergence(trace, want_trace, config, ASSEMBLY_RTOL)
+        if why is not None:
+            say(f"{ex_id} — on {case}, {why}.")
             return False
         for name, mine, theirs in (("translations t", t, want_t), ("scales s", s, want_s)):
             why = tensor_difference(mine, theirs, rtol=ASSEMBLY_RTOL)
@@ -104,8 +114,11 @@ def _replay_assembly_loop(answer, seed: int, say) -> bool:
 ASSEMBLY_LOOP = StepExercise(
     "assembly-loop",
     "07",
-    "optimize(graph, t0, config) -> (t, s): Sec. 6's objective minimised from translations t0 and unit "
-    "scales, on the schedule of Sec. 6",
+    "optimize(graph, t0, config) -> (t, s): Sec. 6's objective minimised on Sec. 6's schedule. graph is a SlotGraph "
+    "(its parts' slot points and contacts); t0 an (N, 3) float64 torch tensor, the N parts' start translations; "
+    "config an AssemblyConfig (learning_rate, scale_prior_weight, min_scale and the schedule that "
+    "total_iterations(config) and phase(it, config) read). Start from t0 and unit scales; return the final "
+    "translations t and scales s, each (N, 3), as torch tensors or numpy arrays",
     "Two torch.optim.Adam (one for t, one for s) at config.learning_rate. At every iteration of "
     "range(total_iterations(config)): matches = reference_matches(graph, t, s) (searched again every time), "
     "loss = reference_objective(graph, t, s, matches) + scale_prior(s, config.scale_prior_weight).sum(), "
