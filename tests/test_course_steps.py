@@ -146,7 +146,18 @@ def generation_step_arrays(tools, graph, free):  # the rules module's functions,
 
 
 def generation_slip(
-    rule1_always=False, no_window=False, bank_order=False, no_plus1=False, skip_fewer=False, edges="one-to-one"
+    rule1_always=False,
+    no_window=False,
+    bank_order=False,
+    no_plus1=False,
+    skip_fewer=False,
+    edges="one-to-one",
+    margin=60.0,
+    continue_at_most=False,
+    repick=False,
+    any_slot=False,
+    window_below=False,
+    edge_above=False,
 ):
     from spsm.generate import rules
     from spsm.nn.how import one_to_one
@@ -155,17 +166,19 @@ def generation_slip(
         chosen = []
         while True:
             p_continue, logits = tools.where(graph, chosen)
-            if (rule1_always or not chosen) and p_continue < 0.5:
+            low = p_continue <= 0.5 if continue_at_most else p_continue < 0.5
+            if (rule1_always or not chosen) and low:
                 return rules.WHERE_STOP
-            if chosen and p_continue < 0.5:
+            if chosen and low:
                 break
-            rest = [f for f in free if f not in chosen]
-            chosen.append(rest[int(np.argmax(logits[rest]))])
+            rest = list(free) if repick else [f for f in free if f not in chosen]
+            chosen.append(int(np.argmax(logits)) if any_slot else rest[int(np.argmax(logits[rest]))])
             if len(chosen) == len(free):
                 break
         v = sorted(chosen)
         nll = tools.what(graph, v)
-        order = range(len(nll)) if no_window else np.flatnonzero(nll <= nll.min() + 60)
+        inside = nll < nll.min() + margin if window_below else nll <= nll.min() + margin
+        order = range(len(nll)) if no_window else np.flatnonzero(inside)
         if not bank_order:
             order = sorted(order, key=lambda e: nll[e])
         for entry in order:
@@ -185,7 +198,7 @@ def generation_slip(
             else:
                 pairs = one_to_one(p)
             threshold = 1 / (max(len(v) + (0 if no_plus1 else 1), n) + 0.5)
-            if all(p[r, c] >= threshold for r, c in pairs):
+            if all((p[r, c] > threshold) if edge_above else (p[r, c] >= threshold) for r, c in pairs):
                 return v, int(entry), [(v[r], c) for r, c in pairs]
         return rules.ALL_CANDIDATES_REJECTED
 
@@ -207,6 +220,7 @@ def test_a_right_generation_step_passes(capsys, right):
         {"skip_fewer": True},  # rule 2's |V_target| > |C_target| test skipped
         {"edges": "greedy"},  # row by row instead of the best one-to-one assignment
         {"edges": "row-wise"},  # each row's argmax, two target slots may share a clique slot
+        {"any_slot": True},  # the best logit of all slots, free or not
     ],
     ids=lambda d: next(iter(d)) if "edges" not in d else d["edges"],
 )
@@ -216,6 +230,23 @@ def test_a_generation_slip_fails_with_a_sentence(capsys, slip):
     (sentence,) = out.rstrip("\n").split("\n")  # one sentence, ending with how to ask for a hint
     assert sentence.startswith("generation-step — ") and "step" in sentence, out
     assert sentence.endswith("— spsm.course.hint('generation-step', 1) gives a hint."), out
+
+
+BOUNDARY_SLIPS = {  # a slip on a rule's boundary, and the crafted step its message must name
+    "margin": (100.0, "rule 3: an NLL exactly 100 above the best"),
+    "continue_at_most": (True, "rule 1: p_continue exactly 0.5 before any pick"),
+    "repick": (True, "picking: the highest logit on a slot already chosen"),
+    "window_below": (True, "rule 3: an NLL exactly 60 above the best"),
+    "edge_above": (True, "rule 2: an edge exactly at the threshold"),
+}
+
+
+@pytest.mark.parametrize("slip", list(BOUNDARY_SLIPS))
+def test_a_slip_on_a_rules_boundary_fails_naming_the_rule(capsys, slip):
+    value, named = BOUNDARY_SLIPS[slip]
+    assert check("generation-step", generation_slip(**{slip: value})) is False
+    out = capsys.readouterr().out
+    assert named in out.splitlines()[0] and out.startswith("generation-step — "), out
 
 
 def test_wrong_generation_forms_get_a_sentence(capsys):

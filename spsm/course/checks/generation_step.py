@@ -1,6 +1,7 @@
 """Step exercise of notebook 06: one MAP generation step (where -> what -> how with rules 1-3 of supp. C),
 replayed against the package's attempts: before each of their steps, the student's step is asked what to
-attach and compared with what the package's step did.
+attach and compared with what the package's step did; then crafted steps whose numbers sit on each rule's
+boundary (``generation_boundaries.py``).
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ import functools
 
 import numpy as np
 
+from .generation_boundaries import BOUNDARIES, FREE, CraftedTools
 from .generation_tools import GenerationTools, chair_model, package_attempts
 from .kinds import StepExercise
 from .values import Refused, kind_of
@@ -94,7 +96,7 @@ def _replay_generation_step(answer, seed: int, say) -> bool:
     ex_id = "generation-step"
     model = chair_model()
     options = GenerationOptions(**GENERATION_OPTIONS)
-    steps = 0
+    steps, widest = 0, None
     for offset, index in GENERATION_ATTEMPTS:
         (result,), seen = package_attempts(model, seed + offset, [index], options)
         tools = GenerationTools(model, options, seen)
@@ -102,6 +104,7 @@ def _replay_generation_step(answer, seed: int, say) -> bool:
         for k, step in enumerate(result.trace.steps):
             builder = builder_before(result.trace, model.bank, k)
             graph, free = builder.graph(), [int(f) for f in builder.unattached()]
+            widest = graph if widest is None or graph.num_slots > widest.num_slots else widest
             want = _step_outcome(step, graph.num_slots)
             try:
                 got = answer(tools, graph, list(free))
@@ -118,7 +121,33 @@ def _replay_generation_step(answer, seed: int, say) -> bool:
                 say(f"{ex_id} — {where}, step {k}: {why}.")
                 return False
             steps += 1
-    say(f"{ex_id} — your step makes spsm's choices at all {steps} steps of {len(GENERATION_ATTEMPTS)} attempts.")
+    if not _boundaries_hold(answer, widest, say):
+        return False
+    say(
+        f"{ex_id} — your step makes spsm's choices at all {steps} steps of {len(GENERATION_ATTEMPTS)} attempts and "
+        f"on the {len(BOUNDARIES)} crafted steps at the rules' boundaries."
+    )
+    return True
+
+
+def _boundaries_hold(answer, graph, say) -> bool:
+    """The student's step on each crafted step of ``BOUNDARIES`` (a real G' of the replay, crafted numbers)."""
+    for case in BOUNDARIES:
+        where = f"the crafted step of {case.name}"
+        tools = CraftedTools(case, graph.num_slots)
+        try:
+            got = _as_step(answer(tools, graph, list(FREE)))
+        except Refused as refused:
+            say(f"generation-step — on {where}, your step returned {refused}.")
+            return False
+        except Exception as exc:  # the student's code: report it, never raise
+            say(f"generation-step — your step raised {type(exc).__name__} on {where}: {exc}")
+            return False
+        nll = np.asarray(case.nll, dtype=float)
+        why = _step_difference(got, case.want, lambda e, nll=nll: float(nll[e]) if 0 <= e < len(nll) else np.nan)
+        if why is not None:
+            say(f"generation-step — on {where}: {why}.")
+            return False
     return True
 
 
@@ -126,7 +155,13 @@ GENERATION_STEP = StepExercise(
     "generation-step",
     "06",
     "generation_step(tools, graph, free) -> (V_target, chosen bank entry, [(target slot, clique slot), ...]) "
-    "or the reason the attempt ends: one MAP where -> what -> how step with rules 1-3 (Sec. 5, supp. C)",
+    "or the reason the attempt ends: one MAP where -> what -> how step with rules 1-3 (Sec. 5, supp. C). graph is "
+    "G', a SlotGraph; free the list of its unattached slot ids (ints). tools.where(graph, chosen) returns "
+    "(p_continue, a float; the f_next logits, a numpy array over all slots of graph) with the slot ids chosen so far "
+    "highlighted; tools.what(graph, v_target) the NLL of every bank entry (a numpy array); tools.how(graph, "
+    "v_target, entry) the (|V_target|, |C|) numpy array of edge probabilities; tools.num_slots(entry) |C|, an int. "
+    "V_target is sorted slot ids, the edges pair a slot id of V_target with a slot index 0 .. |C| - 1 of the "
+    "entry's clique; the reasons are spsm.generate.rules.WHERE_STOP and ALL_CANDIDATES_REJECTED",
     "Where: call tools.where(graph, chosen) and pick the free slot with the largest logit until p_continue "
     "< 0.5 (rule 1, rules.WHERE_STOP, only while nothing is chosen) or no free slot is left. What: "
     "nll = tools.what(graph, v) for sorted v; try the entries with nll <= nll.min() + 60 in NLL order "
