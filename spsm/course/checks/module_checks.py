@@ -146,8 +146,14 @@ MODULE_EXERCISES = {
             "encoder-module",
             "02",
             "encoder",
-            "class MyEncoder(EncoderScaffold) with message, aggregate, update (one round of Sec. 4.3's message "
-            "passing), gated and readout (the graph readout) and forward (T rounds, then the node and graph features)",
+            "class MyEncoder(EncoderScaffold) with one round of Sec. 4.3's message passing and the readouts (supp. D). "
+            "message(t, h, h0, edges): h and h0 (N, 64) the current and initial node states, edges a (2, E) long "
+            "tensor of (receiver u, sender v); returns (E, 64), one message per edge. aggregate(messages, edges, "
+            "num_nodes): (N, 64), the sum at each receiver. update(t, h, m, h0): (N, 64), the states after round t. "
+            "gated(k, h): (N, graph_dim), readout k's gated terms. readout(z, graph, num_graphs, mask=None): "
+            "(num_graphs, graph_dim), z summed per graph (graph (N,) says whose each node is; mask (N,) bool keeps "
+            "some nodes). forward(batch, subset=None): (node features (N, node_dim), graph features (G, graph_dim), "
+            "the subset's readout (G, graph_dim) or None) after self.rounds rounds",
             "message: self.f_msg[t] on cat([h[u], h[v], h0[u], h0[v]], 1) with (u, v) = edges. aggregate: index_add "
             "of the messages at edges[0]. update: self.norm[t](self.f_update[t](cat([h, m, h0], 1))). gated: "
             "self.f_project[k](h) * sigmoid(self.f_gate[k](h)). readout: index_add of z (times the mask) by graph. "
@@ -158,7 +164,12 @@ MODULE_EXERCISES = {
             "where-module",
             "03",
             "where",
-            "class MyWhere(WhereScaffold) with heads(...) (f_continue, f_next) and factor_nll(...) (Sec. 5)",
+            "class MyWhere(WhereScaffold) with the where module's heads and one factor of its likelihood (Sec. 5). "
+            "heads(node_feat, graph_feat, chosen_feat, node_graph): node_feat (N, 64) for every slot of a batch, "
+            "graph_feat and chosen_feat (G, 128) per graph (h_G' and the readout over the chosen slots), node_graph "
+            "(N,) long, the graph of each slot; returns (continue logit per graph (G,), next logit per slot (N,)). "
+            "factor_nll(cont, next_logits, target): cont a 0-d tensor, next_logits (n,) over the candidate slots, "
+            "target None for the stop or the index of the picked candidate; returns the factor's NLL, a 0-d tensor",
             "heads: f_continue reads [graph_feat, chosen_feat] (in that order), f_next reads [node_feat, "
             "chosen_feat of the slot's graph] (chosen_feat[node_graph]); squeeze the last dimension. factor_nll: "
             "the stop is -log(1 - sigmoid(cont)) = softplus(cont); a pick is softplus(-cont) plus "
@@ -168,7 +179,14 @@ MODULE_EXERCISES = {
             "what-module",
             "04",
             "what",
-            "class MyWhat(WhatScaffold) with mixture_head(...) (the MDN), nll(...) and negatives_loss(...) (supp. B)",
+            "class MyWhat(WhatScaffold) with the MDN's head, the mixture NLL and the triplet loss (supp. B). "
+            "mixture_head(g, g_target): h_G' and the readout over V_target, each (B, 128); returns (log pi (B, K), mu "
+            "(B, K, D), log sigma (B, K, D)). nll(mixture, x): mixture that triple, x (B, D) clique embeddings; "
+            "returns l(X) (B,). negatives_loss(nll_pos, nll_neg, same, rng, use): nll_pos (B,) the targets' NLLs, "
+            "nll_neg (B, n) the negatives', same a (B, n) numpy bool array (True where a negative is the step's own "
+            "clique; torch.as_tensor(same) makes it a tensor), rng a numpy Generator; use='all' (training) averages "
+            "over the semi-hard pairs only (a loss above zero, not same), use='mean' over every pair not same; "
+            "returns a 0-d tensor",
             "mixture_head: out = self.mdn(cat([g, g_target], 1)); the first self.k columns are the mixture "
             "logits (log_softmax), the next self.k * self.d the means, the rest the log sigmas, clamped to [-3, 3]. "
             "negatives_loss(use='all'): one mean of max(m + l_pos - l_neg, 0) over every (step, negative) pair of "
@@ -179,7 +197,11 @@ MODULE_EXERCISES = {
             "how-module",
             "05",
             "how",
-            "class MyHow(HowScaffold) with edge_logits(...) (f_edge), edge_loss(...) and assign(...) (Sec. 5)",
+            "class MyHow(HowScaffold) with f_edge, its loss and the MAP edges (Sec. 5). edge_logits(h_target, "
+            "h_clique): (P, 64) node features of a G' slot and a clique slot per pair; returns (P,) logits. "
+            "edge_loss(logits, labels, case, num_cases): logits and labels (P,) float, case (P,) long (the case of "
+            "each pair, 0 .. num_cases - 1); returns a 0-d tensor. assign(p): p a (|V|, |C|) numpy array of "
+            "probabilities; returns the one-to-one (row, column) pairs as a list of int tuples",
             "edge_logits: self.f_edge on cat([h_target, h_clique], 1), last dimension squeezed. edge_loss: "
             "binary_cross_entropy_with_logits per pair, averaged within each case (index_add by case, divided "
             "by the case's pair count), then over cases. assign: linear_sum_assignment on -log p.",

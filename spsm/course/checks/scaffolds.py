@@ -113,7 +113,8 @@ class WhatScaffold(WhatModule):
         _missing(
             "WhatScaffold",
             "negatives_loss(nll_pos, nll_neg, same, rng, use)",
-            "the triplet loss max(m + l(X_target) - l(X_negative), 0) over the semi-hard negatives",
+            "the triplet loss max(m + l(X_target) - l(X_negative), 0) over the semi-hard negatives (same is a numpy "
+            "bool array)",
         )
 
 
