@@ -257,7 +257,8 @@ EXERCISES = {
             "root-reachability",
             "00",
             "rooted(num_parts, contacts, grounded) -> bool: is every part reached from the ground through "
-            "touching parts (Table 1's Root)?",
+            "touching parts (Table 1's Root)? num_parts an int (parts 0 .. num_parts - 1), contacts a list of (i, j) "
+            "int pairs of touching parts, i < j, grounded a list of the part ids standing on the ground",
             "The grounded parts are reached; so is every part that touches a reached part, in either order of a "
             "pair (i, j), again and again (a breadth- or depth-first search from all grounded parts at once). The "
             "shape is rooted when all parts 0 .. num_parts - 1 are reached: touching a grounded part directly is "
@@ -269,7 +270,8 @@ EXERCISES = {
         Exercise(
             "tau-adjacency",
             "01",
-            "adjacent(points_a, points_b, theta) -> bool: are two parts adjacent (supp. A)?",
+            "adjacent(points_a, points_b, theta) -> bool: are two parts adjacent (supp. A)? points_a (n, 3) and "
+            "points_b (m, 3) numpy float arrays, each part's surface samples; theta a float, tau's factor",
             "Two parts are adjacent when their closest points are nearer than tau = theta * r, where r is the "
             "average of the two parts' bounding-sphere radii (each about its own box centre), not r alone.",
             _adjacent_reference,
@@ -279,7 +281,9 @@ EXERCISES = {
         Exercise(
             "message-round",
             "02",
-            "one_round(encoder, t, h, h0, edges) -> the node states after round t (Sec. 4.3)",
+            "one_round(encoder, t, h, h0, edges) -> the node states after round t (Sec. 4.3), an (N, 64) torch "
+            "tensor. encoder a SlotGraphEncoder (its f_msg[t], f_update[t], norm[t]), t an int, h and h0 (N, 64) "
+            "torch tensors (the current and initial node states), edges a (2, E) long tensor of (receiver, sender)",
             "A message on edge u <- v reads h[u], h[v], h0[u], h0[v] (in that order) through encoder.f_msg[t]; sum "
             "the messages at each receiver edges[0] (index_add_); the update reads h, the sum and h0 through "
             "encoder.f_update[t], then encoder.norm[t].",
@@ -293,7 +297,9 @@ EXERCISES = {
         Exercise(
             "where-log-likelihood",
             "03",
-            "log_p(p_continue, p_next) -> log p(V_target | G') (Sec. 5)",
+            "log_p(p_continue, p_next) -> log p(V_target | G') (Sec. 5), a float. p_continue a list of floats, "
+            "p_continue before each pick and, last, after the final pick; p_next a list of floats, p_next of each "
+            "pick (one fewer)",
             "Each pick i contributes log p_continue[i] + log p_next[i]; the stop after the last pick contributes "
             "log(1 - p_continue[-1]). p_continue has one more entry than p_next.",
             _where_reference,
@@ -303,7 +309,9 @@ EXERCISES = {
         Exercise(
             "mixture-nll",
             "04",
-            "nll(x, log_pi, mu, log_sigma) -> l(X) per row (supp. B)",
+            "nll(x, log_pi, mu, log_sigma) -> l(X) per row (supp. B), a (B,) torch tensor. x (B, D) torch tensor of "
+            "clique embeddings, log_pi (B, K) the mixture's log weights, mu and log_sigma (B, K, D) its means and log "
+            "standard deviations, all torch tensors",
             "l(X) = -log sum_k pi_k N(x | mu_k, diag sigma_k^2): per component, log pi_k plus the diagonal Gaussian's "
             "log density (-0.5 z^2 - log sigma - 0.5 log 2 pi, summed over dimensions), then torch.logsumexp over k "
             "(not a sum or a max of per-component NLLs).",
@@ -317,7 +325,8 @@ EXERCISES = {
         Exercise(
             "one-to-one",
             "05",
-            "assign(p) -> sorted list of (row, column): MAP edges from a probability matrix",
+            "assign(p) -> sorted list of (row, column) int pairs: MAP edges from a probability matrix. p an (R, C) "
+            "numpy float array, R <= C, rows the slots of V_target, columns those of C_target",
             "Each row (a slot of V_target) gets a different column (a slot of C_target) and the chosen pairs "
             "maximise the sum of log p; scipy.optimize.linear_sum_assignment minimises a cost.",
             _assign_reference,
@@ -327,7 +336,8 @@ EXERCISES = {
         Exercise(
             "rule2-threshold",
             "06",
-            "threshold(num_targets, num_clique_slots) -> the weakest edge rule 2 keeps (supp. C)",
+            "threshold(num_targets, num_clique_slots) -> the weakest edge probability rule 2 keeps (supp. C), a "
+            "float. num_targets |V_target| and num_clique_slots |C_target|, ints",
             "1 / (max(|V_target| + 1, |C_target|) + 0.5): mind the + 1 on |V_target|.",
             _threshold_reference,
             _threshold_cases,
@@ -336,7 +346,10 @@ EXERCISES = {
         Exercise(
             "assembly-residual",
             "07",
-            "residual(points, point_part, t, s, match, d_o) -> per point |T_i p - T_j q*| - d_o(p) (Sec. 6)",
+            "residual(points, point_part, t, s, match, d_o) -> per point |T_i p - T_j q*| - d_o(p) (Sec. 6), an (N,) "
+            "torch tensor. points (N, 3) float64 torch tensor of slot points in their parts' frames, point_part (N,) "
+            "long (each point's part), t and s (P, 3) float64 (translations, scales), match (N,) long (the index of "
+            "each point's matched point q* among the same points), d_o (N,) float64",
             "Pose every point with its own part's scale and translation (T_i p = s_i * p + t_i, "
             "per axis), subtract the posed point it is matched to (match[k] is an index into the same points), take "
             "the length and subtract d_o.",
@@ -350,8 +363,9 @@ EXERCISES = {
         Exercise(
             "frechet-distance",
             "08",
-            "fd(features_a, features_b) -> the Fréchet distance between Gaussians fitted to two (N, D) feature sets "
-            "(Table 1's FD)",
+            "fd(features_a, features_b) -> the Fréchet distance between Gaussians fitted to two feature sets "
+            "(Table 1's FD), a float. features_a (N_a, D) and features_b (N_b, D) numpy float arrays, one row per "
+            "shape",
             "Per set, the mean over rows and the covariance np.cov(x, rowvar=False) (rows are shapes, N - 1 in the "
             "denominator); then |mu_a - mu_b|^2 + Tr(S_a) + Tr(S_b) - 2 Tr((S_a S_b)^(1/2)), where the square root is "
             "the matrix one, scipy.linalg.sqrtm of the product (np.sqrt works element by element), real part kept. "
