@@ -281,9 +281,10 @@ EXERCISES = {
         Exercise(
             "message-round",
             "02",
-            "one_round(encoder, t, h, h0, edges) -> the node states after round t (Sec. 4.3), an (N, 64) torch "
-            "tensor. encoder a SlotGraphEncoder (its f_msg[t], f_update[t], norm[t]), t an int, h and h0 (N, 64) "
-            "torch tensors (the current and initial node states), edges a (2, E) long tensor of (receiver, sender)",
+            "one_round(encoder, t, h, h0, edges) -> the node states after round t (Sec. 4.3), an (N, d) torch "
+            "tensor. encoder a SlotGraphEncoder (its f_msg[t], f_update[t], norm[t]), t an int, h and h0 (N, d) "
+            "float torch tensors (the current and initial node states), edges a (2, E) long tensor of (receiver, "
+            "sender)",
             "A message on edge u <- v reads h[u], h[v], h0[u], h0[v] (in that order) through encoder.f_msg[t]; sum "
             "the messages at each receiver edges[0] (index_add_); the update reads h, the sum and h0 through "
             "encoder.f_update[t], then encoder.norm[t].",
@@ -326,7 +327,7 @@ EXERCISES = {
             "one-to-one",
             "05",
             "assign(p) -> sorted list of (row, column) int pairs: MAP edges from a probability matrix. p an (R, C) "
-            "numpy float array, R <= C, rows the slots of V_target, columns those of C_target",
+            "numpy float array, rows the slots of V_target, columns those of C_target",
             "Each row (a slot of V_target) gets a different column (a slot of C_target) and the chosen pairs "
             "maximise the sum of log p; scipy.optimize.linear_sum_assignment minimises a cost.",
             _assign_reference,
@@ -347,9 +348,9 @@ EXERCISES = {
             "assembly-residual",
             "07",
             "residual(points, point_part, t, s, match, d_o) -> per point |T_i p - T_j q*| - d_o(p) (Sec. 6), an (N,) "
-            "torch tensor. points (N, 3) float64 torch tensor of slot points in their parts' frames, point_part (N,) "
-            "long (each point's part), t and s (P, 3) float64 (translations, scales), match (N,) long (the index of "
-            "each point's matched point q* among the same points), d_o (N,) float64",
+            "torch tensor. points (N, 3) float torch tensor of slot points in their parts' frames, point_part (N,) "
+            "long (each point's part), t and s (P, 3) float (translations, scales), match (N,) long (the index of "
+            "each point's matched point q* among the same points), d_o (N,) float",
             "Pose every point with its own part's scale and translation (T_i p = s_i * p + t_i, "
             "per axis), subtract the posed point it is matched to (match[k] is an index into the same points), take "
             "the length and subtract d_o.",
