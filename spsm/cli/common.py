@@ -2,14 +2,28 @@
 
 from __future__ import annotations
 
-from ..data.toy import CATEGORIES
+import argparse
+import sys
+
 from ..errors import SpsmError
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose refusals are one line, as every other refusal of spsm (exit 2): the usage is
+    left to ``--help``.  Subparsers are made of the same class."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message} (see {self.prog} --help).", file=sys.stderr)
+        raise SystemExit(2)
 
 
 def categories(name: str, data=None) -> list[str]:
     """``[name]`` (checked), or for ``all`` the toy four, or with ``data`` the categories its files hold."""
+    from ..data.locate import check_data_folder
+    from ..data.toy import CATEGORIES
     from ..data.toy_io import check_category_in, data_categories
 
+    check_data_folder(data)  # a missing --data folder is named as such, not as a missing file in it
     if name == "all":
         found = list(CATEGORIES) if data is None else data_categories(data)
         if not found:
@@ -23,6 +37,17 @@ def per_category(name: str, run, data=None) -> dict:
     cats = categories(name, data)
     results = {c: run(c) for c in cats}
     return results if name == "all" else results[cats[0]]
+
+
+def seed_number(text: str) -> int:
+    """``--seed``'s type: a whole number >= 0 (numpy's generators take no other), refused as argparse refuses."""
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {text!r}")
+    return seed
 
 
 def check_positive(**counts) -> None:
@@ -44,11 +69,28 @@ def add_device(sp) -> None:
     )
 
 
+def shown(value, digits: int = 2):
+    """A value as the terminal shows it: floats rounded (the JSON keeps full precision)."""
+    if isinstance(value, float):
+        return round(value, digits)
+    if isinstance(value, dict):
+        return {k: shown(v, digits) for k, v in value.items()}
+    if isinstance(value, list):
+        return [shown(v, digits) for v in value]
+    return value
+
+
 def print_table(result: dict) -> None:
-    """Human-readable output: one line per category when the result maps categories to objects."""
-    if result and all(isinstance(v, dict) for v in result.values()):
+    """Human-readable output: a result's ``table`` as it is, else one line per category when the result maps
+    categories to objects, else one line per key; floats rounded."""
+    if isinstance(result.get("table"), str):
+        print(result["table"])
+        for k, v in result.items():
+            if k not in ("table", "variants", "differences"):
+                print(f"{k}: {shown(v)}")
+    elif result and all(isinstance(v, dict) for v in result.values()):
         for cat, obj in result.items():
-            print(f"{cat:8s} " + ", ".join(f"{k} {v}" for k, v in obj.items()))
+            print(f"{cat:8s} " + ", ".join(f"{k} {shown(v)}" for k, v in obj.items()))
     else:
         for k, v in result.items():
-            print(f"{k}: {v}")
+            print(f"{k}: {shown(v)}")

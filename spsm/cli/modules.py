@@ -4,37 +4,33 @@ from __future__ import annotations
 
 from ..errors import SpsmError
 from ..metrics.protocol import EVAL_SEED, EVAL_STEPS
-from .common import add_device, check_positive, common, per_category
+from .common import add_device, check_positive, common, per_category, seed_number
 
 
 def cmd_train(args) -> dict:
     """Train the where / what / how modules with teacher forcing and write one checkpoint per category."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from ..device import resolve_device
-    from ..train.config import SCHEDULES, TrainConfig, config_overrides
-    from ..train.workflow import module_names, train_category
-    from ..viz.still import plot_training_curves
+    from ..train.config import SCHEDULES, TrainConfig, flag_overrides
+    from ..workflows.writable import check_writable
 
     check_positive(
         epochs=args.epochs, steps=args.steps, val_steps=args.val_steps, eval_steps=args.eval_steps, workers=args.workers
     )
-    module_names(args.module)  # an unknown module fails before anything loads
-    resolve_device(args.device)  # so does a missing GPU
+    own = {"epochs": "--epochs", "steps_per_epoch": "--steps", "val_steps": "--val-steps", "lr": "--lr"}
+    overrides = flag_overrides(
+        {k: (f, getattr(args, f[2:].replace("-", "_"))) for k, f in own.items()}, args.set, args.seed
+    )
     if args.schedule not in SCHEDULES:
         raise SpsmError(f"unknown schedule {args.schedule!r}; choose one of {', '.join(SCHEDULES)}.")
-    overrides = {
-        k: v
-        for k, v in (
-            ("epochs", args.epochs),
-            ("steps_per_epoch", args.steps),
-            ("val_steps", args.val_steps),
-            ("lr", args.lr),
-        )
-        if v is not None
-    }
-    overrides.update(config_overrides(args.set))
+    check_writable(args.out)  # before any training: a run that cannot be saved is refused now
+    import matplotlib  # the heavy libraries load once the plain arguments are checked
+
+    matplotlib.use("Agg")
+    from ..device import resolve_device
+    from ..train.workflow import module_names, train_category
+    from ..viz.still import plot_training_curves
+
+    module_names(args.module)  # an unknown module fails before anything loads
+    resolve_device(args.device)  # so does a missing GPU
     if args.recipe is not None:
         return train_with_recipe(args, overrides)
     if args.schedule == "class" and overrides:
@@ -45,23 +41,33 @@ def cmd_train(args) -> dict:
         )
     tc = None if args.schedule == "class" else TrainConfig(seed=args.seed, **overrides)
     workers = args.workers if args.workers is not None else (2 if args.schedule == "class" else 1)
+    from ..workflows.record import module_record
+
     return per_category(
         args.category,
-        lambda category: train_category(
+        lambda category: module_record(
+            train_category(
+                category,
+                args.out,
+                args.module,
+                tc,
+                update=args.update,
+                resume=args.resume,
+                eval_steps=args.eval_steps,
+                data=args.data,
+                progress=not args.quiet,
+                plot_curves=plot_training_curves,
+                schedule=args.schedule,
+                device=args.device,
+                workers=workers,
+                seed=args.seed,
+            ),
+            args.argv,
             category,
-            args.out,
-            args.module,
-            tc,
-            update=args.update,
-            resume=args.resume,
-            eval_steps=args.eval_steps,
-            data=args.data,
-            progress=not args.quiet,
-            plot_curves=plot_training_curves,
+            args.data,
+            args.seed,
             schedule=args.schedule,
-            device=args.device,
-            workers=workers,
-            seed=args.seed,
+            eval_steps=args.eval_steps,
         ),
         data=args.data,
     )
@@ -117,20 +123,29 @@ def train_with_recipe(args, overrides: dict) -> dict:
 
 def cmd_eval_modules(args) -> dict:
     """Module metrics (Sec. 7) of a checkpoint on teacher-forcing steps of the test split."""
-    from ..train.workflow import evaluate_checkpoint
-
     check_positive(eval_steps=args.eval_steps)
     if args.how_decoys < 0:
         raise SpsmError(f"--how-decoys must be a whole number >= 0, got {args.how_decoys}.")
+    from ..train.workflow import evaluate_checkpoint
+    from ..workflows.record import module_record
+
     return per_category(
         args.category,
-        lambda category: evaluate_checkpoint(
+        lambda category: module_record(
+            evaluate_checkpoint(
+                category,
+                args.checkpoints,
+                args.eval_steps,
+                args.seed,
+                data=args.data,
+                device=args.device,
+                how_decoys=args.how_decoys,
+            ),
+            args.argv,
             category,
-            args.checkpoints,
-            args.eval_steps,
+            args.data,
             args.seed,
-            data=args.data,
-            device=args.device,
+            eval_steps=args.eval_steps,
             how_decoys=args.how_decoys,
         ),
         data=args.data,
@@ -171,7 +186,7 @@ def add_modules(sub) -> None:
         "else 1; not in the paper)",
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS, help="test steps for the final metrics")
-    sp.add_argument("--seed", type=int, default=0)
+    sp.add_argument("--seed", type=seed_number, default=0)
     sp.add_argument("--out", default="out/checkpoints", help="folder for <category>/modules.pt and curves_*.png")
     sp.add_argument(
         "--update",
@@ -208,7 +223,10 @@ def add_modules(sub) -> None:
     )
     sp.add_argument("--eval-steps", type=int, default=EVAL_STEPS)
     sp.add_argument(
-        "--seed", type=int, default=EVAL_SEED, help="test steps of seed SEED + 2 (default: those spsm train scores)"
+        "--seed",
+        type=seed_number,
+        default=EVAL_SEED,
+        help="test steps of seed SEED + 2 (default: those spsm train scores)",
     )
     sp.add_argument(
         "--how-decoys",
