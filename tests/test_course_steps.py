@@ -68,7 +68,18 @@ def generation_step_arrays(tools, graph, free):  # the rules module's functions,
 
 
 def generation_slip(
-    rule1_always=False, no_window=False, bank_order=False, no_plus1=False, skip_fewer=False, edges="one-to-one"
+    rule1_always=False,
+    no_window=False,
+    bank_order=False,
+    no_plus1=False,
+    skip_fewer=False,
+    edges="one-to-one",
+    margin=60.0,
+    continue_at_most=False,
+    repick=False,
+    any_slot=False,
+    window_below=False,
+    edge_above=False,
 ):
     from spsm.generate import rules
     from spsm.nn.how import one_to_one
@@ -77,17 +88,19 @@ def generation_slip(
         chosen = []
         while True:
             p_continue, logits = tools.where(graph, chosen)
-            if (rule1_always or not chosen) and p_continue < 0.5:
+            low = p_continue <= 0.5 if continue_at_most else p_continue < 0.5
+            if (rule1_always or not chosen) and low:
                 return rules.WHERE_STOP
-            if chosen and p_continue < 0.5:
+            if chosen and low:
                 break
-            rest = [f for f in free if f not in chosen]
-            chosen.append(rest[int(np.argmax(logits[rest]))])
+            rest = list(free) if repick else [f for f in free if f not in chosen]
+            chosen.append(int(np.argmax(logits)) if any_slot else rest[int(np.argmax(logits[rest]))])
             if len(chosen) == len(free):
                 break
         v = sorted(chosen)
         nll = tools.what(graph, v)
-        order = range(len(nll)) if no_window else np.flatnonzero(nll <= nll.min() + 60)
+        inside = nll < nll.min() + margin if window_below else nll <= nll.min() + margin
+        order = range(len(nll)) if no_window else np.flatnonzero(inside)
         if not bank_order:
             order = sorted(order, key=lambda e: nll[e])
         for entry in order:
@@ -107,7 +120,7 @@ def generation_slip(
             else:
                 pairs = one_to_one(p)
             threshold = 1 / (max(len(v) + (0 if no_plus1 else 1), n) + 0.5)
-            if all(p[r, c] >= threshold for r, c in pairs):
+            if all((p[r, c] > threshold) if edge_above else (p[r, c] >= threshold) for r, c in pairs):
                 return v, int(entry), [(v[r], c) for r, c in pairs]
         return rules.ALL_CANDIDATES_REJECTED
 
@@ -129,14 +142,33 @@ def test_a_right_generation_step_passes(capsys, right):
         {"skip_fewer": True},  # rule 2's |V_target| > |C_target| test skipped
         {"edges": "greedy"},  # row by row instead of the best one-to-one assignment
         {"edges": "row-wise"},  # each row's argmax, two target slots may share a clique slot
+        {"any_slot": True},  # the best logit of all slots, free or not
     ],
     ids=lambda d: next(iter(d)) if "edges" not in d else d["edges"],
 )
 def test_a_generation_slip_fails_with_a_sentence(capsys, slip):
     assert check("generation-step", generation_slip(**slip)) is False
     out = capsys.readouterr().out
-    sentence, hint = out.rstrip("\n").split("\n")  # one sentence, then the exercise's hint
-    assert sentence.startswith("generation-step — ") and "step" in sentence and hint.startswith("Hint: "), out
+    (sentence,) = out.rstrip("\n").split("\n")  # one sentence, ending with how to ask for a hint
+    assert sentence.startswith("generation-step — ") and "step" in sentence, out
+    assert sentence.endswith("— spsm.course.hint('generation-step', 1) gives a hint."), out
+
+
+BOUNDARY_SLIPS = {  # a slip on a rule's boundary, and the crafted step its message must name
+    "margin": (100.0, "rule 3: an NLL exactly 100 above the best"),
+    "continue_at_most": (True, "rule 1: p_continue exactly 0.5 before any pick"),
+    "repick": (True, "picking: the highest logit on a slot already chosen"),
+    "window_below": (True, "rule 3: an NLL exactly 60 above the best"),
+    "edge_above": (True, "rule 2: an edge exactly at the threshold"),
+}
+
+
+@pytest.mark.parametrize("slip", list(BOUNDARY_SLIPS))
+def test_a_slip_on_a_rules_boundary_fails_naming_the_rule(capsys, slip):
+    value, named = BOUNDARY_SLIPS[slip]
+    assert check("generation-step", generation_slip(**{slip: value})) is False
+    out = capsys.readouterr().out
+    assert named in out.splitlines()[0] and out.startswith("generation-step — "), out
 
 
 def test_wrong_generation_forms_get_a_sentence(capsys):
@@ -192,14 +224,25 @@ def optimize_with_phase(graph, t0, config):  # the package's schedule functions,
 
 
 def assembly_slip(
-    no_schedule=False, scale_first=False, no_prior=False, match_once=False, no_zero=False, no_clamp=False
+    no_schedule=False,
+    scale_first=False,
+    no_prior=False,
+    match_once=False,
+    no_zero=False,
+    no_clamp=False,
+    one_adam=False,
+    turns_swapped=False,
+    double_lr=False,
 ):
     from spsm.assembly.objective import reference_matches, reference_objective, scale_prior
     from spsm.assembly.schedule import phase, total_iterations
 
     def loop(graph, t0, config):
         t, s = t0.clone().requires_grad_(), torch.ones_like(t0).requires_grad_()
-        adam_t, adam_s = torch.optim.Adam([t], config.learning_rate), torch.optim.Adam([s], config.learning_rate)
+        lr = config.learning_rate * (2 if double_lr else 1)
+        adam_t, adam_s = torch.optim.Adam([t], lr), torch.optim.Adam([s], lr)
+        if one_adam:  # one optimiser over both, stepped at every iteration
+            adam_t = adam_s = torch.optim.Adam([t, s], config.learning_rate)
         matches = None
         for it in range(total_iterations(config)):
             if matches is None or not match_once:
@@ -208,6 +251,8 @@ def assembly_slip(
             if not no_prior:
                 loss = loss + scale_prior(s, config.scale_prior_weight).sum()
             translating = phase(it, config) == "translation"
+            if turns_swapped and it >= config.translation_iterations:  # the turns translation first
+                translating = not translating
             if no_schedule or (scale_first and translating):
                 moving = [adam_t, adam_s]
             else:
@@ -230,11 +275,25 @@ def test_a_right_assembly_loop_passes(capsys, right):
     assert check("assembly-loop", right) is True, capsys.readouterr().out
 
 
-@pytest.mark.parametrize("slip", ["no_schedule", "scale_first", "no_prior", "match_once", "no_zero", "no_clamp"])
-def test_an_assembly_slip_fails_with_a_sentence(capsys, slip):
+ASSEMBLY_SLIPS = {  # each slip, and what its message must name
+    "no_schedule": "stepped the scales too",  # both optimisers stepped at every iteration
+    "scale_first": "(a translation step): your loop stepped the scales too",
+    "one_adam": "one optimiser holds both t and s",
+    "no_prior": "prior: your loss has no scale_prior",
+    "match_once": "matching: at iteration 1 your objective used matches searched at iteration 0",
+    "no_zero": "iteration 1 (a translation step): the gradient of the translations",
+    "no_clamp": "clamp: after iteration",
+    "turns_swapped": "iteration 60 (a scale step): your loop stepped the translations too",
+    "double_lr": "iteration 0 (a translation step): from spsm's pose your step leads to other translations",
+}
+
+
+@pytest.mark.parametrize("slip", list(ASSEMBLY_SLIPS))
+def test_an_assembly_slip_fails_naming_where(capsys, slip):
     assert check("assembly-loop", assembly_slip(**{slip: True})) is False
     out = capsys.readouterr().out
-    assert out.startswith("assembly-loop — on table-test-") and "differ from spsm's" in out, out
+    assert out.startswith("assembly-loop — on table-test-") and ASSEMBLY_SLIPS[slip] in out, out
+    assert out.rstrip().endswith("spsm.course.hint('assembly-loop', 1) gives a hint."), out
 
 
 def test_wrong_assembly_forms_get_a_sentence(capsys):
