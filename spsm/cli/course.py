@@ -1,13 +1,34 @@
 """``spsm course [DIR]``: the notebooks out of the installed package, ready to open in JupyterLab;
-``spsm course --html DIR``: the course as a static site to read in a browser without Python."""
+``spsm course --html DIR``: the course as a static site to read in a browser without Python;
+``spsm course --nbgrader DIR`` / ``--grade SUBMISSIONS_DIR``: the course as graded assignments, and a class graded."""
 
 from __future__ import annotations
 
+from ..errors import SpsmError
 from .common import check_positive, common
+
+
+def cmd_teach(args) -> dict:
+    """``--nbgrader DIR`` writes the nbgrader course; ``--grade DIR`` grades a class and prints its table."""
+    from .. import teach
+
+    names = [n.strip() for n in args.notebooks.split(",") if n.strip()] if args.notebooks else None
+    if args.nbgrader:
+        result = teach.write_nbgrader_course(args.nbgrader, notebooks=names, force=args.force)
+        return {k: (", ".join(v) if isinstance(v, list) else v) for k, v in result.items()}
+    check_positive(timeout=args.timeout)
+    result = teach.grade_submissions(args.grade, timeout=args.timeout or 600.0, progress=not args.quiet)
+    if not args.json:
+        print(teach.grade_table.table(result["rows"]))
+    return {"grades": result["grades"], "rows": len(result["rows"]), "passed": sum(r["passed"] for r in result["rows"])}
 
 
 def cmd_course(args) -> dict:
     """Copy the course into DIR (or build the site into ``--html DIR``); ``--open`` then opens it."""
+    if sum(bool(x) for x in (args.html, args.nbgrader, args.grade)) > 1:
+        raise SpsmError("--html, --nbgrader and --grade each make something else: give one of them.")
+    if args.nbgrader or args.grade:
+        return cmd_teach(args)
     if args.html:
         from ..course.site import build_site
 
@@ -48,7 +69,22 @@ def add_course(sub) -> None:
         metavar="DIR",
         help="execute the notebooks afresh and write the course as a static site in DIR (open DIR/index.html)",
     )
-    sp.add_argument("--notebooks", metavar="LIST", help="with --html: only these notebooks, e.g. 01,07 (default: all)")
+    sp.add_argument(
+        "--nbgrader",
+        metavar="DIR",
+        help="write the course as an nbgrader course directory in DIR: one assignment per notebook with exercises, "
+        "each exercise's answer a solution region and its check an autograded cell (needs no nbgrader to write)",
+    )
+    sp.add_argument(
+        "--grade",
+        metavar="SUBMISSIONS_DIR",
+        help="run the checks of every exercise in each notebook under SUBMISSIONS_DIR/<student>/ (a fresh kernel "
+        "each) and write SUBMISSIONS_DIR/grades.csv (no nbgrader needed)",
+    )
+    sp.add_argument("--timeout", type=float, default=None, help="with --grade: seconds a cell may run (default: 600)")
+    sp.add_argument(
+        "--notebooks", metavar="LIST", help="with --html or --nbgrader: only these notebooks, e.g. 01,07 (default: all)"
+    )
     sp.add_argument("--jobs", type=int, default=None, help="with --html: kernels run side by side (default: 2)")
     sp.add_argument(
         "--force",

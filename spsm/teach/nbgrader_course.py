@@ -16,6 +16,8 @@ import json
 import shutil
 from pathlib import Path
 
+import nbformat
+
 from ..data.atomic import atomic_path
 from ..data.locate import packaged_notebooks
 from ..errors import SpsmError
@@ -144,7 +146,7 @@ def write_nbgrader_course(folder, notebooks: list[str] | None = None, force: boo
     for name, (notebook, _) in built.items():
         target = folder / "source" / name / f"{name}.ipynb"
         with atomic_path(target) as tmp:
-            tmp.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+            nbformat.write(nbformat.reads(json.dumps(notebook), as_version=4), tmp)
         glossary = source / "glossary.md"  # the lessons link to it
         if glossary.is_file():
             with atomic_path(target.parent / glossary.name) as tmp:

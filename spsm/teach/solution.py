@@ -31,7 +31,7 @@ def _span(lines: list[str], first: ast.stmt, last: ast.stmt) -> list[str]:
     return lines[start - 1 : last.end_lineno]
 
 
-def _body_edit(stub: ast.AST, answer: ast.AST, answer_lines: list[str]):
+def _body_edit(stub: ast.AST, answer: ast.AST, answer_lines: list[str], stub_lines: list[str]):
     """Replace the stub's body from its first statement the answer does not share; (start, end, new lines)."""
     keep = 0
     for mine, theirs in zip(stub.body, answer.body):
@@ -44,11 +44,16 @@ def _body_edit(stub: ast.AST, answer: ast.AST, answer_lines: list[str]):
     first = stub.body[min(keep, len(stub.body) - 1)]
     indent = " " * first.col_offset
     new = region(_span(answer_lines, answer.body[keep], answer.body[-1]), indent)
+    said = re.search(r"#.*$", stub_lines[first.lineno - 1]) if keep < len(stub.body) else None
+    if said:  # the stub's note on its ``...`` line stays, above the region
+        new = [indent + said.group(0)] + new
     start = first.lineno - 1 if keep < len(stub.body) else stub.body[-1].end_lineno
     return start, stub.body[-1].end_lineno, new
 
 
-def _class_edits(stub: ast.ClassDef, answer: ast.ClassDef, answer_lines: list[str]) -> list | None:
+def _class_edits(
+    stub: ast.ClassDef, answer: ast.ClassDef, answer_lines: list[str], stub_lines: list[str]
+) -> list | None:
     mine = {n.name: n for n in stub.body if isinstance(n, DEFINITIONS)}
     theirs = [n for n in answer.body if not (isinstance(n, DEFINITIONS) and n.name in mine)]
     edits = []
@@ -56,7 +61,7 @@ def _class_edits(stub: ast.ClassDef, answer: ast.ClassDef, answer_lines: list[st
         if isinstance(node, DEFINITIONS) and node.name in mine:
             if type(node) is not type(mine[node.name]):
                 return None
-            edit = _body_edit(mine[node.name], node, answer_lines)
+            edit = _body_edit(mine[node.name], node, answer_lines, stub_lines)
             edits += [edit] if edit else []
     if theirs:  # members the stub does not have: at the end of the class
         indent = " " * stub.body[-1].col_offset
@@ -96,9 +101,9 @@ def solution_source(stub: str, answer_code: str) -> str:
             edits = None
             break
         found = (
-            _class_edits(node, theirs, answer_lines)
+            _class_edits(node, theirs, answer_lines, lines)
             if isinstance(node, ast.ClassDef)
-            else [e for e in [_body_edit(node, theirs, answer_lines)] if e]
+            else [e for e in [_body_edit(node, theirs, answer_lines, lines)] if e]
         )
         if found is None:
             edits = None
