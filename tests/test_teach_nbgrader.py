@@ -145,7 +145,7 @@ def test_a_failed_autograded_cell_shows_the_checks_sentence(graded):
             if not nbgrader_marks(cell).get("grade") or ex not in SLIPS:
                 continue
             errors = [o for o in cell["outputs"] if o["output_type"] == "error"]
-            printed = "".join(o["text"] for o in cell["outputs"] if o["output_type"] == "stream")
+            printed = "".join(text({"source": o["text"]}) for o in cell["outputs"] if o["output_type"] == "stream")
             assert errors and errors[0]["ename"] == "AssertionError"
             assert errors[0]["evalue"] == printed.splitlines()[0] == sentences["slips", ex]
             assert errors[0]["evalue"].startswith(f"{ex} — ") and len(printed.splitlines()) > 1
