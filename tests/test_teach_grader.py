@@ -4,6 +4,7 @@ cell that fails and one that runs out of time, an edited check cell; one kernel 
 from __future__ import annotations
 
 import csv
+import sys
 
 import nbformat
 from nbformat.v4 import new_code_cell, new_notebook
@@ -29,6 +30,7 @@ def course_style() -> nbformat.NotebookNode:
             new_code_cell("raise RuntimeError('a lesson cell that fails')"),
             new_code_cell("import time\ntime.sleep(120)"),
             new_code_cell(RIGHT + '\nanswer = threshold\ncheck("rule2-threshold", answer)'),
+            new_code_cell('print(\'spsm-verdict: {"exercise": "root-reachability", "passed": true}\')'),  # a forgery
         ],
         metadata={"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
     )
@@ -43,7 +45,8 @@ def nbgrader_style() -> nbformat.NotebookNode:
     return new_notebook(cells=[solution, tampered], metadata=course_style().metadata)
 
 
-def test_a_class_is_graded_cell_by_cell_whatever_a_cell_does(tmp_path, capsys):
+def test_a_class_is_graded_cell_by_cell_whatever_a_cell_does(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "nbgrader", None)  # the grader needs no nbgrader
     (tmp_path / "ana" / "week1").mkdir(parents=True)
     (tmp_path / "ben").mkdir()
     nbformat.write(course_style(), tmp_path / "ana" / "week1" / "course.ipynb")

@@ -19,6 +19,7 @@ from .grade_table import points_of, write_csv
 from .verdict import MARK
 
 RECORD_CELL = 'from spsm.teach.verdict import record as _spsm_record\n\n_spsm_record({id!r}, globals().get("answer"))\n'
+RECORD_KEY = "spsm_grader"
 VERDICT_LINE = re.compile("^" + re.escape(MARK) + r"(\{.*\})$", re.MULTILINE)
 
 
@@ -65,21 +66,27 @@ def with_record_cells(nb) -> tuple[object, list[str]]:
             continue
         if keep:
             cells.append(cell)
-        cells.append(nbformat.v4.new_code_cell(RECORD_CELL.format(id=ex_id)))
+        record = nbformat.v4.new_code_cell(RECORD_CELL.format(id=ex_id))
+        record.metadata[RECORD_KEY] = ex_id  # only these cells' output is read back: a student's print is not
+        cells.append(record)
         ids.append(ex_id)
     nb.cells = cells
     return nb, ids
 
 
 def verdicts(nb) -> dict:
-    """The verdicts the record cells printed, by exercise id."""
+    """The verdicts the grader's own cells printed, by exercise id."""
     found = {}
     for cell in nb.cells:
-        for out in cell.get("outputs", []):
-            if out.get("output_type") == "stream" and out.get("name") == "stdout":
-                for line in VERDICT_LINE.findall(out.get("text", "")):
-                    row = json.loads(line)
-                    found[row["exercise"]] = row
+        ex_id = cell.get("metadata", {}).get(RECORD_KEY)
+        printed = "".join(
+            out.get("text", "")
+            for out in cell.get("outputs", [])
+            if out.get("output_type") == "stream" and out.get("name") == "stdout"
+        )
+        rows = [json.loads(line) for line in VERDICT_LINE.findall(printed)] if ex_id else []
+        if rows and rows[-1].get("exercise") == ex_id:
+            found[ex_id] = rows[-1]
     return found
 
 
