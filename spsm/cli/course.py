@@ -81,7 +81,13 @@ def add_course(sub) -> None:
         help="run the checks of every exercise in each notebook under SUBMISSIONS_DIR/<student>/ (a fresh kernel "
         "each) and write SUBMISSIONS_DIR/grades.csv (no nbgrader needed)",
     )
-    sp.add_argument("--timeout", type=float, default=None, help="with --grade: seconds a cell may run (default: 600)")
+    sp.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="with --grade: seconds a cell may run (default: 600)",
+    )
     sp.add_argument(
         "--notebooks", metavar="LIST", help="with --html or --nbgrader: only these notebooks, e.g. 01,07 (default: all)"
     )
@@ -89,7 +95,8 @@ def add_course(sub) -> None:
     sp.add_argument(
         "--force",
         action="store_true",
-        help="overwrite notebooks that differ from the packaged ones (--html: replace a DIR that holds no site)",
+        help="overwrite notebooks that differ from the packaged ones (--html: replace a DIR that holds no site; "
+        "--nbgrader: rewrite an existing course's nbgrader_config.py and source/)",
     )
     sp.add_argument(
         "--open", action="store_true", help="start JupyterLab on the first notebook afterwards (--html: the browser)"
