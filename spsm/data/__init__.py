@@ -6,7 +6,7 @@ loads without trimesh.
 
 from __future__ import annotations
 
-import importlib
+from ..lazy import lazy_names
 
 _LAZY = {
     "SYMMETRY_KINDS": ".shape",
@@ -19,12 +19,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str):
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_names(__name__, _LAZY, globals())
 
 
 __all__ = ["CATEGORIES", "GroundTruth", "Part", "SPLITS", "SYMMETRY_KINDS", "Shape", "load_toy"]

@@ -8,7 +8,7 @@ what -> how until complete), ``driver`` (attempts in lockstep batches), ``source
 meshes for assembly), ``model`` (``load_pretrained`` and ``generate``), ``output`` (files).
 """
 
-import importlib
+from ..lazy import lazy_names
 
 _LAZY = {  # public name -> the submodule that defines it, imported when first used (PEP 562), so that the
     # light submodules (``options``, ``rules``) load without torch
@@ -24,12 +24,7 @@ _LAZY = {  # public name -> the submodule that defines it, imported when first u
 }
 
 
-def __getattr__(name: str):
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_names(__name__, _LAZY, globals())
 
 
 __all__ = [

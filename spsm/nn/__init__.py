@@ -5,17 +5,12 @@ without torch."""
 
 from __future__ import annotations
 
-import importlib
+from ..lazy import lazy_names
 
 _LAZY = {"GraphBatch": ".batch", "batch_graphs": ".batch", "SlotGraphEncoder": ".encoder"}
 
 
-def __getattr__(name: str):
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_names(__name__, _LAZY, globals())
 
 
 __all__ = ["GraphBatch", "SlotGraphEncoder", "batch_graphs"]
