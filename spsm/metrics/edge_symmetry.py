@@ -123,10 +123,11 @@ def equivalent_edge_sets(step) -> list[frozenset]:
     return out
 
 
-def symmetric_edge_scores(steps, predicted, digits: int = 1) -> dict:
+def symmetric_edge_scores(steps, predicted, digits: int | None = 1) -> dict:
     """Over teacher-forcing steps and the how module's edge sets for them (iterables of (v, c) pairs,
     graph indices): exact Edge Acc (Sec. 7), Edge Acc counting an equivalent edge set as right, the
-    ceiling on exact Edge Acc (mean 1/k), all 0-100 rounded to ``digits``, and how many steps had k > 1."""
+    ceiling on exact Edge Acc (mean 1/k), all 0-100 rounded to ``digits`` (None: full precision, for records),
+    and how many steps had k > 1."""
     exact = sym = 0
     ceiling = 0.0
     ambiguous = 0
@@ -138,10 +139,11 @@ def symmetric_edge_scores(steps, predicted, digits: int = 1) -> dict:
         ceiling += 1.0 / len(sets)
         ambiguous += len(sets) > 1
     n = max(len(steps), 1)
+    shown = (lambda v: v) if digits is None else (lambda v: round(v, digits))  # noqa: E731
     return {
         "steps": len(steps),
-        "edge_acc": round(100.0 * exact / n, digits),
-        "edge_acc_up_to_twins": round(100.0 * sym / n, digits),
-        "exact_ceiling": round(100.0 * ceiling / n, digits),
+        "edge_acc": shown(100.0 * exact / n),
+        "edge_acc_up_to_twins": shown(100.0 * sym / n),
+        "exact_ceiling": shown(100.0 * ceiling / n),
         "ambiguous_steps": ambiguous,
     }

@@ -16,10 +16,11 @@ from .recipes import module_chains, recipe_runs
 
 
 def module_metrics(modules: dict, graphs, n: int = EVAL_STEPS, seed: int = EVAL_SEED) -> dict:
-    """Sec. 7 module metrics (0-100, two decimals) of ``modules`` on the protocol's test steps of ``graphs``."""
+    """Sec. 7 module metrics (0-100, full precision: tables round them) of ``modules`` on the protocol's test
+    steps of ``graphs``."""
     steps = test_steps(graphs, n, seed)
     bank = bank_of(graphs) if "what" in modules else None
-    return {METRIC[name]: round(score_module(name, m, steps, bank), 2) for name, m in modules.items()}
+    return {METRIC[name]: score_module(name, m, steps, bank) for name, m in modules.items()}
 
 
 def recipe_of_file(category: str, path) -> dict | str:
@@ -66,7 +67,7 @@ def evaluate_checkpoint(
     metrics = module_metrics({k: m for k, m in modules.items() if k != "how"}, test, eval_steps, seed)
     if "how" in modules:
         steps = test_steps(test, eval_steps, seed)
-        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps, how_decoys), digits=2)
+        scores = symmetric_edge_scores(steps, predicted_edges(modules["how"], steps, how_decoys), digits=None)
         metrics["edge_acc"] = scores["edge_acc"]
         metrics["how_decoys"] = how_decoys
         metrics["edge_acc_lookalike"] = scores["edge_acc_up_to_twins"]

@@ -217,7 +217,7 @@ def train_category(
         "validation": {
             n: {
                 "epochs": h.val_epochs,
-                "val": [round(v, 2) for v in h.val],
+                "val": list(h.val),
                 "train_cpu_s": [round(t, 1) for t in h.val_cpu_seconds],
             }
             for n, h in histories.items()
