@@ -148,7 +148,8 @@ def test_a_failed_autograded_cell_shows_the_checks_sentence(graded):
             printed = "".join(text({"source": o["text"]}) for o in cell["outputs"] if o["output_type"] == "stream")
             assert errors and errors[0]["ename"] == "AssertionError"
             assert errors[0]["evalue"] == printed.splitlines()[0] == sentences["slips", ex]
-            assert errors[0]["evalue"].startswith(f"{ex} — ") and len(printed.splitlines()) > 1
+            # the whole sentence, which ends by saying how to ask for a hint
+            assert errors[0]["evalue"].startswith(f"{ex} — ") and f"spsm.course.hint({ex!r}, 1)" in printed
 
 
 def test_the_release_is_the_course_without_its_answers(graded):

@@ -245,11 +245,11 @@ def test_nothing_upstream_imports_viz_and_pythreejs_stays_in_widgets():
     from pathlib import Path
 
     root = Path(spsm.__file__).parent
-    consumers = {"__main__.py"}  # the command line (cli/) draws galleries: it is downstream too
+    consumers = {"__main__.py"}  # the command line (cli/) and the workflows above it (the demo) draw: downstream too
     for path in root.rglob("*.py"):
         text = path.read_text()
         rel = path.relative_to(root).as_posix()
-        if not rel.startswith(("viz/", "cli/")) and rel not in consumers:
+        if not rel.startswith(("viz/", "cli/", "workflows/")) and rel not in consumers:
             assert not re.search(r"^\s*(from|import)\s+(spsm\.viz|\.+viz)\b", text, re.M), rel
         if not rel.startswith("viz/widgets/"):
             assert not re.search(r"^\s*(from|import)\s+pythreejs\b", text, re.M), rel
