@@ -99,6 +99,26 @@ class History:
     val_cpu_seconds: list = field(default_factory=list)
 
 
+@contextlib.contextmanager
+def deterministic_algorithms():
+    """torch's deterministic kernels while inside (the previous setting restored after).
+
+    With two or more threads the backward of an indexing gather (``h[u]``, an accumulating ``index_put_``)
+    adds its contributions in whatever order the threads finish, and 120 steps of training turn those
+    last-bit differences into runs 15 points of Edge Acc apart; the deterministic kernel sorts first.
+    """
+    before, warn_only = (
+        torch.are_deterministic_algorithms_enabled(),
+        torch.is_deterministic_algorithms_warn_only_enabled(),
+    )
+    torch.use_deterministic_algorithms(True, warn_only=True)  # warn, not fail, on a kernel without a deterministic form
+    try:
+        yield
+    finally:
+        torch.use_deterministic_algorithms(before, warn_only=warn_only)
+
+
+@deterministic_algorithms()  # a fresh context per call: at a given thread count the run is reproducible
 def train_module(
     name: str,
     train_graphs,
@@ -125,56 +145,6 @@ def train_module(
     ``on_validation(epoch, module)``: called after each validation, e.g. to score another split for a
     time-to-accuracy curve; its time counts neither as training nor as validation.
     """
-    with deterministic_algorithms():
-        return _train_module(
-            name,
-            train_graphs,
-            val_graphs,
-            mc,
-            tc,
-            progress,
-            device,
-            start_from,
-            on_validation,
-            module_class,
-            report,
-            step,
-        )
-
-
-@contextlib.contextmanager
-def deterministic_algorithms():
-    """torch's deterministic kernels while inside (the previous setting restored after).
-
-    With two or more threads the backward of an indexing gather (``h[u]``, an accumulating ``index_put_``)
-    adds its contributions in whatever order the threads finish, and 120 steps of training turn those
-    last-bit differences into runs 15 points of Edge Acc apart; the deterministic kernel sorts first.
-    """
-    before, warn_only = (
-        torch.are_deterministic_algorithms_enabled(),
-        torch.is_deterministic_algorithms_warn_only_enabled(),
-    )
-    torch.use_deterministic_algorithms(True, warn_only=True)  # warn, not fail, on a kernel without a deterministic form
-    try:
-        yield
-    finally:
-        torch.use_deterministic_algorithms(before, warn_only=warn_only)
-
-
-def _train_module(
-    name,
-    train_graphs,
-    val_graphs,
-    mc,
-    tc,
-    progress,
-    device,
-    start_from,
-    on_validation,
-    module_class,
-    report=None,
-    step=None,
-):
     torch.manual_seed(tc.seed)
     rng = np.random.default_rng(tc.seed)
     module = build_module(name, mc, module_class).to(device)
