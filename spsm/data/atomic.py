@@ -1,10 +1,12 @@
 """Atomic file writes: write to a temporary file beside the target, then rename over it.
 
-An interrupted write leaves the old file (or no file) in place, never half of a new one.
+An interrupted write leaves the old file (or no file) in place, never half of a new one.  ``read_json`` reads
+such a file back, a missing or broken one refused in one sentence.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from contextlib import contextmanager
@@ -33,3 +35,14 @@ def atomic_path(path, suffix: str = ""):
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def read_json(path: Path, what: str = "", missing: str = "", error: type = SpsmError):
+    """The JSON held by ``path``; a missing file or one that is not JSON raises ``error`` with one sentence,
+    ``what`` before the path (``"generated graph "``) and ``missing`` after "does not exist" (a reason)."""
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise error(f"{what}{path} does not exist{missing}.") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise error(f"{what}{path} is not valid JSON ({exc}).") from None

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..data.atomic import atomic_path
+from ..data.atomic import atomic_path, read_json
 from ..errors import DataFormatError
 from ..slots.graph import SlotGraph, part_edges_for
 
@@ -93,13 +93,7 @@ def write_json(data: dict, path) -> Path:
 def read_generated(path) -> SlotGraph:
     """A generated slot graph written by ``write_generated`` (point-free)."""
     path = Path(path)
-    try:
-        d = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise DataFormatError(f"generated graph {path} does not exist.") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataFormatError(f"generated graph {path} is not valid JSON ({exc}).") from None
-    return graph_from_dict(d, str(path))
+    return graph_from_dict(read_json(path, "generated graph ", error=DataFormatError), str(path))
 
 
 def write_generated(

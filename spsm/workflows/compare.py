@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from pathlib import Path
 
+from ..data.atomic import read_json
 from ..errors import SpsmError
 from .manifest import MANIFEST, read_manifest
 
@@ -35,12 +35,7 @@ def read_runs(path) -> list[tuple[str, dict]]:
         if not variants:
             raise SpsmError(f"{path}: the run ({manifest['command']}) holds no scored rows; score it with --score.")
         return [(f"{stem} {v['label']}".strip(), v["rows"]) for v in variants]
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise SpsmError(f"{path} does not exist.") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise SpsmError(f"{path} is not valid JSON ({exc}).") from None
+    data = read_json(path)
     if _is_row(data):
         return [(path.stem, {data.get("run", {}).get("category", data.get("category", "?")): data})]
     if isinstance(data, dict) and data and all(_is_row(v) for v in data.values()):

@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..data.atomic import atomic_path
+from ..data.atomic import atomic_path, read_json
 from ..errors import SpsmError
 
 MANIFEST = "run.json"
@@ -95,12 +95,7 @@ def read_manifest(path) -> dict:
     """The manifest of a run folder (or of its ``run.json``), checked for its keys."""
     path = Path(path)
     path = path / MANIFEST if path.is_dir() else path
-    try:
-        manifest = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise SpsmError(f"{path} does not exist: the folder holds no spsm run.") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise SpsmError(f"{path} is not valid JSON ({exc}).") from None
+    manifest = read_json(path, missing=": the folder holds no spsm run")
     missing = [k for k in ("command", "argv", "files", "record") if not isinstance(manifest, dict) or k not in manifest]
     if missing:
         raise SpsmError(f"{path} is not a run manifest (it lacks {', '.join(missing)}).")
