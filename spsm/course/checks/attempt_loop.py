@@ -97,9 +97,10 @@ def _structure(builder) -> tuple[list[int], list[tuple[int, int]]]:
 def _difference(got, want, end_got, end_want) -> str | None:
     """The first way the student's attempt differs from spsm's, to end a sentence; None when it does not."""
     (parts, contacts), (want_parts, want_contacts) = got, want
-    if not parts or parts[0] != want_parts[0]:
-        first = parts[0] if parts else "nothing"
-        return f"your attempt starts from bank entry {first}, spsm's from {want_parts[0]} (the rng's first draw)"
+    if not parts:
+        return f"your graph has no part, spsm's starts from bank entry {want_parts[0]} (the rng's first draw)"
+    if parts[0] != want_parts[0]:
+        return f"your attempt starts from bank entry {parts[0]}, spsm's from {want_parts[0]} (the rng's first draw)"
     for k, (mine, theirs) in enumerate(zip(parts, want_parts)):
         if mine != theirs:
             return f"part {k} of your graph is bank entry {mine}, spsm's {theirs}"
